@@ -1,0 +1,1 @@
+# Contours (CGAL, confined to contour.cpp) and SVG figures.

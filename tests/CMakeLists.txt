@@ -1,0 +1,15 @@
+# add_frdp_test(NAME SOURCES... [LIBS libs...] [LABELS labels...])
+# One GoogleTest executable per call; every test case becomes a CTest test.
+function(add_frdp_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FRDP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FRDP_BINARY="$<TARGET_FILE:frdp>")
+  if(T_LABELS)
+    gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
