@@ -1,0 +1,3 @@
+# Google Benchmark micro-benchmarks (off the test path): build with -DFRDP_BUILD_BENCH=ON.
+add_executable(frdp_bench bench_core.cpp)
+target_link_libraries(frdp_bench PRIVATE frdp_core benchmark::benchmark)

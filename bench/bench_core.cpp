@@ -1,0 +1,69 @@
+// Micro-benchmarks of the hot paths: successor building, one fused risky-Bellman sweep
+// (max over actions), and interpolation stencils. Run: build/bench/frdp_bench
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "dynamics/successors.h"
+#include "model/registry.h"
+#include "solve/operators.h"
+
+namespace frdp {
+namespace {
+
+Grid AccGrid(int n0, int n1) {
+  return Grid({{"ds", "m", -10, 10, n0, false}, {"dv", "m/s", -5, 5, n1, false}});
+}
+
+void BM_AccSuccessors(benchmark::State& state) {
+  const auto model = MakeModel("acc", FindModel("acc").defaults());
+  const auto& acc = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = AccGrid(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2 + 1);
+  Progress quiet(false);
+  for (auto _ : state) {
+    SuccessorTable t = BuildSuccessors(acc, g, {}, quiet);
+    benchmark::DoNotOptimize(t.idx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * g.size() * acc.num_actions());
+}
+BENCHMARK(BM_AccSuccessors)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond);
+
+void BM_AccRiskyBellmanSweep(benchmark::State& state) {
+  const auto model = MakeModel("acc", FindModel("acc").defaults());
+  const auto& acc = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = AccGrid(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2 + 1);
+  Progress quiet(false);
+  const SuccessorTable t = BuildSuccessors(acc, g, {}, quiet);
+  std::vector<double> F = t.InitialValues(), out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ApplyRiskyBellman(t, 0.99, F, out, Semantics::kExpected));
+    F.swap(out);
+  }
+  const double bytes = double(t.free_nodes.size()) * t.num_actions * t.K * (4 + 8);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes));
+}
+BENCHMARK(BM_AccRiskyBellmanSweep)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond);
+
+void BM_Stencil(benchmark::State& state) {
+  const int dim = static_cast<int>(state.range(0));
+  const bool simplex = state.range(1) != 0;
+  std::vector<Axis> axes;
+  for (int d = 0; d < dim; ++d) axes.push_back({"x" + std::to_string(d), "", -1, 1, 11, false});
+  const Grid g(axes, simplex ? Interpolation::kSimplex : Interpolation::kMultilinear);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> x(dim);
+  std::vector<std::int32_t> idx(g.stencil_size());
+  std::vector<double> w(g.stencil_size());
+  for (auto _ : state) {
+    for (double& v : x) v = u(rng);
+    g.Stencil(x.data(), idx.data(), w.data());
+    benchmark::DoNotOptimize(w.data());
+  }
+}
+BENCHMARK(BM_Stencil)->Args({2, 0})->Args({6, 0})->Args({6, 1})->Args({7, 1});
+
+}  // namespace
+}  // namespace frdp
+
+BENCHMARK_MAIN();

@@ -1,0 +1,86 @@
+// Adaptive cruise control (paper D.1). State x = [Δs, Δv] (gap error, relative speed),
+//   d(Δs)/dt = Δv,   d(Δv)/dt = -u,   |u| ≤ u_max,
+// constraint |Δs| ≤ ds_max, goal |Δs| ≤ goal_ds and |Δv| ≤ goal_dv,
+// reward r = -w_ds Δs² - w_dv Δv² - w_u u² (r = goal_reward in the goal).
+// With u = ±u_max the flow is Δs(t) = Δs + Δv t ∓ u_max t²/2, so the continuous-time
+// feasible set is |Δs| ≤ ds_max and |Δs + Δv|Δv| / (2 u_max)| ≤ ds_max (the braking
+// condition the tests check the grid answer against).
+#include <cmath>
+
+#include "common/error.h"
+#include "models/models.h"
+
+namespace frdp::models {
+namespace {
+
+class Acc final : public ContinuousModel {
+ public:
+  explicit Acc(const ParamSet& p) : ContinuousModel("acc", p) {
+    const double u_max = p.Double("u_max");
+    const std::int64_t na = p.Int("num_actions");
+    FRDP_THROW_UNLESS(u_max > 0, Str("acc: u_max must be > 0, got ", u_max));
+    FRDP_THROW_UNLESS(na >= 2 && na <= 10001,
+                      Str("acc: num_actions must be in [2, 10001], got ", na));
+    FRDP_THROW_UNLESS(p.Double("dt") > 0, Str("acc: dt must be > 0, got ", p.Double("dt")));
+    FRDP_THROW_UNLESS(gamma() > 0 && gamma() < 1,
+                      Str("acc: gamma must be in (0, 1), got ", gamma()));
+    for (std::int64_t a = 0; a < na; ++a)
+      actions_.push_back({u_max * static_cast<double>(2 * a - (na - 1)) / static_cast<double>(na - 1)});
+    ds_max_ = p.Double("ds_max");
+    goal_ds_ = p.Double("goal_ds");
+    goal_dv_ = p.Double("goal_dv");
+    w_ds_ = p.Double("w_ds");
+    w_dv_ = p.Double("w_dv");
+    w_u_ = p.Double("w_u");
+    goal_reward_ = p.Double("goal_reward");
+  }
+  std::string description() const override {
+    return "adaptive cruise control: ds' = dv, dv' = -u, |ds| <= ds_max";
+  }
+  std::vector<StateAxis> state() const override {
+    return {{"ds", "m", -10, 10}, {"dv", "m/s", -5, 5}};
+  }
+  std::vector<std::string> action_names() const override { return {"u"}; }
+  std::vector<double> default_levels() const override { return {0.1, 0.2, 0.3}; }
+  std::string default_grid() const override { return "acc-coarse"; }
+
+  void Rhs(const double* x, const double* u, double* xdot) const override {
+    xdot[0] = x[1];
+    xdot[1] = -u[0];
+  }
+  int num_constraints() const override { return 1; }
+  void Constraints(const double* x, double* h) const override { h[0] = std::abs(x[0]) - ds_max_; }
+  bool InGoal(const double* x) const override {
+    return std::abs(x[0]) <= goal_ds_ && std::abs(x[1]) <= goal_dv_;
+  }
+  double Reward(const double* x, const double* u) const override {
+    if (InGoal(x)) return goal_reward_;
+    return -w_ds_ * x[0] * x[0] - w_dv_ * x[1] * x[1] - w_u_ * u[0] * u[0];
+  }
+  std::vector<int> drift_free_axes() const override { return {0}; }
+
+ private:
+  double ds_max_, goal_ds_, goal_dv_, w_ds_, w_dv_, w_u_, goal_reward_;
+};
+
+}  // namespace
+
+ParamSet AccDefaults() {
+  ParamSet p;
+  p.Add("gamma", 0.99, "", "discount factor");
+  p.Add("dt", 0.1, "s", "time step (zero-order hold); not published, matches Fig. 7");
+  p.Add("u_max", 1.0, "m/s^2", "action bound |u| <= u_max; not published, matches Fig. 7");
+  p.Add("num_actions", 21, "", "evenly spaced actions in [-u_max, u_max]");
+  p.Add("ds_max", 10.0, "m", "constraint |ds| <= ds_max");
+  p.Add("goal_ds", 0.1, "m", "goal |ds| <= goal_ds");
+  p.Add("goal_dv", 0.1, "m/s", "goal |dv| <= goal_dv");
+  p.Add("w_ds", 0.001, "1/m^2", "reward weight of ds^2");
+  p.Add("w_dv", 0.01, "s^2/m^2", "reward weight of dv^2");
+  p.Add("w_u", 1.0, "s^4/m^2", "reward weight of u^2");
+  p.Add("goal_reward", 1.0, "", "reward in the goal");
+  return p;
+}
+
+std::unique_ptr<Model> MakeAcc(const ParamSet& p) { return std::make_unique<Acc>(p); }
+
+}  // namespace frdp::models

@@ -1,0 +1,191 @@
+// Planar quadrotor (paper D.2; safe-control-gym's 2-D quadrotor). State
+// [x, z, ẋ, ż, θ, θ̇] (+ reference phase φ for track-circle), thrusts [T1, T2]:
+//   ẍ = (T1 + T2) sin θ / m,   z̈ = (T1 + T2) cos θ / m - g0,   θ̈ = L (T2 - T1) / (√2 Iyy),
+//   φ̇ = ω (track-circle only).
+// Actions are a collective/differential grid T1 = Tc - ΔT/2, T2 = Tc + ΔT/2 clipped to
+// [T_min, T_max], Tc = tc_levels · T0 with T0 = m g0 / 2 the hover thrust.
+// Constraints |z| ≤ z_max, |θ| ≤ theta_max, ‖p - p_ref‖ ≤ err_max; goal ‖p - p_ref‖² ≤ goal_r2.
+// p_ref = (x_ref, z_ref) for hover, radius·(cos φ, sin φ) for track-circle.
+// Reward: the quadratic cost of safe-control-gym, r = -(Σ_i q_i e_i² + q_act Σ_j (T_j - T0)²)
+// with e the state error (position minus reference, velocities, angle, rate); r = 1 in the
+// goal. (The weights of the paper's eq. 23 are parameters; defaults are safe-control-gym's.)
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "common/error.h"
+#include "models/models.h"
+
+namespace frdp::models {
+namespace {
+
+enum class Task { kHover, kTrackCircle };
+
+void AddCommon(ParamSet& p) {
+  p.Add("gamma", 0.99, "", "discount factor");
+  p.Add("dt", 0.02, "s", "time step (50 Hz)");
+  p.Add("m", 0.027, "kg", "mass");
+  p.Add("Iyy", 1.4e-5, "kg m^2", "pitch moment of inertia");
+  p.Add("L", 0.0397, "m", "arm length");
+  p.Add("g0", 9.8, "m/s^2", "gravity");
+  p.Add("T_min", 0.05632, "N", "lower thrust bound per motor");
+  p.Add("T_max", 0.29668, "N", "upper thrust bound per motor");
+  p.Add("tc_levels", std::vector<double>{0.6, 1.0, 1.4}, "T0", "collective thrust levels / T0");
+  p.Add("dT_levels", std::vector<double>{-0.01, -0.005, 0.0, 0.005, 0.01}, "N",
+        "differential thrust levels T2 - T1");
+  p.Add("z_max", 0.4, "m", "constraint |z| <= z_max");
+  p.Add("theta_max", 0.2, "rad", "constraint |theta| <= theta_max");
+  p.Add("err_max", 0.3, "m", "tracking constraint |p - p_ref| <= err_max (not published)");
+  p.Add("goal_r2", 0.001, "m^2", "goal |p - p_ref|^2 <= goal_r2");
+  p.Add("q_pos", 1.0, "1/m^2", "reward weight of position error^2");
+  p.Add("q_vel", 0.01, "s^2/m^2", "reward weight of velocity^2");
+  p.Add("q_theta", 0.01, "1/rad^2", "reward weight of theta^2");
+  p.Add("q_rate", 0.01, "s^2/rad^2", "reward weight of theta rate^2");
+  p.Add("q_act", 1e-4, "1/N^2", "reward weight of (T - T0)^2");
+  p.Add("goal_reward", 1.0, "", "reward in the goal");
+}
+
+class Quadrotor final : public ContinuousModel {
+ public:
+  Quadrotor(Task task, const ParamSet& p)
+      : ContinuousModel(task == Task::kHover ? "quad-hover" : "quad-track", p), task_(task) {
+    m_ = p.Double("m");
+    iyy_ = p.Double("Iyy");
+    l_ = p.Double("L");
+    g0_ = p.Double("g0");
+    FRDP_THROW_UNLESS(m_ > 0 && iyy_ > 0 && l_ > 0,
+                      Str(name(), ": m, Iyy and L must be > 0, got ", m_, ", ", iyy_, ", ", l_));
+    FRDP_THROW_UNLESS(p.Double("dt") > 0, Str(name(), ": dt must be > 0"));
+    FRDP_THROW_UNLESS(gamma() > 0 && gamma() < 1,
+                      Str(name(), ": gamma must be in (0, 1), got ", gamma()));
+    const double t_min = p.Double("T_min"), t_max = p.Double("T_max");
+    FRDP_THROW_UNLESS(0 <= t_min && t_min < t_max,
+                      Str(name(), ": need 0 <= T_min < T_max, got ", t_min, ", ", t_max));
+    t0_ = m_ * g0_ / 2;
+    for (double tc : p.List("tc_levels")) {
+      for (double dtr : p.List("dT_levels")) {
+        const double t1 = std::clamp(tc * t0_ - dtr / 2, t_min, t_max);
+        const double t2 = std::clamp(tc * t0_ + dtr / 2, t_min, t_max);
+        actions_.push_back({t1, t2});
+      }
+    }
+    z_max_ = p.Double("z_max");
+    theta_max_ = p.Double("theta_max");
+    err_max_ = p.Double("err_max");
+    goal_r2_ = p.Double("goal_r2");
+    q_pos_ = p.Double("q_pos");
+    q_vel_ = p.Double("q_vel");
+    q_theta_ = p.Double("q_theta");
+    q_rate_ = p.Double("q_rate");
+    q_act_ = p.Double("q_act");
+    goal_reward_ = p.Double("goal_reward");
+    if (task_ == Task::kHover) {
+      x_ref_ = p.Double("x_ref");
+      z_ref_ = p.Double("z_ref");
+    } else {
+      radius_ = p.Double("radius");
+      omega_ = p.Double("omega");
+      FRDP_THROW_UNLESS(radius_ > 0, Str(name(), ": radius must be > 0, got ", radius_));
+    }
+  }
+
+  std::string description() const override {
+    return task_ == Task::kHover ? "planar quadrotor hovering at (x_ref, z_ref)"
+                                 : "planar quadrotor tracking a circle of given radius";
+  }
+  std::vector<StateAxis> state() const override {
+    std::vector<StateAxis> s = {{"x", "m", -0.8, 0.8},       {"z", "m", -0.5, 0.5},
+                                {"xdot", "m/s", -1, 1},      {"zdot", "m/s", -1, 1},
+                                {"theta", "rad", -0.25, 0.25}, {"thetadot", "rad/s", -1.5, 1.5}};
+    if (task_ == Task::kTrackCircle) s.push_back({"phase", "rad", 0, 2 * std::numbers::pi, true});
+    return s;
+  }
+  std::vector<std::string> action_names() const override { return {"T1", "T2"}; }
+  std::vector<double> default_levels() const override { return {0.01, 0.05, 0.1}; }
+  std::string default_grid() const override {
+    return task_ == Task::kHover ? "quad-hover-coarse" : "quad-track-coarse";
+  }
+
+  void Rhs(const double* x, const double* u, double* xdot) const override {
+    const double thrust = u[0] + u[1];
+    xdot[0] = x[2];
+    xdot[1] = x[3];
+    xdot[2] = thrust * std::sin(x[4]) / m_;
+    xdot[3] = thrust * std::cos(x[4]) / m_ - g0_;
+    xdot[4] = x[5];
+    xdot[5] = l_ * (u[1] - u[0]) / (std::numbers::sqrt2 * iyy_);
+    if (task_ == Task::kTrackCircle) xdot[6] = omega_;
+  }
+  int num_constraints() const override { return 3; }
+  void Constraints(const double* x, double* h) const override {
+    double xr, zr;
+    Reference(x, &xr, &zr);
+    h[0] = std::abs(x[1]) - z_max_;
+    h[1] = std::abs(x[4]) - theta_max_;
+    h[2] = std::hypot(x[0] - xr, x[1] - zr) - err_max_;
+  }
+  bool InGoal(const double* x) const override {
+    double xr, zr;
+    Reference(x, &xr, &zr);
+    const double ex = x[0] - xr, ez = x[1] - zr;
+    return ex * ex + ez * ez <= goal_r2_;
+  }
+  double Reward(const double* x, const double* u) const override {
+    if (InGoal(x)) return goal_reward_;
+    double xr, zr;
+    Reference(x, &xr, &zr);
+    const double ex = x[0] - xr, ez = x[1] - zr;
+    const double a1 = u[0] - t0_, a2 = u[1] - t0_;
+    return -(q_pos_ * (ex * ex + ez * ez) + q_vel_ * (x[2] * x[2] + x[3] * x[3]) +
+             q_theta_ * x[4] * x[4] + q_rate_ * x[5] * x[5] + q_act_ * (a1 * a1 + a2 * a2));
+  }
+  // f depends on ẋ, ż, θ, θ̇ only: position and phase are drift free.
+  std::vector<int> drift_free_axes() const override {
+    if (task_ == Task::kTrackCircle) return {0, 1, 6};
+    return {0, 1};
+  }
+
+ private:
+  void Reference(const double* x, double* xr, double* zr) const {
+    if (task_ == Task::kHover) {
+      *xr = x_ref_;
+      *zr = z_ref_;
+    } else {
+      *xr = radius_ * std::cos(x[6]);
+      *zr = radius_ * std::sin(x[6]);
+    }
+  }
+
+  Task task_;
+  double m_, iyy_, l_, g0_, t0_;
+  double z_max_, theta_max_, err_max_, goal_r2_;
+  double q_pos_, q_vel_, q_theta_, q_rate_, q_act_, goal_reward_;
+  double x_ref_ = 0, z_ref_ = 0, radius_ = 0.5, omega_ = 0;
+};
+
+}  // namespace
+
+ParamSet QuadHoverDefaults() {
+  ParamSet p;
+  AddCommon(p);
+  p.Add("x_ref", 0.0, "m", "hover reference x");
+  p.Add("z_ref", 0.0, "m", "hover reference z");
+  return p;
+}
+
+ParamSet QuadTrackDefaults() {
+  ParamSet p;
+  AddCommon(p);
+  p.Add("radius", 0.5, "m", "reference circle radius");
+  p.Add("omega", 2 * std::numbers::pi / 5, "rad/s", "reference angular speed (1 rev / 5 s)");
+  return p;
+}
+
+std::unique_ptr<Model> MakeQuadHover(const ParamSet& p) {
+  return std::make_unique<Quadrotor>(Task::kHover, p);
+}
+std::unique_ptr<Model> MakeQuadTrack(const ParamSet& p) {
+  return std::make_unique<Quadrotor>(Task::kTrackCircle, p);
+}
+
+}  // namespace frdp::models

@@ -1,0 +1,28 @@
+# frdp_core: grid → model → dynamics → solve → regions, plus io. The built-in models
+# (models/) are compiled into it too, so the registry can name them.
+add_library(frdp_core STATIC
+  common/error.cpp
+  common/memory.cpp
+  common/progress.cpp
+  grid/grid.cpp
+  model/params.cpp
+  model/model.cpp
+  model/grid_spec.cpp
+  dynamics/integrator.cpp
+  dynamics/successors.cpp
+  solve/operators.cpp
+  solve/solver.cpp
+  regions/regions.cpp
+  io/npy.cpp
+  io/run_dir.cpp
+)
+target_include_directories(frdp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
+  ${SUITESPARSE_INCLUDE_DIR})
+target_compile_definitions(frdp_core PRIVATE FRDP_GRID_DIR="${FRDP_GRID_DIR}")
+target_link_libraries(frdp_core PUBLIC
+  Eigen3::Eigen
+  SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+  ${UMFPACK_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY}
+  OpenMP::OpenMP_CXX
+  nlohmann_json::nlohmann_json
+  tomlplusplus::tomlplusplus)

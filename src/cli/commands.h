@@ -1,0 +1,12 @@
+// Subcommands of the frdp command line; each file registers one (names may grow, not change).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace frdp::cli {
+
+/// Every subcommand sets `*exit_code` when it runs.
+void AddSolveCommand(CLI::App& app, int* exit_code);
+void AddListCommands(CLI::App& app, int* exit_code);
+
+}  // namespace frdp::cli

@@ -1,0 +1,36 @@
+// frdp: a verified dynamic-programming analyser for feasible reachable (FR) regions.
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+#include "common/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "frdp — exact feasible reachable functions F, regions and certificates on state grids "
+      "(Feasible Reachable Policy Iteration)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "frdp 0.1.0");
+  int exit_code = 0;
+  frdp::cli::AddSolveCommand(app, &exit_code);
+  frdp::cli::AddListCommands(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const frdp::UserError& e) {
+    std::fprintf(stderr, "frdp: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "frdp: internal error: %s\n", e.what());
+    return 70;
+  }
+  return exit_code;
+}

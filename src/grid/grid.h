@@ -1,0 +1,87 @@
+// The state grid (SPEC §2): a rectilinear product of uniform axes over the state box B.
+// Values live on nodes, stored in C order (last axis fastest); off-node values come from
+// interpolation, which writes a point as a convex combination of at most K nodes:
+//
+//   multilinear  K = 2^n   w = Π_d (1 - f_d or f_d), f_d the fractional cell coordinate;
+//   simplex      K = n + 1 (Kuhn triangulation): sort f descending, f_(1) ≥ … ≥ f_(n);
+//                vertices v_0 = base, v_k = v_{k-1} + e_(k); weights 1 - f_(1),
+//                f_(k) - f_(k+1), …, f_(n).
+//
+// Example:
+//   Grid g({{"ds", "m", -10, 10, 201}, {"dv", "m/s", -5, 5, 101}});
+//   std::vector<std::int32_t> idx(g.stencil_size()); std::vector<double> w(g.stencil_size());
+//   double x[2] = {0.05, -0.3};
+//   g.Stencil(x, idx.data(), w.data());   // F(x) ≈ Σ_k w[k] F[idx[k]]
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace frdp {
+
+/// One uniform axis. Non-periodic: n nodes lo, lo+h, …, hi with h = (hi-lo)/(n-1).
+/// Periodic: n nodes lo, lo+h, …, hi-h with h = (hi-lo)/n, hi identified with lo.
+struct Axis {
+  std::string name;
+  std::string unit;
+  double lo = 0;
+  double hi = 1;
+  int n = 2;
+  bool periodic = false;
+
+  double spacing() const { return periodic ? (hi - lo) / n : (hi - lo) / (n - 1); }
+  double node(int i) const { return lo + i * spacing(); }
+};
+
+enum class Interpolation { kMultilinear, kSimplex };
+std::string ToString(Interpolation);
+/// Parses "multilinear" or "simplex"; throws UserError otherwise.
+Interpolation ParseInterpolation(const std::string&);
+
+class Grid {
+ public:
+  Grid() = default;
+  /// Throws UserError on an empty axis list, n < 2, lo >= hi or non-finite bounds.
+  explicit Grid(std::vector<Axis> axes, Interpolation interp = Interpolation::kMultilinear,
+                std::string name = "");
+
+  const std::string& name() const { return name_; }
+  int dim() const { return static_cast<int>(axes_.size()); }
+  std::int64_t size() const { return size_; }
+  const Axis& axis(int d) const { return axes_[d]; }
+  const std::vector<Axis>& axes() const { return axes_; }
+  Interpolation interpolation() const { return interp_; }
+  /// Number of nodes in one interpolation stencil: 2^n or n+1.
+  int stencil_size() const;
+  /// Product of the spacings: the volume one node stands for.
+  double cell_volume() const;
+  std::int64_t stride(int d) const { return strides_[d]; }
+
+  /// Flat index of a multi-index (dim entries, each in [0, n_d)).
+  std::int64_t Index(const int* multi) const;
+  /// Multi-index of a flat index.
+  void Multi(std::int64_t index, int* multi) const;
+  /// Coordinates of node `index` (dim entries).
+  void Point(std::int64_t index, double* x) const;
+
+  /// Where a point lies relative to the box: -1 inside (periodic axes always count as
+  /// inside), else 2*axis + (0 below lo, 1 above hi) for the first axis it leaves.
+  int OutsideFace(const double* x) const;
+  /// Wraps periodic coordinates of x into [lo, hi).
+  void Wrap(double* x) const;
+  /// Interpolation stencil of a point inside the box (after Wrap): stencil_size() node
+  /// indices and weights, weights ≥ 0 summing to 1. Points on the boundary are allowed.
+  void Stencil(const double* x, std::int32_t* idx, double* w) const;
+  /// Σ_k w_k values[idx_k] with the stencil of x; `values` has size() entries.
+  double Interpolate(const double* x, const double* values) const;
+
+ private:
+  std::string name_;
+  std::vector<Axis> axes_;
+  std::vector<std::int64_t> strides_;
+  std::int64_t size_ = 0;
+  Interpolation interp_ = Interpolation::kMultilinear;
+};
+
+}  // namespace frdp

@@ -1,0 +1,38 @@
+// Atomic run directories: every file of a run is written into a temporary sibling
+// directory, which is renamed to the requested name only when the run is complete. A run
+// that fails leaves nothing behind; an existing run directory (one with a result.json) is
+// replaced, any other existing path is refused.
+//
+//   RunDir dir("runs/acc");            // validates, creates runs/.acc.tmp-<pid>
+//   WriteNpy(dir.Path("F.npy"), ...);
+//   dir.Commit();                      // rename to runs/acc
+#pragma once
+
+#include <string>
+
+namespace frdp {
+
+class RunDir {
+ public:
+  explicit RunDir(const std::string& final_path);
+  /// Throws UserError if `final_path` could not be written as a run directory (it exists
+  /// and is not a run). Lets a command refuse before it computes.
+  static void ValidateTarget(const std::string& final_path);
+  ~RunDir();  // removes the temporary directory unless committed
+  RunDir(const RunDir&) = delete;
+  RunDir& operator=(const RunDir&) = delete;
+
+  /// Path of a file inside the (temporary) directory.
+  std::string Path(const std::string& name) const;
+  const std::string& final_path() const { return final_; }
+  void Commit();
+
+ private:
+  std::string final_, tmp_;
+  bool committed_ = false;
+};
+
+/// Writes `text` to `path` atomically (temporary file, then rename).
+void WriteFileAtomic(const std::string& path, const std::string& text);
+
+}  // namespace frdp

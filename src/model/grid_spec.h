@@ -1,0 +1,48 @@
+// Named grid specs (grids/*.toml) and inline grid tables, resolved against a model's state.
+//
+//   # grids/acc-coarse.toml
+//   model = "acc"
+//   description = "ACC, 201 x 101 nodes"
+//   interpolation = "multilinear"        # or "simplex"
+//   [[axis]]
+//   name = "ds"                          # must follow the model's state order
+//   lo = -10.0                           # lo/hi default to the model's box
+//   hi = 10.0
+//   n = 201
+//
+// Periodicity comes from the model (angles, phases).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "grid/grid.h"
+#include "model/model.h"
+
+namespace toml {
+inline namespace v3 {
+class table;
+}
+}  // namespace toml
+
+namespace frdp {
+
+struct GridSpecInfo {
+  std::string name, path, model, description;
+  std::int64_t nodes = 0;
+};
+
+/// Directories searched for named grids: $FRDP_GRID_PATH (colon separated), then the
+/// source tree's grids/.
+std::vector<std::string> GridSearchPath();
+/// Every grid spec found on the search path.
+std::vector<GridSpecInfo> ListGridSpecs();
+/// The path of a named grid, or `name_or_path` itself if it names a file.
+std::string ResolveGridPath(const std::string& name_or_path);
+/// Loads a grid spec file for `model`; throws UserError naming the file and the problem.
+Grid LoadGrid(const std::string& name_or_path, const Model& model);
+/// A grid from a TOML table (a grid file's root or a config's [grid] table).
+Grid GridFromToml(const toml::table& t, const Model& model, const std::string& name,
+                  const std::string& where);
+
+}  // namespace frdp

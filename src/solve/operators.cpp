@@ -1,0 +1,53 @@
+#include "solve/operators.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+
+namespace frdp {
+
+std::string ToString(Semantics s) { return s == Semantics::kSure ? "sure" : "expected"; }
+
+Semantics ParseSemantics(const std::string& s) {
+  if (s == "expected") return Semantics::kExpected;
+  if (s == "sure") return Semantics::kSure;
+  throw UserError(Str("unknown semantics '", s, "' (expected 'expected' or 'sure')"));
+}
+
+double ApplyRiskyBellman(const SuccessorTable& t, double gamma, const std::vector<double>& F,
+                         std::vector<double>& out, Semantics sem,
+                         std::vector<std::int32_t>* policy) {
+  out = F;
+  if (policy) policy->assign(t.num_nodes, -1);
+  double change = 0;
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+#pragma omp parallel for schedule(static) reduction(max : change)
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int64_t i = t.free_nodes[k];
+    int best = 0;
+    const double v = gamma * MaxQ(t, F.data(), i, sem, &best);
+    out[i] = v;
+    if (policy) (*policy)[i] = best;
+    change = std::max(change, std::abs(v - F[i]));
+  }
+  return change;
+}
+
+double ApplyFrOperator(const SuccessorTable& t, double gamma, const std::vector<std::int32_t>& policy,
+                       const std::vector<double>& F, std::vector<double>& out, Semantics sem) {
+  FRDP_ASSERT(static_cast<std::int64_t>(policy.size()) == t.num_nodes);
+  out = F;
+  double change = 0;
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+#pragma omp parallel for schedule(static) reduction(max : change)
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int64_t i = t.free_nodes[k];
+    const double v = gamma * QValue(t, F.data(), i, policy[i], sem);
+    out[i] = v;
+    change = std::max(change, std::abs(v - F[i]));
+  }
+  return change;
+}
+
+}  // namespace frdp

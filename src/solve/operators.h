@@ -1,0 +1,67 @@
+// The FR operators on a successor table (SPEC §1, paper eqs. 4 and 9). On a free node x
+// (neither goal nor violating, so g + c = 0 and (1-g)(1+c) = 1):
+//
+//   FR operator of π     (D^π F)(x) = γ Q(x, π(x)),
+//   risky Bellman        (D*  F)(x) = γ max_u Q(x, u),
+//   Q(x, u) = E[F(x') | x, u] = Σ_k w_k F[idx_k]       (expected semantics), or
+//   Q(x, u) = min_{k : w_k > 0} F[idx_k]               (sure semantics: worst successor);
+//
+// goal nodes keep F = 1 and violating nodes F = -1 (g + c). Both operators are
+// γ-contractions in the sup norm.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dynamics/successors.h"
+
+namespace frdp {
+
+enum class Semantics { kExpected, kSure };
+std::string ToString(Semantics);
+Semantics ParseSemantics(const std::string&);
+
+/// Q(x, u) for node `i`, action `a`; F has num_nodes + 2 entries (sinks last).
+inline double QValue(const SuccessorTable& t, const double* F, std::int64_t i, int a,
+                     Semantics sem) {
+  const std::int64_t e = t.Entry(i, a);
+  const std::int32_t* idx = &t.idx[e];
+  const double* w = &t.w[e];
+  if (sem == Semantics::kExpected) {
+    double q = 0;
+    for (int k = 0; k < t.K; ++k) q += w[k] * F[idx[k]];
+    return q;
+  }
+  double q = 1.0;
+  for (int k = 0; k < t.K; ++k)
+    if (w[k] > 0 && F[idx[k]] < q) q = F[idx[k]];
+  return q;
+}
+
+/// max_u Q(x, u) over actions, and the first maximising action.
+inline double MaxQ(const SuccessorTable& t, const double* F, std::int64_t i, Semantics sem,
+                   int* best) {
+  double q = QValue(t, F, i, 0, sem);
+  int b = 0;
+  for (int a = 1; a < t.num_actions; ++a) {
+    const double qa = QValue(t, F, i, a, sem);
+    if (qa > q) {
+      q = qa;
+      b = a;
+    }
+  }
+  if (best) *best = b;
+  return q;
+}
+
+/// out = D* F (Jacobi application) on every node, sinks copied; returns ‖out - F‖∞.
+/// `policy` (optional, num_nodes entries) receives the greedy action (-1 on terminal nodes).
+double ApplyRiskyBellman(const SuccessorTable& t, double gamma, const std::vector<double>& F,
+                         std::vector<double>& out, Semantics sem,
+                         std::vector<std::int32_t>* policy = nullptr);
+/// out = D^π F; returns ‖out - F‖∞. `policy` has num_nodes entries (ignored on terminal nodes).
+double ApplyFrOperator(const SuccessorTable& t, double gamma, const std::vector<std::int32_t>& policy,
+                       const std::vector<double>& F, std::vector<double>& out, Semantics sem);
+
+}  // namespace frdp

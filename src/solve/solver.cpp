@@ -1,0 +1,193 @@
+#include "solve/solver.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "common/error.h"
+
+namespace frdp {
+
+std::string ToString(Method m) { return m == Method::kJacobi ? "jacobi" : "gauss-seidel"; }
+
+Method ParseMethod(const std::string& s) {
+  if (s == "gauss-seidel" || s == "gs") return Method::kGaussSeidel;
+  if (s == "jacobi") return Method::kJacobi;
+  throw UserError(Str("unknown method '", s, "' (expected 'gauss-seidel' or 'jacobi')"));
+}
+
+std::string ToString(Termination t) {
+  return t == Termination::kConverged ? "converged" : "max_sweeps";
+}
+
+bool SolverOptions::IsValid(std::string* why) const {
+  if (!(tol > 0 && std::isfinite(tol))) {
+    *why = Str("tol must be a finite number > 0, got ", tol);
+    return false;
+  }
+  if (max_sweeps < 1) {
+    *why = Str("max_sweeps must be >= 1, got ", max_sweeps);
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Shared iteration for D* and D^π. `value(F, i)` is γ·Q at node i for the operator;
+// `jacobi(F, out)` applies the operator to all nodes and returns the change.
+template <typename NodeValue, typename JacobiApply>
+FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& opt,
+                   Progress& progress, const std::string& what, NodeValue value,
+                   JacobiApply jacobi) {
+  std::string why;
+  FRDP_THROW_UNLESS(opt.IsValid(&why), "solver options: " + why);
+  FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
+  const auto start = std::chrono::steady_clock::now();
+  FrSolution s;
+  SolveSummary& sum = s.summary;
+  std::vector<double> F = t.InitialValues(), next;
+  progress.Begin(what);
+  double certify_below = opt.tol;  // GS: certify when the sweep change drops below this
+  while (sum.sweeps < opt.max_sweeps) {
+    double change;
+    if (opt.method == Method::kJacobi) {
+      change = jacobi(F, next);
+      ++sum.sweeps;
+      sum.history.push_back(change);
+      // next = D F and change = ‖F - D F‖: certified directly.
+      F.swap(next);
+      sum.residual = change;
+      if (change <= opt.tol) {
+        sum.termination = Termination::kConverged;
+        break;
+      }
+    } else {
+      change = 0;
+      for (std::int64_t i : t.free_nodes) {
+        const double v = value(F.data(), i);
+        change = std::max(change, std::abs(v - F[i]));
+        F[i] = v;
+      }
+      ++sum.sweeps;
+      sum.history.push_back(change);
+      if (change <= certify_below) {
+        const double r = jacobi(F, next);
+        ++sum.sweeps;
+        F.swap(next);
+        sum.residual = r;
+        if (r <= opt.tol) {
+          sum.termination = Termination::kConverged;
+          break;
+        }
+        certify_below = std::min(change, certify_below) / 2;
+      }
+    }
+    if (progress.enabled()) {
+      char detail[64];
+      std::snprintf(detail, sizeof detail, "sweeps, change %.3g", change);
+      progress.Update(sum.sweeps, detail);
+    }
+  }
+  if (sum.termination != Termination::kConverged) {
+    // Certify whatever we have.
+    sum.residual = jacobi(F, next);
+    ++sum.sweeps;
+    F.swap(next);
+  }
+  sum.bound = gamma / (1 - gamma) * sum.residual;
+  sum.seconds = SecondsSince(start);
+  char detail[96];
+  std::snprintf(detail, sizeof detail, "%lld sweeps, residual %.3g", static_cast<long long>(sum.sweeps),
+                sum.residual);
+  progress.End(detail);
+  s.F = std::move(F);
+  return s;
+}
+
+}  // namespace
+
+FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const SolverOptions& opt,
+                             Progress& progress) {
+  const Semantics sem = opt.semantics;
+  FrSolution s = Iterate(
+      t, gamma, opt, progress, "risky Bellman " + ToString(opt.method),
+      [&](const double* F, std::int64_t i) { return gamma * MaxQ(t, F, i, sem, nullptr); },
+      [&](const std::vector<double>& F, std::vector<double>& out) {
+        return ApplyRiskyBellman(t, gamma, F, out, sem);
+      });
+  std::vector<double> scratch;
+  ApplyRiskyBellman(t, gamma, s.F, scratch, sem, &s.policy);
+  return s;
+}
+
+FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
+                          const std::vector<std::int32_t>& policy, const SolverOptions& opt,
+                          Progress& progress) {
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(policy.size()) == t.num_nodes,
+                    Str("policy has ", policy.size(), " entries, expected ", t.num_nodes));
+  for (std::int64_t i : t.free_nodes)
+    FRDP_THROW_UNLESS(policy[i] >= 0 && policy[i] < t.num_actions,
+                      Str("policy action ", policy[i], " at node ", i, " is not in [0, ",
+                          t.num_actions, ")"));
+  const Semantics sem = opt.semantics;
+  FrSolution s = Iterate(
+      t, gamma, opt, progress, "FR operator " + ToString(opt.method),
+      [&](const double* F, std::int64_t i) { return gamma * QValue(t, F, i, policy[i], sem); },
+      [&](const std::vector<double>& F, std::vector<double>& out) {
+        return ApplyFrOperator(t, gamma, policy, F, out, sem);
+      });
+  s.policy = policy;
+  for (std::int64_t i = 0; i < t.num_nodes; ++i)
+    if (t.kind[i] != NodeKind::kFree) s.policy[i] = -1;
+  return s;
+}
+
+std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
+                                         const std::vector<std::int32_t>& policy) {
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(policy.size()) == t.num_nodes,
+                    Str("policy has ", policy.size(), " entries, expected ", t.num_nodes));
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  std::vector<std::int64_t> pos(t.num_nodes, -1);
+  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes[k]] = k;
+  const std::vector<double> known = t.InitialValues();  // ±1 on terminal nodes and sinks
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(nf * (t.K + 1));
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int64_t i = t.free_nodes[k];
+    const int a = policy[i];
+    FRDP_THROW_UNLESS(a >= 0 && a < t.num_actions,
+                      Str("policy action ", a, " at node ", i, " is not in [0, ", t.num_actions,
+                          ")"));
+    trip.emplace_back(k, k, 1.0);
+    const std::int64_t e = t.Entry(i, a);
+    for (int j = 0; j < t.K; ++j) {
+      const double w = t.w[e + j];
+      if (w == 0) continue;
+      const std::int32_t target = t.idx[e + j];
+      if (target < t.num_nodes && pos[target] >= 0) {
+        trip.emplace_back(k, pos[target], -gamma * w);
+      } else {
+        rhs[k] += gamma * w * known[target];
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> A(nf, nf);
+  A.setFromTriplets(trip.begin(), trip.end());
+  A.makeCompressed();
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(A);
+  FRDP_THROW_UNLESS(lu.info() == Eigen::Success,
+                    "direct policy evaluation: UMFPACK factorisation failed");
+  const Eigen::VectorXd x = lu.solve(rhs);
+  FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK solve failed");
+  std::vector<double> F = known;
+  for (std::int64_t k = 0; k < nf; ++k) F[t.free_nodes[k]] = x[k];
+  return F;
+}
+
+}  // namespace frdp

@@ -1,0 +1,68 @@
+// Fixed-point solvers for F* (risky Bellman, paper eq. 9) and F^π (FR region
+// identification, paper Alg. 1) on a successor table.
+//
+// Jacobi: F_{k+1} = D F_k. Gauss–Seidel: the same update in place, node by node.
+// Stopping: the sweep stops once the certified residual r = ‖F - D F‖∞ ≤ tol. The solver
+// returns D F (one last Jacobi application of the operator to the final sweep) so that the
+// a-posteriori bound ‖D F - F*‖∞ ≤ γ/(1-γ) · r holds for exactly the array it returns
+// (since ‖D F - F*‖ ≤ γ ‖F - F*‖ ≤ γ (r + ‖D F - F*‖)).
+//
+//   SolverOptions opt;                   // Gauss–Seidel, tol 1e-9
+//   FrSolution s = SolveRiskyBellman(table, model.gamma(), opt, progress);
+//   s.summary.bound;                     // ‖s.F - F*‖∞ ≤ bound
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "dynamics/successors.h"
+#include "solve/operators.h"
+
+namespace frdp {
+
+enum class Method { kGaussSeidel, kJacobi };
+std::string ToString(Method);
+Method ParseMethod(const std::string&);
+
+struct SolverOptions {
+  Method method = Method::kGaussSeidel;
+  double tol = 1e-9;                 // stop when ‖F - D F‖∞ ≤ tol
+  std::int64_t max_sweeps = 1000000;
+  Semantics semantics = Semantics::kExpected;
+  /// False (with the reason in *why) if an option is out of range.
+  bool IsValid(std::string* why) const;
+};
+
+enum class Termination { kConverged, kMaxSweeps };
+std::string ToString(Termination);
+
+struct SolveSummary {
+  Termination termination = Termination::kMaxSweeps;
+  std::int64_t sweeps = 0;       // operator applications, including the certifying ones
+  double residual = 0;           // r = ‖F - D F‖∞ of the last sweep before the returned array
+  double bound = 0;              // γ/(1-γ) r: ‖returned F - fixed point‖∞ ≤ bound
+  double seconds = 0;
+  std::vector<double> history;   // per-sweep change ‖F_{k+1} - F_k‖∞
+};
+
+struct FrSolution {
+  std::vector<double> F;               // num_nodes + 2 values (sinks last)
+  std::vector<std::int32_t> policy;    // greedy action per node, -1 on terminal nodes
+  SolveSummary summary;
+};
+
+/// F* by risky-Bellman iteration; policy is greedy with respect to the returned F.
+FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const SolverOptions& options,
+                             Progress& progress);
+/// F^π by FR-operator iteration (Alg. 1); `policy` has num_nodes entries.
+FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
+                          const std::vector<std::int32_t>& policy, const SolverOptions& options,
+                          Progress& progress);
+/// F^π by a direct sparse solve of (I - γ P_π) F = γ b_π over the free nodes (UMFPACK), b_π
+/// the sinks' contribution (expected semantics only). Returns num_nodes + 2 values.
+std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
+                                         const std::vector<std::int32_t>& policy);
+
+}  // namespace frdp
