@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <toml++/toml.h>
 
 #include "common/error.h"
@@ -174,6 +175,56 @@ Problem ResolveProblem(const ProblemArgs& args) {
                             : config["out"].value_or(
                                   Str("runs/", p.model->name(), "-", p.grid.name()));
   return p;
+}
+
+Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
+  const fs::path dir(run_dir);
+  const fs::path rj = dir / "result.json";
+  FRDP_THROW_UNLESS(fs::is_directory(dir), Str("run '", run_dir, "' is not a directory"));
+  FRDP_THROW_UNLESS(fs::is_regular_file(rj),
+                    Str("run '", run_dir, "' has no result.json: not a frdp run directory"));
+  nlohmann::json j;
+  try {
+    std::ifstream in(rj);
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(Str(rj.string(), ": malformed JSON: ", e.what()));
+  }
+  const std::string where = rj.string();
+  try {
+    Problem p;
+    const std::string name = j.at("model").at("name").get<std::string>();
+    const ModelEntry& entry = FindModel(name);
+    ParamSet params = entry.defaults();
+    params.SetFromJson(j.at("model").at("params"), where);
+    p.model = entry.make(params);
+    if (const TabularModel* tab = p.tabular()) {
+      p.grid = tab->grid();
+    } else {
+      std::vector<Axis> axes;
+      for (const auto& a : j.at("grid").at("axes"))
+        axes.push_back({a.at("name").get<std::string>(), a.at("unit").get<std::string>(),
+                        a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<int>(),
+                        a.at("periodic").get<bool>()});
+      p.grid = Grid(axes, ParseInterpolation(j.at("grid").at("interpolation").get<std::string>()),
+                    j.at("grid").at("name").get<std::string>());
+      p.successors.integrator.rtol = j.at("integrator").at("rtol").get<double>();
+      p.successors.integrator.atol = j.at("integrator").at("atol").get<double>();
+    }
+    p.grid_source = j.at("grid").at("source").get<std::string>();
+    if (j.contains("solver")) {
+      const auto& s = j.at("solver");
+      p.solver.method = ParseMethod(s.at("method").get<std::string>());
+      p.solver.semantics = ParseSemantics(s.at("semantics").get<std::string>());
+      p.solver.tol = s.at("tol").get<double>();
+      p.solver.max_sweeps = s.at("max_sweeps").get<std::int64_t>();
+    }
+    p.out = run_dir;
+    *result = std::move(j);
+    return p;
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(Str(where, ": not a frdp result (", e.what(), ")"));
+  }
 }
 
 SuccessorTable BuildTable(const Problem& p, Progress& progress) {

@@ -67,6 +67,11 @@ Problem ResolveProblem(const ProblemArgs& args);
 /// Registers the shared options on a subcommand.
 void AddProblemOptions(CLI::App* cmd, ProblemArgs* args);
 
+/// Reconstructs the problem of an existing run directory from its result.json (model with
+/// its recorded parameters, grid axes, solver and integrator options); `*result` receives
+/// the parsed result.json. Throws UserError naming the directory if it is not a run.
+Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result);
+
 /// Builds the successor table (printing the memory estimate first).
 SuccessorTable BuildTable(const Problem& p, Progress& progress);
 

@@ -186,6 +186,37 @@ void ParamSet::SetFromToml(const toml::table& table, const std::string& where) {
   }
 }
 
+void ParamSet::SetFromJson(const nlohmann::json& object, const std::string& where) {
+  FRDP_THROW_UNLESS(object.is_object(), Str(where, ": parameters must be an object"));
+  for (const auto& [name, v] : object.items()) {
+    Param& p = Find(name);
+    const auto bad = [&]() {
+      return UserError(Str(where, ": parameter '", name, "' expects a ", TypeName(p.value)));
+    };
+    switch (p.value.index()) {
+      case 0:
+        if (!v.is_number()) throw bad();
+        p.value = v.get<double>();
+        break;
+      case 1:
+        if (!v.is_number_integer()) throw bad();
+        p.value = v.get<std::int64_t>();
+        break;
+      case 2:
+        if (!v.is_boolean()) throw bad();
+        p.value = v.get<bool>();
+        break;
+      case 3:
+        if (!v.is_string()) throw bad();
+        p.value = v.get<std::string>();
+        break;
+      default:
+        if (!v.is_array()) throw bad();
+        p.value = v.get<std::vector<double>>();
+    }
+  }
+}
+
 double ParamSet::Double(const std::string& name) const { return std::get<double>(Find(name).value); }
 std::int64_t ParamSet::Int(const std::string& name) const {
   return std::get<std::int64_t>(Find(name).value);

@@ -49,6 +49,9 @@ class ParamSet {
   /// Applies every key of a TOML table ([params] of a config file), type-checked.
   void SetFromToml(const toml::table& table, const std::string& where);
 
+  /// Applies every key of a JSON object (result.json's model.params), type-checked.
+  void SetFromJson(const nlohmann::json& object, const std::string& where);
+
   bool Has(const std::string& name) const;
   double Double(const std::string& name) const;
   std::int64_t Int(const std::string& name) const;
