@@ -6,6 +6,7 @@ function(add_frdp_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     FRDP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FRDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FRDP_BINARY="$<TARGET_FILE:frdp>")
   if(T_LABELS)
     gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
@@ -13,3 +14,9 @@ function(add_frdp_test name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
+
+add_frdp_test(test_grid SOURCES test_grid.cpp LIBS frdp_core)
+add_frdp_test(test_models SOURCES test_models.cpp LIBS frdp_core)
+add_frdp_test(test_solver SOURCES test_solver.cpp LIBS frdp_core)
+add_frdp_test(test_cli SOURCES test_cli.cpp LIBS frdp_core nlohmann_json::nlohmann_json)
+add_dependencies(test_cli frdp)

@@ -12,7 +12,8 @@ void AddListCommands(CLI::App& app, int* exit_code) {
   models->callback([exit_code]() {
     for (const ModelEntry& e : Models()) {
       std::printf("%s — %s\n", e.name.c_str(), e.summary.c_str());
-      for (const Param& p : e.defaults().all()) {
+      const ParamSet defaults = e.defaults();
+      for (const Param& p : defaults.all()) {
         const std::string unit = p.unit.empty() ? "" : " [" + p.unit + "]";
         std::printf("    %-12s = %-22s %s%s\n", p.name.c_str(),
                     ParamSet::Format(p.value).c_str(), p.doc.c_str(), unit.c_str());

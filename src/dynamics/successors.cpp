@@ -61,9 +61,9 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   const int n = grid.dim();
   const int A = model.num_actions();
   FRDP_THROW_UNLESS(A >= 1, Str("model '", model.name(), "' has no actions"));
-  RequireIndexable(grid);
   RequireMemory(Str("grid '", grid.name(), "' (", grid.size(), " nodes x ", A, " actions)"),
                 EstimateSolveBytes(grid, A), options.memory_limit);
+  RequireIndexable(grid);
 
   SuccessorTable t;
   t.num_nodes = grid.size();

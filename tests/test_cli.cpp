@@ -1,0 +1,177 @@
+// The command line as a user meets it: what `frdp solve` writes (SPEC §5) and how bad
+// input is refused (exit 2, a message naming the problem, no output directory).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "io/npy.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliResult {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+CliResult Frdp(const std::string& args) {
+  const std::string cmd = std::string(FRDP_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("frdp-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Out(const std::string& name) const { return (dir_ / name).string(); }
+  // Exit 2, the message contains `needle`, and nothing was written under dir_.
+  void ExpectRefused(const std::string& args, const std::string& needle) {
+    const CliResult r = Frdp(args + " --out " + Out("run") + " -q");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::is_empty(dir_)) << "output left behind for: " << args;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, SolveWritesResultJsonAndFWhoseShapeMatchesTheAxes) {
+  const CliResult r = Frdp("solve acc --grid acc-coarse -q --out " + Out("acc"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(Out("acc/result.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const frdp::NpyArray F = frdp::ReadNpy(Out("acc/F.npy"));
+  const auto& axes = j["grid"]["axes"];
+  ASSERT_EQ(F.shape.size(), axes.size());
+  for (size_t d = 0; d < axes.size(); ++d) {
+    EXPECT_EQ(F.shape[d], axes[d]["n"].get<std::int64_t>());
+    for (const char* key : {"name", "lo", "hi", "n"}) EXPECT_TRUE(axes[d].contains(key)) << key;
+  }
+  EXPECT_EQ(axes[0]["name"], "ds");
+  EXPECT_EQ(axes[1]["name"], "dv");
+  for (double v : F.data) {
+    EXPECT_GE(v, -1.0);
+    EXPECT_LE(v, 1.0);
+  }
+  EXPECT_GT(j["solver"]["sweeps"].get<int>(), 0);
+  EXPECT_LE(j["solver"]["residual"].get<double>(), 1e-9);
+  EXPECT_NEAR(j["solver"]["bound"].get<double>(), 99 * j["solver"]["residual"].get<double>(), 1e-15);
+  std::int64_t total = 0;
+  for (const char* set : {"fr", "infeasible", "unreachable"}) total += j["sets"][set]["count"].get<std::int64_t>();
+  EXPECT_EQ(total, F.size());
+  EXPECT_EQ(j["sets"]["feasible"]["count"].get<std::int64_t>(),
+            j["sets"]["fr"]["count"].get<std::int64_t>() + j["sets"]["unreachable"]["count"].get<std::int64_t>());
+  EXPECT_TRUE(j["out_of_box"].contains("faces"));
+  EXPECT_TRUE(fs::exists(Out("acc/policy.npy")));
+  EXPECT_TRUE(fs::exists(Out("acc/region.npy")));
+}
+
+TEST_F(Cli, NumpyLoadsTheArraysWithNoHelp) {
+  if (!fs::exists("/usr/bin/python3") ||
+      std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "Debian's python3-numpy is not installed";
+  ASSERT_EQ(Frdp("solve frozen-lake -q --out " + Out("lake")).code, 0);
+  const std::string py =
+      "import json, numpy as np; d='" + Out("lake") +
+      "'; j=json.load(open(d+'/result.json')); F=np.load(d+'/F.npy'); P=np.load(d+'/policy.npy');"
+      " assert F.shape == tuple(a['n'] for a in j['grid']['axes']), F.shape;"
+      " assert F.dtype == np.float64 and P.dtype == np.int32;"
+      " assert F[10, 10] == 1.0 and F.min() >= -1 and F.max() <= 1;"
+      " assert np.load(d+'/F_sure.npy').shape == F.shape";
+  EXPECT_EQ(std::system(("/usr/bin/python3 -c \"" + py + "\"").c_str()), 0);
+}
+
+TEST_F(Cli, ConfigFileSetsGridParamsAndSolver) {
+  const CliResult r = Frdp(std::string("solve ") + FRDP_TEST_DATA_DIR + "/acc-config.toml -q --out " + Out("c"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(Out("c/result.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["grid"]["axes"][0]["n"], 41);
+  EXPECT_EQ(j["gamma"], 0.95);
+  EXPECT_EQ(j["solver"]["method"], "jacobi");
+  EXPECT_LE(j["solver"]["residual"].get<double>(), 1e-10);
+}
+
+TEST_F(Cli, RerunReplacesAnEarlierRunButNeverForeignFiles) {
+  ASSERT_EQ(Frdp("solve frozen-lake -q --out " + Out("r")).code, 0);
+  ASSERT_EQ(Frdp("solve frozen-lake -q --set slippery=false --out " + Out("r")).code, 0);
+  std::ifstream in(Out("r/result.json"));
+  EXPECT_EQ(nlohmann::json::parse(in)["model"]["params"]["slippery"], false);
+  fs::create_directories(Out("mine"));
+  std::ofstream(Out("mine/notes.txt")) << "keep";
+  const CliResult r = Frdp("solve frozen-lake -q --out " + Out("mine"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("is not a frdp run directory"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(Out("mine/notes.txt")));
+}
+
+TEST_F(Cli, UnknownModelIsRefusedWithTheKnownNames) {
+  ExpectRefused("solve acd", "unknown model 'acd' (known: acc, quad-hover");
+}
+
+TEST_F(Cli, UnknownGridIsRefused) {
+  ExpectRefused("solve acc --grid acc-huge", "unknown grid 'acc-huge'");
+}
+
+TEST_F(Cli, UnknownParameterIsRefused) {
+  ExpectRefused("solve acc --grid acc-coarse --set gamm=0.9", "unknown parameter 'gamm'");
+}
+
+TEST_F(Cli, IllTypedParameterIsRefused) {
+  ExpectRefused("solve acc --grid acc-coarse --set gamma=high",
+                "parameter 'gamma' expects a number, got 'high'");
+  ExpectRefused("solve acc --grid acc-coarse --set gamma=1.5", "gamma must be in (0, 1)");
+}
+
+TEST_F(Cli, MalformedTomlIsRefusedWithFileAndLine) {
+  ExpectRefused(std::string("solve ") + FRDP_TEST_DATA_DIR + "/malformed.toml",
+                "malformed.toml:2:");
+}
+
+TEST_F(Cli, GridBeyondMemoryIsRefusedWithTheEstimate) {
+  ExpectRefused(std::string("solve acc --grid ") + FRDP_TEST_DATA_DIR + "/huge-grid.toml",
+                "needs an estimated");
+  // An explicit budget: acc-coarse needs ~25 MB.
+  ExpectRefused("solve acc --grid acc-coarse --max-memory 1M", "but only 1.0 MB is available");
+}
+
+TEST_F(Cli, GridForAnotherModelIsRefused) {
+  ExpectRefused("solve quad-hover --grid acc-coarse", "grid is for model 'acc', not 'quad-hover'");
+}
+
+TEST_F(Cli, HelpDocumentsEveryCommand) {
+  const CliResult r = Frdp("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* cmd : {"solve", "models", "grids"}) EXPECT_NE(r.output.find(cmd), std::string::npos);
+  const CliResult s = Frdp("solve --help");
+  EXPECT_EQ(s.code, 0);
+  for (const char* opt : {"--grid", "--set", "--out", "--tol", "--method", "--max-memory"})
+    EXPECT_NE(s.output.find(opt), std::string::npos) << opt;
+}
+
+TEST_F(Cli, ModelsAndGridsAreListed) {
+  const CliResult m = Frdp("models");
+  EXPECT_EQ(m.code, 0);
+  EXPECT_NE(m.output.find("u_max"), std::string::npos);
+  EXPECT_NE(m.output.find("frozen-lake"), std::string::npos);
+  const CliResult g = Frdp("grids");
+  EXPECT_EQ(g.code, 0);
+  for (const char* name : {"acc-coarse", "acc-fine", "quad-hover-coarse", "quad-track-coarse"})
+    EXPECT_NE(g.output.find(name), std::string::npos) << name;
+}
+
+}  // namespace

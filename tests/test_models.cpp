@@ -1,0 +1,149 @@
+// The model contract, one suite instantiated for every registered continuous model
+// (like OMPL's StateSpace::sanityChecks): finite f, h, r over the default box; drift-free
+// axes really do not enter f; the flow commutes with translations along them; the default
+// grid matches the state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/error.h"
+#include "dynamics/integrator.h"
+#include "model/grid_spec.h"
+#include "model/registry.h"
+
+namespace frdp {
+namespace {
+
+class ContinuousModelContract : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model_ = MakeModel(GetParam(), FindModel(GetParam()).defaults());
+    m_ = dynamic_cast<const ContinuousModel*>(model_.get());
+    ASSERT_NE(m_, nullptr);
+  }
+  std::vector<double> RandomState(std::mt19937& rng) const {
+    std::vector<double> x;
+    for (const StateAxis& a : m_->state()) x.push_back(std::uniform_real_distribution<double>(a.lo, a.hi)(rng));
+    return x;
+  }
+  std::unique_ptr<Model> model_;
+  const ContinuousModel* m_ = nullptr;
+};
+
+TEST_P(ContinuousModelContract, FunctionsAreFiniteOverTheBox) {
+  std::mt19937 rng(11);
+  const int n = m_->state_dim();
+  std::vector<double> xdot(n), h(m_->num_constraints());
+  for (int trial = 0; trial < 500; ++trial) {
+    const auto x = RandomState(rng);
+    for (const auto& u : m_->actions()) {
+      ASSERT_EQ(u.size(), m_->action_names().size());
+      m_->Rhs(x.data(), u.data(), xdot.data());
+      for (double v : xdot) ASSERT_TRUE(std::isfinite(v));
+      ASSERT_TRUE(std::isfinite(m_->Reward(x.data(), u.data())));
+    }
+    m_->Constraints(x.data(), h.data());
+    for (double v : h) ASSERT_TRUE(std::isfinite(v));
+  }
+}
+
+TEST_P(ContinuousModelContract, DriftFreeAxesDoNotEnterTheRightHandSide) {
+  std::mt19937 rng(12);
+  const int n = m_->state_dim();
+  std::vector<double> f0(n), f1(n);
+  for (int d : m_->drift_free_axes()) {
+    for (int trial = 0; trial < 200; ++trial) {
+      auto x = RandomState(rng);
+      const auto& u = m_->actions()[trial % m_->num_actions()];
+      m_->Rhs(x.data(), u.data(), f0.data());
+      x[d] += std::uniform_real_distribution<double>(-3, 3)(rng);
+      m_->Rhs(x.data(), u.data(), f1.data());
+      for (int k = 0; k < n; ++k) ASSERT_EQ(f0[k], f1[k]) << "axis " << d << " enters f_" << k;
+    }
+  }
+}
+
+TEST_P(ContinuousModelContract, FlowCommutesWithTranslationsAlongDriftFreeAxes) {
+  std::mt19937 rng(13);
+  const int n = m_->state_dim();
+  const IntegratorOptions opt{1e-10, 1e-12};
+  FlowIntegrator flow(*m_, opt);
+  std::vector<double> y0(n), y1(n);
+  for (int d : m_->drift_free_axes()) {
+    for (int trial = 0; trial < 20; ++trial) {
+      auto x = RandomState(rng);
+      const auto& u = m_->actions()[trial % m_->num_actions()];
+      flow.Step(x.data(), u.data(), m_->dt(), y0.data());
+      const double t = std::uniform_real_distribution<double>(-1, 1)(rng);
+      x[d] += t;
+      flow.Step(x.data(), u.data(), m_->dt(), y1.data());
+      y1[d] -= t;
+      // Both solves carry a local error ~ rtol |y| + atol per step; allow a few hundred.
+      for (int k = 0; k < n; ++k) EXPECT_NEAR(y0[k], y1[k], 1e-7 * (1 + std::abs(y0[k])));
+    }
+  }
+}
+
+TEST_P(ContinuousModelContract, DefaultGridMatchesTheState) {
+  const Grid g = LoadGrid(m_->default_grid(), *m_);
+  const auto s = m_->state();
+  ASSERT_EQ(g.dim(), static_cast<int>(s.size()));
+  for (int d = 0; d < g.dim(); ++d) {
+    EXPECT_EQ(g.axis(d).name, s[d].name);
+    EXPECT_EQ(g.axis(d).periodic, s[d].periodic);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ContinuousModelContract,
+                         ::testing::Values("acc", "quad-hover", "quad-track"));
+
+TEST(Params, UnknownParameterIsNamedWithTheKnownOnes) {
+  ParamSet p = FindModel("acc").defaults();
+  try {
+    p.SetAssignment("gama=0.9");
+    FAIL();
+  } catch (const UserError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("unknown parameter 'gama'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("gamma"), std::string::npos) << msg;
+  }
+}
+
+TEST(Params, IllTypedValueNamesTheExpectedType) {
+  ParamSet p = FindModel("acc").defaults();
+  try {
+    p.SetAssignment("num_actions=2.5");
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("'num_actions' expects a integer, got '2.5'"),
+              std::string::npos)
+        << e.what();
+  }
+  p.SetAssignment("dt=0.05");
+  EXPECT_DOUBLE_EQ(p.Double("dt"), 0.05);
+}
+
+TEST(Models, QuadrotorHoverThrustBalancesGravity) {
+  const auto m = MakeModel("quad-hover", FindModel("quad-hover").defaults());
+  const auto& q = dynamic_cast<const ContinuousModel&>(*m);
+  const double t0 = 0.027 * 9.8 / 2;
+  const double x[6] = {0, 0, 0, 0, 0, 0};
+  const double u[2] = {t0, t0};
+  double xdot[6];
+  q.Rhs(x, u, xdot);
+  EXPECT_NEAR(xdot[3], 0.0, 1e-12);  // z'' = 2 T0 / m - g0 = 0
+  EXPECT_NEAR(xdot[5], 0.0, 1e-12);
+  EXPECT_EQ(q.num_actions(), 15);
+}
+
+TEST(Models, AccActionsAreEvenlySpacedOnTheBound) {
+  const auto m = MakeModel("acc", FindModel("acc").defaults());
+  ASSERT_EQ(m->num_actions(), 21);
+  EXPECT_EQ(m->actions().front()[0], -1.0);
+  EXPECT_EQ(m->actions().back()[0], 1.0);
+  EXPECT_EQ(m->actions()[10][0], 0.0);
+}
+
+}  // namespace
+}  // namespace frdp

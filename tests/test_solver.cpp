@@ -1,0 +1,365 @@
+// The solvers against mathematics: closed forms (FrozenLake without slip: F* = γ^d), an
+// independent re-implementation of the risky Bellman operator (ACC with its closed-form
+// flow), the γ-contraction property, agreement of Jacobi, Gauss–Seidel and the direct
+// UMFPACK solve within their certified bounds, and the ACC braking condition.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <queue>
+#include <random>
+
+#include "dynamics/successors.h"
+#include "model/grid_spec.h"
+#include "model/registry.h"
+#include "regions/regions.h"
+#include "solve/solver.h"
+
+namespace frdp {
+namespace {
+
+std::unique_ptr<Model> Make(const std::string& name, std::vector<std::string> sets = {}) {
+  ParamSet p = FindModel(name).defaults();
+  for (const auto& s : sets) p.SetAssignment(s);
+  return MakeModel(name, p);
+}
+
+SuccessorTable TableOf(const Model& m, const Grid* grid = nullptr) {
+  Progress quiet(false);
+  if (auto* tab = dynamic_cast<const TabularModel*>(&m)) return BuildSuccessors(*tab, {});
+  return BuildSuccessors(dynamic_cast<const ContinuousModel&>(m), *grid, {}, quiet);
+}
+
+FrSolution Solve(const SuccessorTable& t, double gamma, Method method = Method::kGaussSeidel,
+                 Semantics sem = Semantics::kExpected) {
+  Progress quiet(false);
+  SolverOptions o;
+  o.method = method;
+  o.semantics = sem;
+  return SolveRiskyBellman(t, gamma, o, quiet);
+}
+
+std::vector<std::string> ReadMap(const std::string& name) {
+  std::ifstream in(std::string(FRDP_SOURCE_DIR) + "/models/frozen_lake/" + name + ".txt");
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) rows.push_back(line);
+  return rows;
+}
+
+// Shortest number of Gym moves to G avoiding holes (a wall bump stays in place), by BFS
+// backwards from G. -1 where G cannot be reached.
+std::vector<int> BfsDistanceToGoal(const std::vector<std::string>& map) {
+  const int R = static_cast<int>(map.size()), C = static_cast<int>(map[0].size());
+  std::vector<int> dist(R * C, -1);
+  std::queue<int> q;
+  for (int s = 0; s < R * C; ++s)
+    if (map[s / C][s % C] == 'G') {
+      dist[s] = 0;
+      q.push(s);
+    }
+  // Forward moves; BFS over the reversed graph by scanning predecessors.
+  auto move = [&](int s, int a) {
+    int r = s / C, c = s % C;
+    if (a == 0) c = std::max(c - 1, 0);
+    if (a == 1) r = std::min(r + 1, R - 1);
+    if (a == 2) c = std::min(c + 1, C - 1);
+    if (a == 3) r = std::max(r - 1, 0);
+    return r * C + c;
+  };
+  while (!q.empty()) {
+    const int t = q.front();
+    q.pop();
+    for (int s = 0; s < R * C; ++s) {
+      const char ch = map[s / C][s % C];
+      if (dist[s] >= 0 || ch == 'H' || ch == 'G') continue;
+      for (int a = 0; a < 4; ++a)
+        if (move(s, a) == t) {
+          dist[s] = dist[t] + 1;
+          q.push(s);
+          break;
+        }
+    }
+  }
+  return dist;
+}
+
+class FrozenLakeMaps : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FrozenLakeMaps, WithoutSlipFStarIsGammaToTheBfsDistance) {
+  const auto model = Make("frozen-lake", {"map=" + GetParam(), "slippery=false"});
+  const SuccessorTable t = TableOf(*model);
+  const double gamma = model->gamma();
+  const FrSolution s = Solve(t, gamma);
+  ASSERT_EQ(s.summary.termination, Termination::kConverged);
+  const auto map = ReadMap(GetParam());
+  ASSERT_FALSE(map.empty());
+  const auto dist = BfsDistanceToGoal(map);
+  const int C = static_cast<int>(map[0].size());
+  int reachable = 0;
+  for (std::size_t i = 0; i < dist.size(); ++i) {
+    const char ch = map[i / C][i % C];
+    if (ch == 'H') {
+      EXPECT_EQ(s.F[i], -1.0);
+    } else if (dist[i] >= 0) {
+      ++reachable;
+      // γ^d up to the rounding of d multiplications.
+      EXPECT_NEAR(s.F[i], std::pow(gamma, dist[i]), 1e-13 * (dist[i] + 1)) << "cell " << i;
+    } else {
+      EXPECT_LE(s.F[i], s.summary.bound) << "cell " << i << " cannot reach G";
+    }
+  }
+  EXPECT_GT(reachable, 1);
+}
+
+TEST_P(FrozenLakeMaps, SureSemanticsNeverExceedsExpectedAndEqualsItWithoutSlip) {
+  for (const char* slip : {"slippery=true", "slippery=false"}) {
+    const auto model = Make("frozen-lake", {"map=" + GetParam(), slip});
+    const SuccessorTable t = TableOf(*model);
+    const FrSolution e = Solve(t, model->gamma(), Method::kGaussSeidel, Semantics::kExpected);
+    const FrSolution w = Solve(t, model->gamma(), Method::kGaussSeidel, Semantics::kSure);
+    const double tol = e.summary.bound + w.summary.bound + 1e-15;
+    for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+      EXPECT_LE(w.F[i], e.F[i] + tol) << slip << " node " << i;
+      if (std::string(slip) == "slippery=false") EXPECT_NEAR(w.F[i], e.F[i], tol);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Solver, FrozenLakeMaps,
+                         ::testing::Values("gym-4x4", "gym-8x8", "frpi-11x11"));
+
+// A second, deliberately simple implementation of D* for ACC: the closed-form flow
+// Δs' = Δs + Δv dt - u dt²/2, Δv' = Δv - u dt; the box, constraint and goal tests
+// written out; bilinear interpolation by its textbook formula.
+TEST(RiskyBellman, AccFixedPointSatisfiesAnIndependentlyWrittenEquation) {
+  const auto model = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *model);
+  const SuccessorTable t = TableOf(*model, &g);
+  const double gamma = model->gamma();
+  const FrSolution s = Solve(t, gamma);
+  ASSERT_EQ(s.summary.termination, Termination::kConverged);
+  const int n0 = g.axis(0).n, n1 = g.axis(1).n;
+  const double h0 = 20.0 / (n0 - 1), h1 = 10.0 / (n1 - 1), dt = 0.1;
+  auto node_value = [&](int i, int j) { return s.F[std::int64_t(i) * n1 + j]; };
+  // Classification margin: successors within this distance of a goal, constraint or box
+  // edge may be classified differently by the integrator (error ~1e-10) and the closed form.
+  const double margin = 1e-8;
+  std::int64_t checked = 0, ambiguous_nodes = 0;
+  double worst = 0;
+  auto interp = [&](double s1, double v1) {
+    const double a = std::clamp((s1 + 10) / h0, 0.0, n0 - 1.0);
+    const double b = std::clamp((v1 + 5) / h1, 0.0, n1 - 1.0);
+    const int ia = std::min(static_cast<int>(a), n0 - 2), ib = std::min(static_cast<int>(b), n1 - 2);
+    const double fa = a - ia, fb = b - ib;
+    return (1 - fa) * (1 - fb) * node_value(ia, ib) + fa * (1 - fb) * node_value(ia + 1, ib) +
+           (1 - fa) * fb * node_value(ia, ib + 1) + fa * fb * node_value(ia + 1, ib + 1);
+  };
+  for (int i = 0; i < n0; ++i) {
+    for (int j = 0; j < n1; ++j) {
+      const double ds = -10 + i * h0, dv = -5 + j * h1;
+      if (std::abs(ds) <= 0.1 && std::abs(dv) <= 0.1) continue;  // goal node: F = 1
+      // Per action the value of the successor; on a classification edge every value the
+      // successor could take (violation -1, goal +1, interpolated) is admitted.
+      double best_lo = -2, best_hi = -2;
+      bool ambiguous = false;
+      for (const auto& act : model->actions()) {
+        const double u = act[0];
+        const double s1 = ds + dv * dt - u * dt * dt / 2, v1 = dv - u * dt;
+        bool edge = false;
+        for (double e : {std::abs(s1) - 10, std::abs(v1) - 5, std::abs(s1) - 0.1, std::abs(v1) - 0.1})
+          edge |= std::abs(e) < margin;
+        double q;
+        if (std::abs(s1) > 10 || std::abs(v1) > 5) {
+          q = -1;
+        } else if (std::abs(s1) <= 0.1 && std::abs(v1) <= 0.1) {
+          q = 1;
+        } else {
+          q = interp(s1, v1);
+        }
+        double lo = q, hi = q;
+        if (edge) {
+          ambiguous = true;
+          const double alt = interp(s1, v1);
+          lo = std::min(lo, alt);
+          hi = std::max(hi, alt);
+          if (std::abs(std::abs(s1) - 10) < margin || std::abs(std::abs(v1) - 5) < margin) lo = -1;
+          if (std::abs(std::abs(s1) - 0.1) < margin || std::abs(std::abs(v1) - 0.1) < margin) hi = 1;
+        }
+        best_lo = std::max(best_lo, lo);
+        best_hi = std::max(best_hi, hi);
+      }
+      ambiguous_nodes += ambiguous;
+      ++checked;
+      const double f = node_value(i, j);
+      const double out = std::max({0.0, gamma * best_lo - f, f - gamma * best_hi});
+      worst = std::max(worst, out);
+    }
+  }
+  // The solver returns F = D F_prev with ‖F_prev - D F_prev‖ = residual, so
+  // ‖F - D F‖ ≤ γ residual; the integrator's successor error (~1e-10 m) moves an
+  // interpolated value by at most |∇F| 1e-10 ≲ (2 / h) 1e-10.
+  const double tol = gamma * s.summary.residual + 2.0 / h1 * 1e-10 + 1e-12;
+  EXPECT_LE(worst, tol) << "checked " << checked << " nodes";
+  EXPECT_LT(ambiguous_nodes, checked / 5) << "too many nodes on a classification edge";
+}
+
+TEST(FrOperator, IsAGammaContractionOnRandomPairs) {
+  const auto acc = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *acc);
+  const auto lake = Make("frozen-lake", {"slippery=true"});
+  for (const Model* m : {acc.get(), lake.get()}) {
+    const SuccessorTable t = TableOf(*m, &g);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::uniform_int_distribution<int> pick(0, t.num_actions - 1);
+    for (int trial = 0; trial < 5; ++trial) {
+      std::vector<double> F1 = t.InitialValues(), F2 = F1, o1, o2;
+      for (std::int64_t i : t.free_nodes) {
+        F1[i] = u(rng);
+        F2[i] = u(rng);
+      }
+      std::vector<std::int32_t> pi(t.num_nodes);
+      for (auto& a : pi) a = pick(rng);
+      double d_in = 0;
+      for (std::size_t i = 0; i < F1.size(); ++i) d_in = std::max(d_in, std::abs(F1[i] - F2[i]));
+      for (int op = 0; op < 2; ++op) {
+        for (Semantics sem : {Semantics::kExpected, Semantics::kSure}) {
+          if (op == 0) {
+            ApplyFrOperator(t, m->gamma(), pi, F1, o1, sem);
+            ApplyFrOperator(t, m->gamma(), pi, F2, o2, sem);
+          } else {
+            ApplyRiskyBellman(t, m->gamma(), F1, o1, sem);
+            ApplyRiskyBellman(t, m->gamma(), F2, o2, sem);
+          }
+          double d_out = 0;
+          for (std::size_t i = 0; i < o1.size(); ++i) d_out = std::max(d_out, std::abs(o1[i] - o2[i]));
+          EXPECT_LE(d_out, m->gamma() * d_in * (1 + 1e-12)) << m->name() << " op " << op;
+        }
+      }
+    }
+  }
+}
+
+TEST(RiskyBellman, JacobiAndGaussSeidelAgreeWithinTheirBounds) {
+  const auto model = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *model);
+  const SuccessorTable t = TableOf(*model, &g);
+  const FrSolution j = Solve(t, model->gamma(), Method::kJacobi);
+  const FrSolution s = Solve(t, model->gamma(), Method::kGaussSeidel);
+  ASSERT_EQ(j.summary.termination, Termination::kConverged);
+  EXPECT_LE(j.summary.residual, 1e-9);
+  EXPECT_LE(s.summary.residual, 1e-9);
+  const double tol = j.summary.bound + s.summary.bound;
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) ASSERT_NEAR(j.F[i], s.F[i], tol) << i;
+}
+
+TEST(FrOperator, DirectUmfpackSolveMatchesIterationWithinTheBound) {
+  const auto acc = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *acc);
+  const auto lake = Make("frozen-lake", {"slippery=true"});
+  for (const Model* m : {acc.get(), lake.get()}) {
+    const SuccessorTable t = TableOf(*m, &g);
+    const FrSolution star = Solve(t, m->gamma());
+    Progress quiet(false);
+    const FrSolution it = EvaluatePolicy(t, m->gamma(), star.policy, {}, quiet);
+    const std::vector<double> direct = EvaluatePolicyDirect(t, m->gamma(), star.policy);
+    for (std::int64_t i = 0; i < t.num_nodes; ++i)
+      ASSERT_NEAR(direct[i], it.F[i], it.summary.bound + 1e-11) << m->name() << " node " << i;
+    // The greedy policy of F* is optimal: F^π = F* within both bounds.
+    for (std::int64_t i = 0; i < t.num_nodes; ++i)
+      ASSERT_NEAR(direct[i], star.F[i], star.summary.bound / (1 - m->gamma()) + 1e-9) << i;
+  }
+}
+
+// Continuous-time braking condition: with |u| ≤ 1 a state is safe iff |Δs| ≤ 10 and
+// |Δs + Δv|Δv|/2| ≤ 10. The grid answer may differ only in a thin band around the
+// boundary: interpolation blurs it by a few cells, and the discrete-time check of the
+// constraint (only at multiples of dt) moves it by at most u dt²/8 = 0.00125 m.
+TEST(RiskyBellman, AccFeasibleSetMatchesTheBrakingConditionUpToABandOfCells) {
+  const auto model = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *model);
+  const SuccessorTable t = TableOf(*model, &g);
+  const FrSolution s = Solve(t, model->gamma());
+  const double h = g.axis(0).spacing();
+  const double band = 3 * h;
+  std::int64_t disagree = 0, feasible = 0;
+  double worst = 0;
+  double x[2];
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    g.Point(i, x);
+    const double stop = x[0] + x[1] * std::abs(x[1]) / 2;
+    const bool exact = std::abs(x[0]) <= 10 && std::abs(stop) <= 10;
+    const bool grid = Classify(s.F[i], s.summary.bound) != RegionLabel::kInfeasible;
+    feasible += grid;
+    if (exact != grid) {
+      ++disagree;
+      worst = std::max(worst, std::abs(std::abs(stop) - 10));
+    }
+  }
+  EXPECT_LE(worst, band) << disagree << " disagreeing nodes";
+  EXPECT_GT(feasible, t.num_nodes / 2);
+}
+
+TEST(RiskyBellman, AccGoalIsReachableFromEveryFeasibleNode) {
+  // Bang-bang control reaches the goal from every safe state, so {F = 0} is empty.
+  const auto model = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *model);
+  const SuccessorTable t = TableOf(*model, &g);
+  const FrSolution s = Solve(t, model->gamma());
+  const RegionReport r = CountRegions(s.F, t.num_nodes, s.summary.bound, 1.0, {});
+  EXPECT_EQ(r.unreachable.count, 0);
+  EXPECT_EQ(r.fr.count + r.infeasible.count, t.num_nodes);
+}
+
+TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
+  // Multilinear weights reproduce affine functions, so Σ_k w_k x_k = x' exactly; with the
+  // drift-free shift and ERKStep at rtol 1e-10 the successor matches the closed form
+  // Δs' = Δs + Δv dt - u dt²/2, Δv' = Δv - u dt to ~1e-10.
+  const auto model = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *model);
+  const SuccessorTable t = TableOf(*model, &g);
+  double x[2], node[2];
+  std::int64_t interpolated = 0;
+  double worst = 0;
+  for (std::int64_t i : t.free_nodes) {
+    g.Point(i, x);
+    for (int a = 0; a < t.num_actions; ++a) {
+      const double u = model->actions()[a][0];
+      const double s1 = x[0] + x[1] * 0.1 - u * 0.005, v1 = x[1] - u * 0.1;
+      const std::int64_t e = t.Entry(i, a);
+      if (t.idx[e] >= t.num_nodes && t.w[e] == 1.0) continue;  // sink
+      double ps = 0, pv = 0;
+      for (int k = 0; k < t.K; ++k) {
+        g.Point(t.idx[e + k], node);
+        ps += t.w[e + k] * node[0];
+        pv += t.w[e + k] * node[1];
+      }
+      worst = std::max({worst, std::abs(ps - s1), std::abs(pv - v1)});
+      ++interpolated;
+    }
+  }
+  EXPECT_GT(interpolated, 100000);
+  EXPECT_LE(worst, 1e-9);
+}
+
+TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {
+  // On a box narrower than the motion, pairs leave through the faces they move towards.
+  const auto model = Make("acc");
+  const Grid g({{"ds", "m", -1, 1, 11, false}, {"dv", "m/s", 2, 3, 6, false}});
+  const SuccessorTable t = TableOf(*model, &g);
+  // Δv ≥ 2 > 0 moves Δs up: nodes near Δs = 1 leave through ds/hi, never ds/lo.
+  EXPECT_GT(t.out_of_box_face[1], 0);
+  EXPECT_EQ(t.out_of_box_face[0], 0);
+  // u = +1 lowers Δv by 0.1: from Δv = 2 it leaves through dv/lo.
+  EXPECT_GT(t.out_of_box_face[2], 0);
+  std::int64_t faces = 0;
+  for (auto c : t.out_of_box_face) faces += c;
+  EXPECT_EQ(faces, t.out_of_box);
+  EXPECT_LE(t.out_of_box, t.pairs_to_violation);
+}
+
+}  // namespace
+}  // namespace frdp
