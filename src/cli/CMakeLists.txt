@@ -7,3 +7,4 @@ add_executable(frdp
 )
 target_include_directories(frdp PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(frdp PRIVATE frdp_core CLI11::CLI11)
+set_target_properties(frdp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
