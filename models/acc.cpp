@@ -49,6 +49,9 @@ class Acc final : public ContinuousModel {
     xdot[1] = -u[0];
   }
   int num_constraints() const override { return 1; }
+  std::vector<std::string> constraint_names() const override {
+    return {"|ds| <= " + Short(ds_max_)};
+  }
   void Constraints(const double* x, double* h) const override { h[0] = std::abs(x[0]) - ds_max_; }
   bool InGoal(const double* x) const override {
     return std::abs(x[0]) <= goal_ds_ && std::abs(x[1]) <= goal_dv_;

@@ -75,7 +75,7 @@ class FrozenLake final : public TabularModel {
                                                  std::to_string(cols_));
   }
   std::int64_t num_states() const override { return std::int64_t(rows_) * cols_; }
-  const std::vector<std::string>& map() const { return map_; }
+  std::vector<std::string> map_rows() const override { return map_; }
 
   std::vector<Outcome> Transitions(std::int64_t s, int a) const override {
     std::vector<Outcome> out;

@@ -117,6 +117,10 @@ class Quadrotor final : public ContinuousModel {
     if (task_ == Task::kTrackCircle) xdot[6] = omega_;
   }
   int num_constraints() const override { return 3; }
+  std::vector<std::string> constraint_names() const override {
+    return {"|z| <= " + Short(z_max_), "|theta| <= " + Short(theta_max_),
+            "|p - p_ref| <= " + Short(err_max_)};
+  }
   void Constraints(const double* x, double* h) const override {
     double xr, zr;
     Reference(x, &xr, &zr);

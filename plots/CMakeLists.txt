@@ -6,7 +6,10 @@ add_library(frdp_plots STATIC
   contour.cpp
   contour_util.cpp
   svg.cpp
-  figures.cpp)
+  figures.cpp
+  run_figures.cpp)
 target_include_directories(frdp_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_features(frdp_plots PUBLIC cxx_std_20)
 target_link_libraries(frdp_plots PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json)
+# run_figures.cpp draws runs: it needs the grid and model interfaces of frdp_core.
+target_link_libraries(frdp_plots PUBLIC frdp_core)

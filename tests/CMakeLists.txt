@@ -15,6 +15,8 @@ function(add_frdp_test name)
   endif()
 endfunction()
 
+add_subdirectory(plots)
+
 add_frdp_test(test_grid SOURCES test_grid.cpp LIBS frdp_core)
 add_frdp_test(test_models SOURCES test_models.cpp LIBS frdp_core)
 add_frdp_test(test_solver SOURCES test_solver.cpp LIBS frdp_core)

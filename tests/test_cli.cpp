@@ -119,6 +119,47 @@ TEST_F(Cli, RerunReplacesAnEarlierRunButNeverForeignFiles) {
   EXPECT_TRUE(fs::exists(Out("mine/notes.txt")));
 }
 
+// Figures render with rsvg-convert without a single warning (SPEC §7).
+void ExpectRendersCleanly(const std::string& svg) {
+  ASSERT_TRUE(fs::exists(svg)) << svg;
+  if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0) GTEST_SKIP() << "no rsvg-convert";
+  const std::string err = svg + ".stderr";
+  const int rc = std::system(("rsvg-convert " + svg + " -o " + svg + ".png 2>" + err).c_str());
+  EXPECT_EQ(rc, 0) << svg;
+  EXPECT_EQ(fs::file_size(err), 0u) << svg;
+}
+
+TEST_F(Cli, SolveWritesFiguresThatRenderCleanly) {
+  ASSERT_EQ(Frdp("solve acc --grid acc-coarse -q --out " + Out("acc")).code, 0);
+  ExpectRendersCleanly(Out("acc/figures/F.svg"));
+  ExpectRendersCleanly(Out("acc/figures/convergence.svg"));
+  ASSERT_EQ(Frdp("solve frozen-lake -q --set map=gym-4x4 --out " + Out("lake")).code, 0);
+  ExpectRendersCleanly(Out("lake/figures/F.svg"));
+  ExpectRendersCleanly(Out("lake/figures/F_sure.svg"));
+}
+
+TEST_F(Cli, PlotDrawsSlicesAndProjectionsOfHigherDimensionalRuns) {
+  const std::string grid = Out("quad.toml");
+  std::ofstream(grid) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
+                         "[[axis]]\nname = \"x\"\nn = 7\n[[axis]]\nname = \"z\"\nn = 7\n"
+                         "[[axis]]\nname = \"xdot\"\nn = 3\n[[axis]]\nname = \"zdot\"\nn = 3\n"
+                         "[[axis]]\nname = \"theta\"\nn = 3\n[[axis]]\nname = \"thetadot\"\nn = 3\n";
+  ASSERT_EQ(Frdp("solve quad-hover --grid " + grid + " --no-figures -q --out " + Out("q")).code, 0);
+  EXPECT_FALSE(fs::exists(Out("q/figures")));
+  const CliResult r = Frdp("plot " + Out("q") + " --slice theta=0.2 --out " + Out("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  ExpectRendersCleanly(Out("fig/F.svg"));
+  std::ifstream in(Out("fig/F.svg"));
+  const std::string svg((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(svg.find("theta = 0.25"), std::string::npos) << "slice snaps to the nearest node";
+  EXPECT_EQ(Frdp("plot " + Out("q") + " --project-max --axes x,z --out " + Out("fig2")).code, 0);
+  ExpectRendersCleanly(Out("fig2/F.svg"));
+  const CliResult bad = Frdp("plot " + Out("q") + " --slice yaw=0 --out " + Out("fig3"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("unknown axis 'yaw'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(Out("fig3")));
+}
+
 TEST_F(Cli, UnknownModelIsRefusedWithTheKnownNames) {
   ExpectRefused("solve acd", "unknown model 'acd' (known: acc, quad-hover");
 }
@@ -156,7 +197,7 @@ TEST_F(Cli, GridForAnotherModelIsRefused) {
 TEST_F(Cli, HelpDocumentsEveryCommand) {
   const CliResult r = Frdp("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"solve", "models", "grids"}) EXPECT_NE(r.output.find(cmd), std::string::npos);
+  for (const char* cmd : {"solve", "models", "grids", "plot"}) EXPECT_NE(r.output.find(cmd), std::string::npos);
   const CliResult s = Frdp("solve --help");
   EXPECT_EQ(s.code, 0);
   for (const char* opt : {"--grid", "--set", "--out", "--tol", "--method", "--max-memory"})

@@ -1,9 +1,11 @@
 // frdp solve: F* by risky-Bellman iteration on a model's grid, written as a run directory.
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/figures.h"
 #include "cli/problem.h"
 #include "common/error.h"
 #include "io/npy.h"
@@ -13,6 +15,8 @@ namespace {
 
 struct SolveArgs {
   ProblemArgs problem;
+  bool no_figures = false;
+  std::vector<std::string> slice;
 };
 
 // Writes F, policy and region labels of one solution under `suffix` ("" or "_sure").
@@ -66,8 +70,17 @@ int RunSolve(const SolveArgs& a) {
   j["sets"] = regions.ToJson();
   j["memory_estimate_bytes"] = EstimateSolveBytes(p.grid, p.model->num_actions());
 
+  const plots::SliceSpec slice = plots::ParseSlice(p.grid, a.slice, "", false);
   RunDir dir(p.out);
   j["arrays"] = WriteArrays(dir, p.grid, sol, regions, "");
+  std::vector<std::string> figures;
+  auto figure = [&](const FrSolution& s, const std::string& suffix) {
+    if (a.no_figures) return;
+    FigureData d{&s.F, &s.policy, s.summary.bound, s.summary.history, suffix, std::nullopt};
+    for (const auto& f : WriteFigures(dir.Path("figures"), p, d, slice))
+      figures.push_back("figures/" + std::filesystem::path(f).filename().string());
+  };
+  figure(sol, "");
   WriteConvergence(dir, sol.summary, "convergence.csv");
   if (p.tabular()) {
     // Tabular models report both semantics (SPEC §3): the other one goes beside it.
@@ -79,7 +92,9 @@ int RunSolve(const SolveArgs& a) {
     const RegionReport r2 = CountRegions(s2.F, table.num_nodes, s2.summary.bound, cell, levels);
     j["semantics" + suffix] = {{"solver", DescribeSolve(other, s2.summary)}, {"sets", r2.ToJson()}};
     j["arrays"].update(WriteArrays(dir, p.grid, s2, r2, suffix));
+    figure(s2, suffix);
   }
+  j["figures"] = figures;
   j["timings"] = {{"successors_s", table.seconds},
                   {"solve_s", sol.summary.seconds},
                   {"total_s", SecondsSince(start)}};
@@ -108,6 +123,10 @@ void AddSolveCommand(CLI::App& app, int* exit_code) {
       "compute F* (risky Bellman iteration) on a grid; writes result.json, F.npy, policy.npy, "
       "region.npy and convergence.csv into the run directory");
   AddProblemOptions(cmd, &args->problem);
+  cmd->add_flag("--no-figures", args->no_figures, "do not write figures/*.svg");
+  cmd->add_option("--slice", args->slice,
+                  "for >2-D models, the slice the figure shows: --slice theta=0 (repeatable)")
+      ->take_all();
   cmd->footer(
       "Exit codes: 0 converged, 2 bad input (nothing written), 3 sweep limit reached "
       "(results written, not converged).");

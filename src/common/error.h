@@ -36,6 +36,14 @@ std::string Str(const Args&... args) {
   return os.str();
 }
 
+/// A number in at most `digits` significant digits ("0.4", not "0.40000000000000002").
+inline std::string Short(double v, int digits = 6) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
 }  // namespace frdp
 
 #define FRDP_THROW_UNLESS(cond, msg)        \

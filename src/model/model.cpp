@@ -15,4 +15,10 @@ bool ContinuousModel::Violates(const double* x) const {
   return false;
 }
 
+std::vector<std::string> ContinuousModel::constraint_names() const {
+  std::vector<std::string> names;
+  for (int i = 0; i < num_constraints(); ++i) names.push_back(Str("h", i + 1, " <= 0"));
+  return names;
+}
+
 }  // namespace frdp

@@ -83,6 +83,8 @@ class ContinuousModel : public Model {
   virtual int num_constraints() const = 0;
   /// h(x): the state is safe iff every h_i(x) ≤ 0 (c(x) = -1 if any h_i(x) > 0).
   virtual void Constraints(const double* x, double* h) const = 0;
+  /// Short readable names of the constraints, for legends ("|ds| <= 10").
+  virtual std::vector<std::string> constraint_names() const;
   /// g(x) ∈ {0, 1}.
   virtual bool InGoal(const double* x) const = 0;
   /// r(x, u), per step (in the goal the models use r = 1).
@@ -113,6 +115,8 @@ class TabularModel : public Model {
   virtual std::vector<Outcome> Transitions(std::int64_t s, int a) const = 0;
   virtual bool InGoal(std::int64_t s) const = 0;
   virtual bool Violates(std::int64_t s) const = 0;
+  /// Rows of characters, one per grid row, for map figures (empty if the model has none).
+  virtual std::vector<std::string> map_rows() const { return {}; }
 
  protected:
   using Model::Model;

@@ -1,0 +1,210 @@
+#include "plots/run_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "common/error.h"
+#include "plots/contour.h"
+#include "plots/svg.h"
+
+namespace frdp::plots {
+namespace {
+
+int AxisIndex(const Grid& g, const std::string& name) {
+  std::string known;
+  for (int d = 0; d < g.dim(); ++d) {
+    if (g.axis(d).name == name) return d;
+    known += (d ? ", " : "") + g.axis(d).name;
+  }
+  throw UserError(Str("unknown axis '", name, "' (axes: ", known, ")"));
+}
+
+int NearestNode(const Axis& a, double v) {
+  const double t = (v - a.lo) / a.spacing();
+  return std::clamp(static_cast<int>(std::lround(t)), 0, a.n - 1);
+}
+
+// Node index on each hidden axis for a slice.
+std::vector<int> SliceNodes(const Grid& g, const SliceSpec& s) {
+  std::vector<int> node(g.dim(), 0);
+  for (int d = 0; d < g.dim(); ++d) {
+    const Axis& a = g.axis(d);
+    node[d] = (a.lo <= 0 && 0 <= a.hi) ? NearestNode(a, 0.0) : a.n / 2;
+  }
+  for (const auto& [name, v] : s.fixed) node[AxisIndex(g, name)] = NearestNode(g.axis(AxisIndex(g, name)), v);
+  return node;
+}
+
+std::string Fmt(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+SliceSpec ParseSlice(const Grid& grid, const std::vector<std::string>& fixed,
+                     const std::string& axes, bool project_max) {
+  SliceSpec s;
+  s.project_max = project_max;
+  FRDP_THROW_UNLESS(grid.dim() >= 2, Str("grid '", grid.name(), "' has fewer than 2 axes"));
+  if (!axes.empty()) {
+    const auto comma = axes.find(',');
+    FRDP_THROW_UNLESS(comma != std::string::npos, Str("--axes expects two names a,b, got '", axes, "'"));
+    s.x_axis = AxisIndex(grid, axes.substr(0, comma));
+    s.y_axis = AxisIndex(grid, axes.substr(comma + 1));
+    FRDP_THROW_UNLESS(s.x_axis != s.y_axis, Str("--axes names the same axis twice: '", axes, "'"));
+  }
+  for (const std::string& item : fixed) {
+    const auto eq = item.find('=');
+    FRDP_THROW_UNLESS(eq != std::string::npos, Str("--slice expects axis=value, got '", item, "'"));
+    const std::string name = item.substr(0, eq);
+    const int d = AxisIndex(grid, name);
+    FRDP_THROW_UNLESS(d != s.x_axis && d != s.y_axis,
+                      Str("--slice fixes '", name, "', which is a drawn axis"));
+    char* end = nullptr;
+    const std::string num = item.substr(eq + 1);
+    const double v = std::strtod(num.c_str(), &end);
+    FRDP_THROW_UNLESS(!num.empty() && end == num.c_str() + num.size() && std::isfinite(v),
+                      Str("--slice value for '", name, "' is not a number: '", num, "'"));
+    const Axis& a = grid.axis(d);
+    FRDP_THROW_UNLESS(a.lo <= v && v <= a.hi, Str("--slice ", name, "=", v, " is outside [", a.lo,
+                                                  ", ", a.hi, "]"));
+    s.fixed.emplace_back(name, v);
+  }
+  return s;
+}
+
+Field2D SliceField(const Grid& g, const std::vector<double>& values, const SliceSpec& s,
+                   std::string* description) {
+  const Axis& ax = g.axis(s.x_axis);
+  const Axis& ay = g.axis(s.y_axis);
+  Field2D f;
+  f.x_name = ax.name;
+  f.x_unit = ax.unit;
+  f.y_name = ay.name;
+  f.y_unit = ay.unit;
+  f.x_lo = ax.lo;
+  f.x_hi = ax.node(ax.n - 1);
+  f.y_lo = ay.lo;
+  f.y_hi = ay.node(ay.n - 1);
+  f.nx = ax.n;
+  f.ny = ay.n;
+  f.v.assign(static_cast<size_t>(ax.n) * ay.n, -std::numeric_limits<double>::infinity());
+  std::string desc;
+  if (!s.project_max) {
+    std::vector<int> node = SliceNodes(g, s);
+    for (int d = 0; d < g.dim(); ++d) {
+      if (d == s.x_axis || d == s.y_axis) continue;
+      desc += (desc.empty() ? "" : ", ") + g.axis(d).name + " = " + Fmt(g.axis(d).node(node[d]));
+    }
+    for (int i = 0; i < ax.n; ++i)
+      for (int j = 0; j < ay.n; ++j) {
+        node[s.x_axis] = i;
+        node[s.y_axis] = j;
+        f.v[static_cast<size_t>(i) * ay.n + j] = values[g.Index(node.data())];
+      }
+  } else {
+    std::vector<int> multi(g.dim());
+    for (std::int64_t k = 0; k < g.size(); ++k) {
+      g.Multi(k, multi.data());
+      double& cell = f.v[static_cast<size_t>(multi[s.x_axis]) * ay.n + multi[s.y_axis]];
+      cell = std::max(cell, values[k]);
+    }
+    for (int d = 0; d < g.dim(); ++d)
+      if (d != s.x_axis && d != s.y_axis) desc += (desc.empty() ? "" : ", ") + g.axis(d).name;
+    desc = "max over " + desc;
+  }
+  if (description) *description = desc;
+  return f;
+}
+
+std::string FHeatmapSvg(const FHeatmapInput& in) {
+  std::string slice_desc;
+  const Field2D f = SliceField(in.grid, in.F, in.slice, &slice_desc);
+  HeatmapOptions opt;
+  opt.title = in.title;
+  opt.subtitle = slice_desc.empty() ? Str("grid ", in.grid.name(), ", ", in.grid.size(), " nodes")
+                                    : Str("slice: ", slice_desc);
+  opt.value_label = "F";
+  const double tol = in.bound;
+  opt.contours.push_back({tol, "FR boundary {F > 0}", "#111111", false, 2.2, 0.0, true});
+  opt.contours.push_back({-tol, "feasible boundary {F >= 0}", "#7a0177", true, 1.6, 0.0, false});
+  const double gamma = in.model.gamma();
+  const char* colors[] = {"#1b7837", "#e08214", "#2166ac", "#b2182b"};
+  for (size_t k = 0; k < in.levels.size(); ++k) {
+    const double L = in.levels[k];
+    const double N = std::log(L) / std::log(gamma);
+    opt.contours.push_back({L, Str("F = ", Fmt(L), " (", static_cast<int>(std::floor(N)), "-step FR)"),
+                            colors[k % 4], true, 1.2, 0.0, false});
+  }
+  if (const auto* c = dynamic_cast<const ContinuousModel*>(&in.model)) {
+    // Constraint lines and goal outline on a fine raster of the slice (exact functions, not
+    // node values), other coordinates fixed as in the slice.
+    const int R = 400;
+    std::vector<int> node = SliceNodes(in.grid, in.slice);
+    std::vector<double> x(in.grid.dim());
+    for (int d = 0; d < in.grid.dim(); ++d) x[d] = in.grid.axis(d).node(node[d]);
+    const std::vector<std::string> names = c->constraint_names();
+    std::vector<double> h(c->num_constraints());
+    std::vector<Field2D> hf(c->num_constraints());
+    Field2D gf;
+    auto setup = [&](Field2D& r) {
+      r = f;
+      r.nx = R;
+      r.ny = R;
+      r.v.assign(static_cast<size_t>(R) * R, 0.0);
+    };
+    for (auto& r : hf) setup(r);
+    setup(gf);
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < R; ++j) {
+        x[in.slice.x_axis] = f.x_lo + (f.x_hi - f.x_lo) * i / (R - 1);
+        x[in.slice.y_axis] = f.y_lo + (f.y_hi - f.y_lo) * j / (R - 1);
+        c->Constraints(x.data(), h.data());
+        for (int k = 0; k < c->num_constraints(); ++k) hf[k].v[size_t(i) * R + j] = -h[k];
+        gf.v[size_t(i) * R + j] = c->InGoal(x.data()) ? 1.0 : -1.0;
+      }
+    for (int k = 0; k < c->num_constraints(); ++k) {
+      auto lines = LevelCurves(hf[k], 0.0);
+      if (lines.empty()) continue;
+      opt.overlays.push_back({"constraint " + names[k], lines, "#000000", true, false, 0.0, 1.4});
+    }
+    auto goal = RegionBoundaries(SuperlevelRegions(gf, 0.0, false));
+    if (!goal.empty())
+      opt.overlays.push_back({"goal", goal, "#00a651", false, true, 0.35, 1.6});
+  }
+  return HeatmapFigure(f, opt);
+}
+
+std::string ConvergenceSvg(const std::vector<double>& change, const std::string& title) {
+  Series s;
+  s.label = "||F_{k+1} - F_k||_inf";
+  for (size_t k = 0; k < change.size(); ++k) {
+    s.x.push_back(static_cast<double>(k + 1));
+    s.y.push_back(change[k]);
+  }
+  LineChartOptions opt;
+  opt.title = title;
+  opt.x_label = "sweep";
+  opt.y_label = "sup-norm change";
+  opt.log_y = true;
+  return LineChart({s}, opt);
+}
+
+std::string MapSvg(const TabularModel& model, const std::vector<double>& F,
+                   const std::vector<std::int32_t>& policy, const std::string& title) {
+  const auto map = model.map_rows();
+  FRDP_THROW_UNLESS(!map.empty(), Str("model '", model.name(), "' has no map to draw"));
+  std::vector<double> v(F.begin(), F.begin() + model.num_states());
+  std::vector<int> a(policy.begin(), policy.begin() + model.num_states());
+  FrozenLakeOptions opt;
+  opt.title = title;
+  opt.subtitle = "F per cell; arrows: greedy action";
+  return FrozenLakeFigure(map, v, a, opt);
+}
+
+}  // namespace frdp::plots

@@ -1,0 +1,38 @@
+#include "cli/figures.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "common/error.h"
+#include "io/run_dir.h"
+
+namespace frdp::cli {
+
+std::vector<std::string> WriteFigures(const std::string& dir, const Problem& p,
+                                      const FigureData& d, const plots::SliceSpec& slice) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> written;
+  const std::string what = d.suffix.empty() ? "" : " (" + d.suffix.substr(1) + ")";
+  char gamma[32];
+  std::snprintf(gamma, sizeof gamma, "%g", p.model->gamma());
+  const std::string title = Str(p.model->name(), ": F* on ", p.grid.name(), what, ", gamma = ", gamma);
+  const std::string f_path = dir + "/F" + d.suffix + ".svg";
+  if (const TabularModel* tab = p.tabular(); tab && !tab->map_rows().empty()) {
+    FRDP_ASSERT(d.policy != nullptr);
+    WriteFileAtomic(f_path, plots::MapSvg(*tab, *d.F, *d.policy, title));
+    written.push_back(f_path);
+  } else if (p.grid.dim() >= 2) {
+    WriteFileAtomic(f_path, plots::FHeatmapSvg({*p.model, p.grid, *d.F, d.bound,
+                                                d.levels.value_or(p.model->default_levels()),
+                                                slice, title}));
+    written.push_back(f_path);
+  }
+  if (!d.history.empty()) {
+    const std::string c_path = dir + "/convergence" + d.suffix + ".svg";
+    WriteFileAtomic(c_path, plots::ConvergenceSvg(d.history, "convergence: " + title));
+    written.push_back(c_path);
+  }
+  return written;
+}
+
+}  // namespace frdp::cli
