@@ -12,7 +12,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libsuitesparse-dev libsundials-dev libcgal-dev libgmp-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libmuparser-dev
-  libgtest-dev libbenchmark-dev librsvg2-bin python3-numpy python3-scipy
+  libgtest-dev libbenchmark-dev librsvg2-bin python3-numpy python3-scipy time
 )
 missing=()
 for p in "${packages[@]}"; do
