@@ -26,3 +26,7 @@ target_link_libraries(frdp_core PUBLIC
   OpenMP::OpenMP_CXX
   nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus)
+
+# frdp_check: learned regions against a run's truth (frdp check).
+add_library(frdp_check STATIC check/check.cpp check/figure.cpp)
+target_link_libraries(frdp_check PUBLIC frdp_core frdp_plots)
