@@ -4,7 +4,8 @@ add_executable(frdp
   problem.cpp
   cmd_solve.cpp
   cmd_list.cpp
+  cmd_check.cpp
 )
 target_include_directories(frdp PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(frdp PRIVATE frdp_core CLI11::CLI11)
+target_link_libraries(frdp PRIVATE frdp_core frdp_check CLI11::CLI11)
 set_target_properties(frdp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
