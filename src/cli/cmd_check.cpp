@@ -105,6 +105,7 @@ int RunCheck(const CheckArgs& a) {
                       Str(a.learned,
                           ": a CSV of points carries its own coordinates; drop "
                           "--learned-grid"));
+    const check::LearnedPoints pts = check::LoadLearnedCsv(a.learned, truth, a.value_column);
     const char* gridded_only = !a.slices.empty()             ? "--slice"
                                : a.max_hausdorff.has_value() ? "--max-hausdorff"
                                : !a.figure.empty()           ? "--figure"
@@ -113,7 +114,6 @@ int RunCheck(const CheckArgs& a) {
                       Str(a.learned, ": ", gridded_only,
                           " needs a gridded learned input (boundary contours do not exist for "
                           "scattered points)"));
-    const check::LearnedPoints pts = check::LoadLearnedCsv(a.learned, truth, a.value_column);
     counts = check::ComparePoints(truth, pts, rule);
     learned_info = pts.info;
   } else {
