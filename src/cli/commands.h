@@ -9,5 +9,6 @@ namespace frdp::cli {
 void AddSolveCommand(CLI::App& app, int* exit_code);
 void AddListCommands(CLI::App& app, int* exit_code);
 void AddPlotCommand(CLI::App& app, int* exit_code);
+void AddCheckCommand(CLI::App& app, int* exit_code);
 
 }  // namespace frdp::cli
