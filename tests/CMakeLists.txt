@@ -13,3 +13,7 @@ function(add_frdp_test name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
+
+add_frdp_test(test_verify SOURCES test_verify.cpp LIBS frdp_verify frdp_core)
+add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frdp_core LABELS long)
+target_compile_definitions(test_verify PRIVATE FRDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

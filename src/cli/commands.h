@@ -8,5 +8,6 @@ namespace frdp::cli {
 /// Every subcommand sets `*exit_code` when it runs.
 void AddSolveCommand(CLI::App& app, int* exit_code);
 void AddListCommands(CLI::App& app, int* exit_code);
+void AddVerifyCommand(CLI::App& app, int* exit_code);
 
 }  // namespace frdp::cli

@@ -1,0 +1,504 @@
+// frdp verify: the checks against mathematics (known closed forms, brute force, exact
+// rationals) and the command's contract (exit codes, verify.json, a corrupted run fails).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "common/progress.h"
+#include "dynamics/successors.h"
+#include "io/npy.h"
+#include "model/registry.h"
+#include "solve/solver.h"
+#include "verify/acc_exact.h"
+#include "verify/exact_tabular.h"
+#include "verify/verify.h"
+
+namespace fs = std::filesystem;
+using namespace frdp;
+using namespace frdp::verify;
+
+namespace {
+
+// A deterministic chain: free node i moves to i+1, the last free node to the goal sink;
+// node `bad` moves to the violation sink; node `stay` loops on itself. F*(i) = γ^(n-i),
+// F*(bad) = -γ, F*(stay) = 0.
+SuccessorTable Chain(int n) {
+  SuccessorTable t;
+  t.num_nodes = n + 2;
+  t.num_actions = 1;
+  t.K = 1;
+  t.kind.assign(t.num_nodes, NodeKind::kFree);
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) t.free_nodes.push_back(i);
+  t.idx.resize(t.num_nodes);
+  t.w.assign(t.num_nodes, 1.0);
+  t.reward.assign(t.num_nodes, 0.0);
+  for (int i = 0; i < n; ++i) t.idx[i] = i + 1 < n ? i + 1 : t.goal_sink();
+  t.idx[n] = t.violation_sink();
+  t.idx[n + 1] = n + 1;
+  return t;
+}
+
+double ChainExact(int n, double gamma, int i) {
+  if (i < n) return std::pow(gamma, n - i);
+  return i == n ? -gamma : 0.0;
+}
+
+std::string TempDir(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("frdp-test-verify-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p.string();
+}
+
+int RunFrdp(const std::string& args, std::string* out = nullptr) {
+  const std::string log = TempDir("log") + ".txt";
+  const std::string cmd = std::string(FRDP_BINARY) + " " + args + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (out) *out = ss.str();
+  fs::remove(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// The check named `name` of a verify.json into *out; false if there is none.
+bool FindCheck(const nlohmann::json& v, const std::string& name, nlohmann::json* out) {
+  for (const auto& c : v.at("checks"))
+    if (c.at("name") == name) {
+      *out = c;
+      return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Wilson interval.
+
+TEST(WilsonInterval, MatchesTheClosedFormForZeroSuccessesInTenTrials) {
+  // k = 0: lo = 0, hi = (z²/n) / (1 + z²/n) = 3.8415/13.8415 = 0.27753.
+  const Interval ci = WilsonInterval(0, 10);
+  EXPECT_DOUBLE_EQ(ci.lo, 0.0);
+  EXPECT_NEAR(ci.hi, 0.27753, 1e-5);
+}
+
+TEST(WilsonInterval, IsSymmetricUnderSwappingSuccessesAndFailures) {
+  const Interval a = WilsonInterval(3, 50), b = WilsonInterval(47, 50);
+  EXPECT_NEAR(a.lo, 1 - b.hi, 1e-15);
+  EXPECT_NEAR(a.hi, 1 - b.lo, 1e-15);
+  EXPECT_LT(a.lo, 3.0 / 50);
+  EXPECT_GT(a.hi, 3.0 / 50);
+}
+
+// ---------------------------------------------------------------------------------------
+// Interval iteration on a problem with a known fixed point.
+
+TEST(CertifyIntervals, BracketsTheExactFixedPointOfAChainStartingFromItsIterate) {
+  const int n = 30;
+  const double gamma = 0.9;
+  const SuccessorTable t = Chain(n);
+  SolverOptions so;
+  so.tol = 1e-6;  // deliberately loose: the bracket must still contain F*
+  Progress quiet(false);
+  const FrSolution s = SolveRiskyBellman(t, gamma, so, quiet);
+  const IntervalResult iv = CertifyIntervals(t, gamma, s.F, Semantics::kExpected, {});
+  ASSERT_TRUE(iv.bracket_verified);
+  for (int i = 0; i < n + 2; ++i) {
+    EXPECT_LE(iv.L[i], ChainExact(n, gamma, i)) << "node " << i;
+    EXPECT_GE(iv.U[i], ChainExact(n, gamma, i)) << "node " << i;
+  }
+  // Positive chain nodes are certainly FR, the violating one certainly infeasible, and the
+  // self-loop (F* = 0 exactly) can never be decided by intervals.
+  EXPECT_EQ(iv.certain_fr, n);
+  EXPECT_EQ(iv.certain_infeasible, 1);
+  EXPECT_EQ(iv.undecided, 1);
+}
+
+TEST(CertifyIntervals, NeverCertifiesAWrongSignForAPerturbedArray) {
+  const int n = 20;
+  const double gamma = 0.95;
+  const SuccessorTable t = Chain(n);
+  std::vector<double> F = t.InitialValues();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> noise(-0.2, 0.2);
+  for (int i = 0; i < n + 2; ++i)
+    F[i] = std::clamp(ChainExact(n, gamma, i) + noise(rng), -1.0, 1.0);
+  const IntervalResult iv = CertifyIntervals(t, gamma, F, Semantics::kExpected, {500, 0});
+  ASSERT_TRUE(iv.bracket_verified);
+  for (int i = 0; i < n + 2; ++i) {
+    EXPECT_LE(iv.L[i], ChainExact(n, gamma, i));
+    EXPECT_GE(iv.U[i], ChainExact(n, gamma, i));
+  }
+}
+
+TEST(RecomputeResidual, IsZeroUpToRoundingOnTheExactFixedPoint) {
+  const int n = 10;
+  const double gamma = 0.99;
+  const SuccessorTable t = Chain(n);
+  std::vector<double> F = t.InitialValues();
+  for (int i = 0; i < n + 2; ++i) F[i] = ChainExact(n, gamma, i);
+  const ResidualResult r = RecomputeResidual(t, gamma, F, Semantics::kExpected);
+  // pow and the repeated products differ by a few ulps per step.
+  EXPECT_LE(r.residual, 4 * n * RoundingEpsilon(t.K));
+  EXPECT_EQ(r.terminal_mismatch, 0);
+}
+
+TEST(CheckContraction, RatiosNeverExceedGammaOnAChain) {
+  const SuccessorTable t = Chain(15);
+  const std::vector<std::int32_t> pi(t.num_nodes, 0);
+  const ContractionResult c =
+      CheckContraction(t, 0.9, t.InitialValues(), pi, Semantics::kExpected, 6, 3);
+  EXPECT_EQ(c.pairs, 6);
+  EXPECT_LE(c.max_ratio_bellman, 0.9 + 1e-12);
+  EXPECT_LE(c.max_excess, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// ACC: braking condition and minimum step counts against brute force.
+
+namespace {
+// Exact ZOH flow of the ACC: Δs' = Δs + Δv dt - u dt²/2, Δv' = Δv - u dt.
+void AccStep(double& ds, double& dv, double u, double dt) {
+  ds += dv * dt - u * dt * dt / 2;
+  dv -= u * dt;
+}
+}  // namespace
+
+TEST(AccFeasibleDiscrete, AgreesWithExhaustiveSearchOverAllActionSequencesNearTheWall) {
+  // With 0 < Δv ≤ 0.3 the braking apex is within 3 steps; the sampled maximum of Δs over
+  // 4 steps, minimised over all 21^4 action sequences, decides feasibility.
+  AccParams p;
+  std::vector<double> actions;
+  for (int a = 0; a < 21; ++a) actions.push_back((2.0 * a - 20) / 20);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uds(9.9, 10.0), udv(0.01, 0.3);
+  for (int trial = 0; trial < 12; ++trial) {
+    const double ds0 = uds(rng), dv0 = udv(rng);
+    double best = 1e9;
+    for (int code = 0; code < 21 * 21 * 21 * 21; ++code) {
+      double ds = ds0, dv = dv0, peak = ds0;
+      int c = code;
+      for (int k = 0; k < 4; ++k) {
+        AccStep(ds, dv, actions[c % 21], p.dt);
+        c /= 21;
+        peak = std::max(peak, ds);
+      }
+      best = std::min(best, peak);
+    }
+    if (std::abs(best - p.ds_max) < 1e-12) continue;  // a tie: either answer is right
+    EXPECT_EQ(AccFeasibleDiscrete(ds0, dv0, p), best <= p.ds_max)
+        << "ds " << ds0 << " dv " << dv0 << " best peak " << best;
+  }
+}
+
+TEST(AccFeasibleDiscrete, ContainsTheContinuousSetAndApproachesItAsDtShrinks) {
+  AccParams p, fine = p;
+  fine.dt = 1e-7;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uds(-10, 10), udv(-5, 5);
+  int checked = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double ds = uds(rng), dv = udv(rng);
+    if (AccFeasibleContinuous(ds, dv, p)) {
+      EXPECT_TRUE(AccFeasibleDiscrete(ds, dv, p)) << ds << " " << dv;
+    }
+    // Away from the boundary (the sampled apex is at most u_max dt²/8 below the true one).
+    if (std::abs(AccBrakingMargin(ds, dv, p)) > 1e-6 && std::abs(ds) < 10 - 1e-6) {
+      EXPECT_EQ(AccFeasibleDiscrete(ds, dv, fine), AccFeasibleContinuous(ds, dv, p));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 19000);
+}
+
+TEST(AccMinSteps, EqualsBreadthFirstSearchOverActionSequences) {
+  // Three actions {-1, 0, 1}, horizon 8: 3^8 sequences per state, exhaustively.
+  AccParams p;
+  p.num_actions = 3;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uds(-0.6, 0.6), udv(-0.5, 0.5);
+  int found = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const double ds0 = uds(rng), dv0 = udv(rng);
+    int brute = -1;
+    for (int k = 0; k <= 8 && brute < 0; ++k) {
+      int combos = 1;
+      for (int j = 0; j < k; ++j) combos *= 3;
+      for (int code = 0; code < combos && brute < 0; ++code) {
+        double ds = ds0, dv = dv0;
+        int c = code;
+        for (int j = 0; j < k; ++j) {
+          AccStep(ds, dv, (c % 3) - 1.0, p.dt);
+          c /= 3;
+        }
+        if (std::abs(ds) <= p.goal_ds && std::abs(dv) <= p.goal_dv) brute = k;
+      }
+    }
+    const int fast = AccMinSteps(ds0, dv0, p, 8);
+    EXPECT_EQ(fast, brute) << "ds " << ds0 << " dv " << dv0;
+    found += brute >= 0;
+  }
+  EXPECT_GT(found, 5);
+}
+
+TEST(AccMinSteps, MatchesExhaustiveSearchWithTheDefault21Actions) {
+  AccParams p;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> uds(-0.2, 0.2), udv(-0.15, 0.15);
+  for (int trial = 0; trial < 30; ++trial) {
+    const double ds0 = uds(rng), dv0 = udv(rng);
+    int brute = -1;
+    for (int k = 0; k <= 3 && brute < 0; ++k) {
+      int combos = 1;
+      for (int j = 0; j < k; ++j) combos *= 21;
+      for (int code = 0; code < combos && brute < 0; ++code) {
+        double ds = ds0, dv = dv0;
+        int c = code;
+        for (int j = 0; j < k; ++j) {
+          AccStep(ds, dv, ((c % 21) * 2.0 - 20) / 20, p.dt);
+          c /= 21;
+        }
+        if (std::abs(ds) <= p.goal_ds && std::abs(dv) <= p.goal_dv) brute = k;
+      }
+    }
+    EXPECT_EQ(AccMinSteps(ds0, dv0, p, 3), brute) << "ds " << ds0 << " dv " << dv0;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Exact rationals.
+
+TEST(SimplestRational, RecoversTheFractionsTheModelsMean) {
+  EXPECT_EQ(SimplestRational(1.0 / 3.0), "1/3");
+  EXPECT_EQ(SimplestRational(0.99), "99/100");
+  EXPECT_EQ(SimplestRational(-0.25), "-1/4");
+  EXPECT_EQ(SimplestRational(1.0), "1");
+}
+
+TEST(SolveExact, GivesTheClosedFormOfAGeometricRetry) {
+  // One free state: goal with probability 1/3, stay with 2/3. F = γ/3 + (2γ/3) F, so
+  // F = γ / (3 - 2γ) = 0.99 / 1.02 = 33/34.
+  SuccessorTable t;
+  t.num_nodes = 1;
+  t.num_actions = 1;
+  t.K = 2;
+  t.kind = {NodeKind::kFree};
+  t.free_nodes = {0};
+  t.idx = {t.goal_sink(), 0};
+  t.w = {1.0 / 3.0, 2.0 / 3.0};
+  t.reward = {0};
+  const ExactResult ex = SolveExact(t, 0.99, {0});
+  EXPECT_EQ(ex.F_text[0], "33/34");
+  EXPECT_DOUBLE_EQ(ex.F[0], 33.0 / 34.0);
+}
+
+namespace {
+// The built-in maps by path: the core resolves bare map names relative to the working
+// directory when FRDP_MODELS_DIR is not compiled in, and ctest runs in the build tree.
+std::string MapPath(const std::string& name) {
+  return std::string(FRDP_SOURCE_DIR) + "/models/frozen_lake/" + name + ".txt";
+}
+
+std::unique_ptr<Model> Lake(bool slippery, const std::string& map = MapPath("frpi-11x11")) {
+  const ModelEntry& e = FindModel("frozen-lake");
+  ParamSet p = e.defaults();
+  p.Set("slippery", slippery ? "true" : "false");
+  p.Set("map", map);
+  return e.make(p);
+}
+}  // namespace
+
+TEST(SolveExact, NonSlipperyFrozenLakeIsGammaToTheShortestSafePathLength) {
+  auto m = Lake(false);
+  const auto& lake = dynamic_cast<const TabularModel&>(*m);
+  const SuccessorTable t = BuildSuccessors(lake, {});
+  const ExactResult ex = SolveExact(t, lake.gamma(), std::vector<std::int32_t>(t.num_nodes, 0));
+  // Breadth-first search backwards from the goal through non-hole cells.
+  const Grid g = lake.grid();
+  const int rows = g.axis(0).n, cols = g.axis(1).n;
+  std::vector<int> dist(t.num_nodes, -1);
+  std::deque<std::int64_t> queue;
+  for (std::int64_t s = 0; s < t.num_nodes; ++s)
+    if (lake.InGoal(s)) {
+      dist[s] = 0;
+      queue.push_back(s);
+    }
+  while (!queue.empty()) {
+    const std::int64_t s = queue.front();
+    queue.pop_front();
+    for (std::int64_t p = 0; p < t.num_nodes; ++p) {
+      if (dist[p] >= 0 || lake.Violates(p) || lake.InGoal(p)) continue;
+      for (int a = 0; a < 4; ++a)
+        if (lake.Transitions(p, a)[0].next == s) {
+          dist[p] = dist[s] + 1;
+          queue.push_back(p);
+          break;
+        }
+    }
+  }
+  (void)rows;
+  (void)cols;
+  // Cells that cannot reach the goal: safe forever (F* = 0) iff they lie in the greatest set
+  // S of safe cells with an action that stays in S; the others are forced into a hole
+  // (F* < 0, and F* = γ max_a F*(next) holds exactly).
+  std::vector<bool> in_s(t.num_nodes);
+  for (std::int64_t s = 0; s < t.num_nodes; ++s)
+    in_s[s] = dist[s] < 0 && !lake.Violates(s) && !lake.InGoal(s);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::int64_t s = 0; s < t.num_nodes; ++s) {
+      if (!in_s[s]) continue;
+      bool stays = false;
+      for (int a = 0; a < 4; ++a) stays = stays || in_s[lake.Transitions(s, a)[0].next];
+      if (!stays) {
+        in_s[s] = false;
+        changed = true;
+      }
+    }
+  }
+  int forced = 0;
+  for (std::int64_t s = 0; s < t.num_nodes; ++s) {
+    if (lake.Violates(s) || lake.InGoal(s)) continue;
+    if (dist[s] >= 0) {
+      EXPECT_NEAR(ex.F[s], std::pow(0.99, dist[s]), 1e-15) << "state " << s;
+    } else if (in_s[s]) {
+      EXPECT_EQ(ex.F[s], 0.0) << "state " << s;
+    } else {
+      ++forced;
+      EXPECT_LT(ex.F[s], 0.0) << "state " << s;
+    }
+  }
+  EXPECT_GE(forced, 1);  // the 11x11 map has safe cells walled in by holes
+}
+
+TEST(SolveExact, AgreesWithTheFloatingPointSolutionOnSlipperyFrozenLakeTo1em12) {
+  auto m = Lake(true);
+  const auto& lake = dynamic_cast<const TabularModel&>(*m);
+  const SuccessorTable t = BuildSuccessors(lake, {});
+  SolverOptions so;
+  so.tol = 1e-15;
+  Progress quiet(false);
+  const FrSolution s = SolveRiskyBellman(t, lake.gamma(), so, quiet);
+  const ExactResult ex = SolveExact(t, lake.gamma(), s.policy);
+  double diff = 0;
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) diff = std::max(diff, std::abs(s.F[i] - ex.F[i]));
+  EXPECT_LE(diff, 1e-12);
+  EXPECT_LE(diff, s.summary.bound + RoundingEpsilon(t.K) / (1 - lake.gamma()));
+}
+
+// ---------------------------------------------------------------------------------------
+// The command.
+
+class VerifyCommand : public ::testing::Test {
+ protected:
+  static void SolveOnce(const std::string& args, const std::string& dir) {
+    ASSERT_EQ(RunFrdp("solve " + args + " -q --out " + dir), 0);
+  }
+};
+
+TEST_F(VerifyCommand, PassesOnAnAccCoarseRunAndTouchesOnlyVerifyJson) {
+  const std::string dir = TempDir("acc");
+  SolveOnce("acc --grid acc-coarse", dir);
+  std::set<std::string> before;
+  for (const auto& e : fs::directory_iterator(dir)) before.insert(e.path().filename());
+  const auto f_time = fs::last_write_time(fs::path(dir) / "F.npy");
+  std::string out;
+  ASSERT_EQ(RunFrdp("verify " + dir + " -q --no-simulate", &out), 0) << out;
+  std::set<std::string> after;
+  for (const auto& e : fs::directory_iterator(dir)) after.insert(e.path().filename());
+  before.insert("verify.json");
+  EXPECT_EQ(before, after);
+  EXPECT_EQ(fs::last_write_time(fs::path(dir) / "F.npy"), f_time);
+  const auto v = ReadJson(dir + "/verify.json");
+  EXPECT_TRUE(v.at("passed").get<bool>());
+  nlohmann::json c;
+  ASSERT_TRUE(FindCheck(v, "certified_fraction", &c));
+  EXPECT_GE(c["details"]["fraction_certified"].get<double>(), 0.99);
+  ASSERT_TRUE(FindCheck(v, "acc_braking", &c));
+  EXPECT_EQ(c["status"], "pass");
+  fs::remove_all(dir);
+}
+
+TEST_F(VerifyCommand, FailsNamingTheResidualCheckWhenFIsPerturbed) {
+  const std::string dir = TempDir("corrupt");
+  SolveOnce("acc --grid acc-coarse", dir);
+  NpyArray F = ReadNpy(dir + "/F.npy");
+  // Perturb one free node in the FR interior by 1e-4: far above the certified bound.
+  const std::int64_t node = 100 * 101 + 60;  // ds = 0, dv = 1
+  F.data[node] += 1e-4;
+  WriteNpy(dir + "/F.npy", F.shape, F.data.data());
+  std::string out;
+  EXPECT_EQ(RunFrdp("verify " + dir + " -q --no-simulate", &out), 1) << out;
+  EXPECT_NE(out.find("failed checks: "), std::string::npos) << out;
+  EXPECT_NE(out.find("residual"), std::string::npos) << out;
+  const auto v = ReadJson(dir + "/verify.json");
+  EXPECT_FALSE(v.at("passed").get<bool>());
+  const auto failed = v.at("failed_checks").get<std::vector<std::string>>();
+  EXPECT_NE(std::find(failed.begin(), failed.end(), "residual"), failed.end());
+  EXPECT_NE(std::find(failed.begin(), failed.end(), "bound"), failed.end());
+  fs::remove_all(dir);
+}
+
+TEST_F(VerifyCommand, RejectsADirectoryThatIsNotARunWithExitCode2) {
+  const std::string dir = TempDir("notrun");
+  fs::create_directories(dir);
+  std::string out;
+  EXPECT_EQ(RunFrdp("verify " + dir, &out), 2) << out;
+  EXPECT_NE(out.find("result.json"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
+TEST_F(VerifyCommand, RejectsAMissingOrWronglyShapedFWithExitCode2) {
+  const std::string dir = TempDir("shape");
+  SolveOnce("frozen-lake --set map=" + MapPath("gym-4x4"), dir);
+  std::vector<double> wrong(15, 0.0);
+  WriteNpy(dir + "/F.npy", {3, 5}, wrong.data());
+  std::string out;
+  EXPECT_EQ(RunFrdp("verify " + dir, &out), 2) << out;
+  EXPECT_NE(out.find("shape"), std::string::npos) << out;
+  fs::remove(dir + "/F.npy");
+  EXPECT_EQ(RunFrdp("verify " + dir, &out), 2) << out;
+  EXPECT_NE(out.find("F.npy"), std::string::npos) << out;
+  std::ofstream(dir + "/F.npy") << "not a numpy file";
+  EXPECT_EQ(RunFrdp("verify " + dir, &out), 2) << out;
+  fs::remove_all(dir);
+}
+
+TEST_F(VerifyCommand, ChecksFrozenLakeExactlyAndTheRegionExpansionOfATrace) {
+  const std::string dir = TempDir("lake");
+  SolveOnce("frozen-lake --tol 1e-15 --set map=" + MapPath("frpi-11x11"), dir);
+  std::string out;
+  ASSERT_EQ(RunFrdp("verify " + dir + " -q", &out), 0) << out;
+  auto v = ReadJson(dir + "/verify.json");
+  nlohmann::json c;
+  ASSERT_TRUE(FindCheck(v, "exact_rational", &c));
+  EXPECT_EQ(c["status"], "pass");
+  EXPECT_LE(c["details"]["max_abs_difference"].get<double>(), 1e-12);
+  ASSERT_TRUE(FindCheck(v, "region_expansion", &c));
+  EXPECT_EQ(c["status"], "not_applicable");
+  // A trace whose FR region grows passes; one that shrinks violates Theorem 5.5.
+  std::ofstream(dir + "/trace.json")
+      << R"({"iterations": [{"fr_count": 3}, {"fr_count": 7}, {"fr_count": 7}]})";
+  ASSERT_EQ(RunFrdp("verify " + dir + " -q", &out), 0) << out;
+  std::ofstream(dir + "/trace.json") << R"({"iterations": [{"fr_count": 7}, {"fr_count": 5}]})";
+  EXPECT_EQ(RunFrdp("verify " + dir + " -q", &out), 1) << out;
+  EXPECT_NE(out.find("region_expansion"), std::string::npos) << out;
+  fs::remove_all(dir);
+}

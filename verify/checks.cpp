@@ -1,0 +1,282 @@
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <random>
+
+#include "common/error.h"
+#include "verify/verify.h"
+
+namespace frdp::verify {
+
+double RoundingEpsilon(int K) { return (K + 2) * DBL_EPSILON; }
+
+bool Report::Failed() const {
+  for (const Check& c : checks)
+    if (c.status == "fail") return true;
+  return false;
+}
+
+std::vector<std::string> Report::FailedNames() const {
+  std::vector<std::string> names;
+  for (const Check& c : checks)
+    if (c.status == "fail") names.push_back(c.name);
+  return names;
+}
+
+nlohmann::json Report::ToJson() const {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Check& c : checks)
+    j.push_back(
+        {{"name", c.name}, {"status", c.status}, {"message", c.message}, {"details", c.details}});
+  return j;
+}
+
+namespace {
+
+// γ·max_a Q(x, a) at free node i: the risky Bellman update (SPEC §1; free nodes have
+// g + c = 0 and (1-g)(1+c) = 1).
+inline double Bellman(const SuccessorTable& t, double gamma, const double* F, std::int64_t i,
+                      Semantics sem) {
+  return gamma * MaxQ(t, F, i, sem, nullptr);
+}
+
+void RequireValues(const SuccessorTable& t, const std::vector<double>& F, const char* what) {
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F.size()) == t.num_nodes + 2,
+                    Str(what, ": value array has ", F.size(), " entries, expected ",
+                        t.num_nodes + 2, " (nodes + 2 sinks)"));
+}
+
+}  // namespace
+
+ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
+                                 const std::vector<double>& F, Semantics sem) {
+  RequireValues(t, F, "residual");
+  ResidualResult r;
+  const double eps = RoundingEpsilon(t.K);
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    r.max_abs = std::max(r.max_abs, std::abs(F[i]));
+    if (t.kind[i] == NodeKind::kGoal && F[i] != 1.0) ++r.terminal_mismatch;
+    if (t.kind[i] == NodeKind::kViolation && F[i] != -1.0) ++r.terminal_mismatch;
+  }
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  double res = 0;
+  std::int64_t worst = -1;
+#pragma omp parallel
+  {
+    double my = 0;
+    std::int64_t my_worst = -1;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t k = 0; k < nf; ++k) {
+      const std::int64_t i = t.free_nodes[k];
+      const double d = std::abs(Bellman(t, gamma, F.data(), i, sem) - F[i]);
+      if (d > my || my_worst < 0) {
+        my = std::max(my, d);
+        my_worst = i;
+      }
+    }
+#pragma omp critical
+    if (my > res || worst < 0) {
+      res = std::max(res, my);
+      worst = my_worst;
+    }
+  }
+  r.residual = res;
+  r.worst_node = worst;
+  // |fl(D F) - F| computed ≥ |D F - F| exact - ε - (rounding of the difference, ≤ u·2).
+  r.residual_upper = res + eps + 2 * DBL_EPSILON;
+  r.bound = r.residual_upper / (1 - gamma);
+  return r;
+}
+
+IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std::vector<double>& F,
+                                Semantics sem, const IntervalOptions& opt) {
+  RequireValues(t, F, "interval iteration");
+  FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
+  IntervalResult iv;
+  const double eps = RoundingEpsilon(t.K);
+  const ResidualResult rr = RecomputeResidual(t, gamma, F, sem);
+  // β = (r⁺ + 3ε)/(1-γ) with r⁺ ≥ the exact residual: then D*L_0 - L_0 ≥ (1-γ)β - r ≥ 3ε, so
+  // the numerical test fl(D*L_0) - ε ≥ L_0 below has a margin of ε (relative 1e-12 extra
+  // covers the rounding of β itself).
+  iv.beta = (rr.residual_upper + 3 * eps) / (1 - gamma) * (1 + 1e-12);
+  const std::vector<double> known = t.InitialValues();
+  iv.L = known;
+  iv.U = known;
+  for (std::int64_t i : t.free_nodes) {
+    iv.L[i] = std::max(-1.0, F[i] - iv.beta);
+    iv.U[i] = std::min(1.0, F[i] + iv.beta);
+  }
+  // Clipping to [-1, 1] is sound: F* ∈ [-1, 1]. Verify D*L_0 ≥ L_0 and D*U_0 ≤ U_0 soundly:
+  // fl(D*L_0) - ε ≥ L_0 and fl(D*U_0) + ε ≤ U_0.
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  std::int64_t bad = 0;
+#pragma omp parallel for schedule(static) reduction(+ : bad)
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int64_t i = t.free_nodes[k];
+    if (Bellman(t, gamma, iv.L.data(), i, sem) - eps < iv.L[i]) ++bad;
+    if (Bellman(t, gamma, iv.U.data(), i, sem) + eps > iv.U[i]) ++bad;
+  }
+  iv.bracket_violations = bad;
+  iv.bracket_verified = bad == 0;
+  // Tightening sweeps (Jacobi). Sound whether or not the bracket check held only if it held;
+  // if not, the initial bracket is not known to contain F*, and neither are later ones,
+  // so we do not sweep (the check reports the failure).
+  // The sweeps' fixed point has U - L = 2ε/(1-γ) (each sweep adds ε per side and contracts by γ).
+  const double target = opt.target_width > 0 ? opt.target_width : 4 * eps / (1 - gamma);
+  std::vector<double> L2, U2;
+  auto width = [&]() {
+    double w = 0;
+    for (std::int64_t i : t.free_nodes) w = std::max(w, iv.U[i] - iv.L[i]);
+    return w;
+  };
+  iv.max_width = width();
+  if (iv.bracket_verified) {
+    for (int s = 0; s < opt.max_sweeps && iv.max_width > target; ++s) {
+      L2 = iv.L;
+      U2 = iv.U;
+      double w = 0;
+#pragma omp parallel for schedule(static) reduction(max : w)
+      for (std::int64_t k = 0; k < nf; ++k) {
+        const std::int64_t i = t.free_nodes[k];
+        L2[i] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem) - eps);
+        U2[i] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem) + eps);
+        w = std::max(w, U2[i] - L2[i]);
+      }
+      iv.L.swap(L2);
+      iv.U.swap(U2);
+      ++iv.sweeps;
+      const double prev = iv.max_width;
+      iv.max_width = w;
+      if (w > prev * (1 - 1e-3)) break;  // at the rounding floor: no more progress
+    }
+  }
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    if (iv.L[i] > 0) {
+      ++iv.certain_fr;
+    } else if (iv.U[i] <= 0) {
+      ++iv.certain_not_fr;
+      if (iv.U[i] < 0) ++iv.certain_infeasible;
+    } else {
+      ++iv.undecided;
+    }
+    iv.max_deviation = std::max({iv.max_deviation, F[i] - iv.L[i], iv.U[i] - F[i]});
+  }
+  if (!iv.bracket_verified) {
+    // Nothing is certified.
+    iv.undecided = t.num_nodes;
+    iv.certain_fr = iv.certain_not_fr = iv.certain_infeasible = 0;
+  }
+  return iv;
+}
+
+ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
+                                   const std::vector<double>& F,
+                                   const std::vector<std::int32_t>& policy, Semantics sem,
+                                   int pairs, std::uint64_t seed) {
+  RequireValues(t, F, "contraction");
+  ContractionResult c;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double eps = RoundingEpsilon(t.K);
+  std::vector<double> F1, F2, D1, D2;
+  for (int p = 0; p < pairs; ++p) {
+    F1 = t.InitialValues();
+    F2 = F1;
+    // Even pairs: independent uniform values; odd pairs: F plus perturbations of size 10^-p.
+    const double scale = std::pow(10.0, -(p / 2) - 1);
+    for (std::int64_t i : t.free_nodes) {
+      if (p % 2 == 0) {
+        F1[i] = unit(rng);
+        F2[i] = unit(rng);
+      } else {
+        F1[i] = std::clamp(F[i] + scale * unit(rng), -1.0, 1.0);
+        F2[i] = std::clamp(F[i] + scale * unit(rng), -1.0, 1.0);
+      }
+    }
+    double dist = 0;
+    for (std::int64_t i : t.free_nodes) dist = std::max(dist, std::abs(F1[i] - F2[i]));
+    if (dist == 0) continue;
+    for (int op = 0; op < 2; ++op) {
+      if (op == 0) {
+        ApplyRiskyBellman(t, gamma, F1, D1, sem);
+        ApplyRiskyBellman(t, gamma, F2, D2, sem);
+      } else {
+        ApplyFrOperator(t, gamma, policy, F1, D1, sem);
+        ApplyFrOperator(t, gamma, policy, F2, D2, sem);
+      }
+      double dd = 0;
+      for (std::int64_t i = 0; i < t.num_nodes; ++i) dd = std::max(dd, std::abs(D1[i] - D2[i]));
+      const double ratio = dd / dist;
+      (op == 0 ? c.max_ratio_bellman : c.max_ratio_policy) =
+          std::max(op == 0 ? c.max_ratio_bellman : c.max_ratio_policy, ratio);
+      c.max_excess = std::max(c.max_excess, dd - gamma * dist - 2 * eps);
+    }
+    ++c.pairs;
+  }
+  if (c.pairs == 0) c.max_excess = 0;
+  return c;
+}
+
+InvarianceResult CheckInvariance(const SuccessorTable& t, const std::vector<double>& Fpi,
+                                 const std::vector<std::int32_t>& policy, Semantics sem,
+                                 double zero_tol) {
+  RequireValues(t, Fpi, "invariance");
+  InvarianceResult r;
+  const double eps = RoundingEpsilon(t.K);
+  for (std::int64_t i : t.free_nodes) {
+    if (!(Fpi[i] > zero_tol)) continue;
+    ++r.region_nodes;
+    const int a = policy[i];
+    const double q = QValue(t, Fpi.data(), i, a, sem);
+    if (q < r.min_q) {
+      r.min_q = q;
+      r.worst_node = i;
+    }
+    if (!(q > eps)) ++r.violations;
+    const std::int64_t e = t.Entry(i, a);
+    for (int k = 0; k < t.K; ++k) {
+      const std::int32_t j = t.idx[e + k];
+      if (t.w[e + k] <= 0) continue;
+      const bool inside = j == t.goal_sink() ||
+                          (j < t.num_nodes && (t.kind[j] == NodeKind::kGoal || Fpi[j] > zero_tol));
+      if (!inside) {
+        ++r.support_leaks;
+        break;
+      }
+    }
+  }
+  return r;
+}
+
+GreedyResult CheckGreedy(const SuccessorTable& t, const std::vector<double>& F,
+                         const std::vector<std::int32_t>& policy, Semantics sem) {
+  RequireValues(t, F, "greedy");
+  GreedyResult g;
+  const double eps = RoundingEpsilon(t.K);
+  for (std::int64_t i : t.free_nodes) {
+    const int a = policy[i];
+    if (a < 0 || a >= t.num_actions) {
+      ++g.bad_index;
+      continue;
+    }
+    const double best = MaxQ(t, F.data(), i, sem, nullptr);
+    const double gap = best - QValue(t, F.data(), i, a, sem);
+    if (gap > g.max_gap) {
+      g.max_gap = gap;
+      g.worst_node = i;
+    }
+    if (gap > 2 * eps) ++g.not_greedy;
+  }
+  return g;
+}
+
+Interval WilsonInterval(std::int64_t k, std::int64_t n, double z) {
+  if (n <= 0) return {0, 1};
+  const double p = static_cast<double>(k) / n, z2 = z * z, nn = static_cast<double>(n);
+  const double denom = 1 + z2 / nn;
+  const double centre = (p + z2 / (2 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+}  // namespace frdp::verify

@@ -1,0 +1,75 @@
+// All checks of `frdp verify` on one solution (SPEC §6), as a Report of named checks.
+//
+//   VerifyInputs in{&model, &grid, &table, result_json, F, policy, region, trace};
+//   Report r = VerifySolution(in, VerifyOptions{});
+//   r.Failed();   // some check exceeded its tolerance
+//
+// Checks and tolerances (ε = RoundingEpsilon(K), r_s the run's stored residual, b_s its
+// stored bound, r the recomputed residual):
+//   terminal_values     F = +1 on goal nodes, -1 on violating nodes, |F| ≤ 1 (exact).
+//   residual            r = ‖F - D*F‖∞ on the rebuilt table ≤ γ r_s + 4ε (the stored F is
+//                       D*F_prev with ‖F_prev - D*F_prev‖ = r_s, so ‖F - D*F‖ ≤ γ r_s).
+//   bound               interval iteration: the certified max |F - F*| ≤ b_s + 8ε/(1-γ).
+//   certified_fraction  nodes with a decided sign ≥ min_certified of all nodes.
+//   region_labels       stored region.npy equals Classify(F, b_s), and no node labelled FR
+//                       (infeasible) is certainly not FR (certainly FR).
+//   greedy_policy       Q(x, π(x)) ≥ max_a Q(x, a) - 2ε on every free node.
+//   self_consistency    F^π of the stored policy (direct sparse solve): ‖D^π F^π - F^π‖ small
+//                       and ‖F^π - F‖ ≤ (r + 2ε + r_π)/(1-γ) (greedy π: D^π F = D*F).
+//   contraction         ‖D F1 - D F2‖ ≤ γ‖F1 - F2‖ + 2ε on seeded random pairs, D* and D^π.
+//   forward_invariance  Q(x, π(x)) > ε on every node of {F^π > b_s}.
+//   region_expansion    FRPI's per-iteration FR counts never decrease (trace.json).
+//   simulation_*        continuous models: closed-loop SUNDIALS simulation (simulate.h):
+//                       claimed FR reach the goal ≥ min_success; claimed infeasible reach
+//                       it ≤ 1 - min_success; the boundary band is reported.
+//   acc_braking         ACC: grid FR region vs the discrete-time braking condition; every
+//                       disagreeing node within band_cells cells of the exact boundary.
+//   acc_level_sets      ACC: {F ≥ γ^N} vs exact minimum step counts (acc_exact.h); the grid
+//                       may not claim N steps where N + slack steps are impossible.
+//   exact_rational      tabular, expected semantics: exact F* (GMP) vs F, ≤ b_s + ε/(1-γ).
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dynamics/successors.h"
+#include "grid/grid.h"
+#include "model/model.h"
+#include "verify/simulate.h"
+#include "verify/verify.h"
+
+namespace frdp::verify {
+
+struct VerifyOptions {
+  double min_certified = 0.99;   // fraction of nodes that must get a certain sign
+  double min_success = 0.99;     // simulation: claimed FR that must reach the goal
+  double band_cells = 3;         // ACC: disagreement allowed within this many cells
+  double level_slack_steps = 0;  // ACC level sets: 0 = derived (see run_verify.cpp)
+  int contraction_pairs = 8;
+  IntervalOptions intervals;
+  bool simulate = true;
+  SimulationOptions simulation;
+  std::uint64_t seed = 1;
+  bool progress = true;
+};
+
+struct VerifyInputs {
+  const Model* model = nullptr;
+  const Grid* grid = nullptr;
+  const SuccessorTable* table = nullptr;
+  nlohmann::json result;             // the run's result.json
+  std::vector<double> F;             // grid.size() values (no sinks)
+  std::vector<std::int32_t> policy;  // grid.size() actions
+  std::vector<double> region;        // region.npy labels, empty if absent
+  std::vector<double> F_secondary;   // tabular: F_sure.npy / F_expected.npy (may be empty)
+  std::vector<std::int32_t> policy_secondary;
+  nlohmann::json trace;  // trace.json, null if absent
+};
+
+/// Runs every applicable check; `summary` receives extra measured numbers for the report.
+Report VerifySolution(const VerifyInputs& in, const VerifyOptions& options,
+                      nlohmann::json* summary);
+
+}  // namespace frdp::verify

@@ -1,0 +1,255 @@
+#include "verify/simulate.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "common/error.h"
+#include "common/progress.h"
+
+namespace frdp::verify {
+
+std::string ToString(SimPolicy p) { return p == SimPolicy::kNearest ? "nearest" : "lookahead"; }
+
+SimPolicy ParseSimPolicy(const std::string& s) {
+  if (s == "lookahead") return SimPolicy::kLookahead;
+  if (s == "nearest") return SimPolicy::kNearest;
+  throw UserError(Str("unknown simulation policy '", s, "' (expected 'lookahead' or 'nearest')"));
+}
+
+std::string ToString(Outcome o) {
+  switch (o) {
+    case Outcome::kGoal:
+      return "goal";
+    case Outcome::kViolation:
+      return "violation";
+    case Outcome::kLeftBox:
+      return "left_box";
+    case Outcome::kTimeout:
+      return "timeout";
+  }
+  return "?";
+}
+
+nlohmann::json ClassResult::ToJson(const std::vector<std::string>& axis_names, int worst,
+                                   bool fr_claim) const {
+  nlohmann::json j = {{"samples", runs.size()},    {"draws", draws},
+                      {"horizon_steps", horizon},  {"reached_goal", reached},
+                      {"violated", violated},      {"left_box", left_box},
+                      {"timed_out", timed_out},    {"fraction_reached", fraction()},
+                      {"wilson95", {ci.lo, ci.hi}}};
+  // Counterexamples: claims that the simulation contradicts, most confident claim first.
+  std::vector<const Trajectory*> bad;
+  for (const Trajectory& r : runs)
+    if ((r.outcome == Outcome::kGoal) != fr_claim) bad.push_back(&r);
+  std::sort(bad.begin(), bad.end(), [&](const Trajectory* a, const Trajectory* b) {
+    return fr_claim ? a->claimed_F > b->claimed_F : a->claimed_F < b->claimed_F;
+  });
+  nlohmann::json ce = nlohmann::json::array();
+  for (int k = 0; k < std::min<int>(worst, bad.size()); ++k) {
+    nlohmann::json x0, xe;
+    for (size_t d = 0; d < axis_names.size(); ++d) {
+      x0[axis_names[d]] = bad[k]->x0[d];
+      xe[axis_names[d]] = bad[k]->x_end[d];
+    }
+    ce.push_back({{"x0", x0},
+                  {"claimed_F", bad[k]->claimed_F},
+                  {"outcome", ToString(bad[k]->outcome)},
+                  {"steps", bad[k]->steps},
+                  {"x_end", xe}});
+  }
+  j["counterexamples"] = ce;
+  j["counterexamples_total"] = bad.size();
+  return j;
+}
+
+namespace {
+
+enum class SampleClass { kClaimedFr, kClaimedInfeasible, kBoundary };
+
+// Value of a successor as the grid sees it (SPEC §2): exact g and c at x', else F(x').
+double SuccessorValue(const ContinuousModel& model, const Grid& grid, const double* F, double* x,
+                      Outcome* terminal) {
+  if (grid.OutsideFace(x) >= 0) {
+    *terminal = Outcome::kLeftBox;
+    return -1;
+  }
+  grid.Wrap(x);
+  if (model.Violates(x)) {
+    *terminal = Outcome::kViolation;
+    return -1;
+  }
+  if (model.InGoal(x)) {
+    *terminal = Outcome::kGoal;
+    return 1;
+  }
+  *terminal = Outcome::kTimeout;  // "not terminal"
+  return grid.Interpolate(x, F);
+}
+
+std::int64_t NearestNode(const Grid& grid, const double* x) {
+  std::array<int, 16> m;
+  for (int d = 0; d < grid.dim(); ++d) {
+    const Axis& a = grid.axis(d);
+    int i = static_cast<int>(std::lround((x[d] - a.lo) / a.spacing()));
+    m[d] = a.periodic ? ((i % a.n) + a.n) % a.n : std::clamp(i, 0, a.n - 1);
+  }
+  return grid.Index(m.data());
+}
+
+Trajectory Simulate(const ContinuousModel& model, const Grid& grid, const double* F,
+                    const std::vector<std::int32_t>& policy, SimPolicy sp, FlowIntegrator& flow,
+                    const double* x0, double claimed, int horizon, std::int64_t* integrations) {
+  const int n = grid.dim(), A = model.num_actions();
+  const double dt = model.dt();
+  Trajectory tr;
+  tr.x0.assign(x0, x0 + n);
+  tr.claimed_F = claimed;
+  std::vector<double> x(x0, x0 + n), best(n), trial(n);
+  for (int step = 0; step < horizon; ++step) {
+    Outcome term = Outcome::kTimeout;
+    if (sp == SimPolicy::kLookahead) {
+      double vbest = -2;
+      Outcome tbest = Outcome::kTimeout;
+      for (int a = 0; a < A; ++a) {
+        flow.Step(x.data(), model.actions()[a].data(), dt, trial.data());
+        ++*integrations;
+        Outcome t;
+        const double v = SuccessorValue(model, grid, F, trial.data(), &t);
+        if (v > vbest) {
+          vbest = v;
+          best = trial;
+          tbest = t;
+        }
+      }
+      x = best;
+      term = tbest;
+    } else {
+      const std::int64_t node = NearestNode(grid, x.data());
+      const int a = std::max(0, policy[node]);  // terminal nodes carry -1; any action
+      flow.Step(x.data(), model.actions()[a].data(), dt, trial.data());
+      ++*integrations;
+      SuccessorValue(model, grid, F, trial.data(), &term);
+      x = trial;
+    }
+    tr.steps = step + 1;
+    if (term != Outcome::kTimeout) {
+      tr.outcome = term;
+      break;
+    }
+  }
+  tr.x_end = x;
+  return tr;
+}
+
+}  // namespace
+
+SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& grid,
+                                    const std::vector<double>& F,
+                                    const std::vector<std::int32_t>& policy, double zero_tol,
+                                    const SimulationOptions& opt) {
+  const auto start = std::chrono::steady_clock::now();
+  FRDP_THROW_UNLESS(opt.samples >= 1, Str("simulation samples must be >= 1, got ", opt.samples));
+  FRDP_THROW_UNLESS(opt.horizon_factor > 0,
+                    Str("horizon factor must be > 0, got ", opt.horizon_factor));
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F.size()) >= grid.size() &&
+                        static_cast<std::int64_t>(policy.size()) == grid.size(),
+                    "simulation: F or policy does not match the grid");
+  const int n = grid.dim(), K = grid.stencil_size();
+  const double gamma = model.gamma();
+  SimulationResult res;
+  res.policy = opt.policy;
+  res.claimed_fr.name = "claimed_fr";
+  res.claimed_infeasible.name = "claimed_infeasible";
+  res.boundary.name = "boundary_band";
+
+  // Seeded rejection sampling, uniform in the box, per class.
+  std::mt19937_64 rng(opt.seed);
+  std::vector<std::uniform_real_distribution<double>> coord;
+  for (int d = 0; d < n; ++d) {
+    const Axis& a = grid.axis(d);
+    coord.emplace_back(a.lo, a.hi);
+  }
+  std::vector<std::int32_t> idx(K);
+  std::vector<double> w(K), x(n);
+  struct Pending {
+    std::vector<double> x;
+    double f;
+  };
+  std::vector<Pending> pending[3];
+  const int want[3] = {opt.samples, std::max(1, opt.samples / 2), std::max(1, opt.samples / 2)};
+  ClassResult* classes[3] = {&res.claimed_fr, &res.claimed_infeasible, &res.boundary};
+  std::int64_t draws = 0;
+  auto full = [&]() {
+    for (int c = 0; c < 3; ++c)
+      if (static_cast<int>(pending[c].size()) < want[c]) return false;
+    return true;
+  };
+  while (!full() && draws < opt.max_draws) {
+    ++draws;
+    for (int d = 0; d < n; ++d) x[d] = coord[d](rng);
+    if (model.Violates(x.data()) || model.InGoal(x.data())) continue;
+    grid.Stencil(x.data(), idx.data(), w.data());
+    double f = 0;
+    bool any_fr = false, any_not = false;
+    for (int k = 0; k < K; ++k) {
+      f += w[k] * F[idx[k]];
+      if (w[k] <= 0) continue;
+      (F[idx[k]] > zero_tol ? any_fr : any_not) = true;
+    }
+    auto add = [&](int c) {
+      if (static_cast<int>(pending[c].size()) < want[c]) pending[c].push_back({x, f});
+      if (classes[c]->draws == 0 && static_cast<int>(pending[c].size()) == want[c])
+        classes[c]->draws = draws;
+    };
+    if (f > zero_tol) add(0);
+    if (f < -zero_tol) add(1);
+    if (any_fr && any_not) add(2);
+  }
+  for (int c = 0; c < 3; ++c)
+    if (classes[c]->draws == 0) classes[c]->draws = draws;
+
+  // Horizons from the smallest positive claim (claimed-infeasible: the FR class's horizon).
+  auto horizon_of = [&](const std::vector<Pending>& v) {
+    double fmin = 1;
+    for (const Pending& p : v)
+      if (p.f > zero_tol) fmin = std::min(fmin, p.f);
+    const double steps = opt.horizon_factor * std::log(fmin) / std::log(gamma);
+    return static_cast<int>(std::min<double>(opt.max_steps, std::ceil(steps) + 1));
+  };
+  res.claimed_fr.horizon = horizon_of(pending[0]);
+  res.claimed_infeasible.horizon = res.claimed_fr.horizon;
+  res.boundary.horizon = horizon_of(pending[2]);
+
+  Progress progress(false);
+  std::int64_t integrations = 0;
+  for (int c = 0; c < 3; ++c) {
+    ClassResult& cr = *classes[c];
+    const std::vector<Pending>& P = pending[c];
+    cr.runs.resize(P.size());
+#pragma omp parallel reduction(+ : integrations)
+    {
+      FlowIntegrator flow(model, opt.integrator);
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t s = 0; s < static_cast<std::int64_t>(P.size()); ++s)
+        cr.runs[s] = Simulate(model, grid, F.data(), policy, opt.policy, flow, P[s].x.data(),
+                              P[s].f, cr.horizon, &integrations);
+    }
+    for (const Trajectory& t : cr.runs) {
+      cr.reached += t.outcome == Outcome::kGoal;
+      cr.violated += t.outcome == Outcome::kViolation;
+      cr.left_box += t.outcome == Outcome::kLeftBox;
+      cr.timed_out += t.outcome == Outcome::kTimeout;
+    }
+    cr.ci = WilsonInterval(cr.reached, static_cast<std::int64_t>(cr.runs.size()));
+  }
+  res.integrations = integrations;
+  res.seconds = SecondsSince(start);
+  return res;
+}
+
+}  // namespace frdp::verify

@@ -1,0 +1,82 @@
+// Closed-loop simulation of the grid policy in continuous time (SPEC §6): from seeded
+// uniform samples of the claimed FR region, the claimed infeasible region and the band of
+// cells that straddle the FR boundary, integrate the true ODE with SUNDIALS (the model's
+// flow Φ over dt, action held) under the grid policy, and count who reaches the goal
+// without a violation.
+//
+// Policy at an off-node state x (the grid's greedy rule re-evaluated at x):
+//   lookahead  a(x) = argmax_a V(Φ(x, a)),  V(x') = +1 if x' is in the goal, -1 if x'
+//              violates or leaves the box, else the interpolated stored F(x'); ties go to
+//              the first action, as in the solver. Costs A integrations per step; the
+//              chosen one is the trajectory's step, so the trajectory is the true flow.
+//   nearest    the stored policy of the node nearest to x (one integration per step).
+// As in the grid problem (SPEC §2), g and c are evaluated at the sample times k·dt.
+//
+// Horizon: a claimed F(x) = γ^N says "goal within about N steps", so a class is simulated
+// for horizon_factor · ln(F_min)/ln γ steps, F_min the smallest claimed F among its samples
+// (at most max_steps).
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dynamics/integrator.h"
+#include "grid/grid.h"
+#include "model/model.h"
+#include "verify/verify.h"
+
+namespace frdp::verify {
+
+enum class SimPolicy { kLookahead, kNearest };
+std::string ToString(SimPolicy);
+SimPolicy ParseSimPolicy(const std::string&);
+
+struct SimulationOptions {
+  int samples = 1000;  // claimed-FR samples; claimed-infeasible and boundary get half
+  double horizon_factor = 3;
+  int max_steps = 5000;
+  std::uint64_t seed = 1;
+  SimPolicy policy = SimPolicy::kLookahead;
+  IntegratorOptions integrator;
+  int worst = 10;                     // counterexamples listed per class
+  std::int64_t max_draws = 50000000;  // rejection-sampling budget per class
+};
+
+enum class Outcome { kGoal, kViolation, kLeftBox, kTimeout };
+std::string ToString(Outcome);
+
+struct Trajectory {
+  std::vector<double> x0, x_end;
+  double claimed_F = 0;  // interpolated stored F at x0
+  Outcome outcome = Outcome::kTimeout;
+  int steps = 0;
+};
+
+struct ClassResult {
+  std::string name;        // claimed_fr, claimed_infeasible, boundary_band
+  std::int64_t draws = 0;  // uniform draws needed to fill the class
+  int horizon = 0;         // steps
+  std::vector<Trajectory> runs;
+  std::int64_t reached = 0, violated = 0, left_box = 0, timed_out = 0;
+  Interval ci{0, 1};  // Wilson 95 % for reached / runs
+  double fraction() const { return runs.empty() ? 0 : double(reached) / runs.size(); }
+  nlohmann::json ToJson(const std::vector<std::string>& axis_names, int worst, bool fr_claim) const;
+};
+
+struct SimulationResult {
+  SimPolicy policy;
+  ClassResult claimed_fr, claimed_infeasible, boundary;
+  std::int64_t integrations = 0;
+  double seconds = 0;
+};
+
+/// F has grid.size() (or + 2) entries; policy has grid.size() entries; zero_tol the
+/// certified bound below which |F| counts as 0.
+SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& grid,
+                                    const std::vector<double>& F,
+                                    const std::vector<std::int32_t>& policy, double zero_tol,
+                                    const SimulationOptions& options);
+
+}  // namespace frdp::verify
