@@ -97,6 +97,7 @@ TEST(WilsonInterval, MatchesTheClosedFormForZeroSuccessesInTenTrials) {
   const Interval ci = WilsonInterval(0, 10);
   EXPECT_DOUBLE_EQ(ci.lo, 0.0);
   EXPECT_NEAR(ci.hi, 0.27753, 1e-5);
+  EXPECT_DOUBLE_EQ(WilsonInterval(10, 10).hi, 1.0);
 }
 
 TEST(WilsonInterval, IsSymmetricUnderSwappingSuccessesAndFailures) {
@@ -433,6 +434,27 @@ TEST_F(VerifyCommand, PassesOnAnAccCoarseRunAndTouchesOnlyVerifyJson) {
   EXPECT_GE(c["details"]["fraction_certified"].get<double>(), 0.99);
   ASSERT_TRUE(FindCheck(v, "acc_braking", &c));
   EXPECT_EQ(c["status"], "pass");
+  fs::remove_all(dir);
+}
+
+TEST_F(VerifyCommand, SimulatesAccCoarseWithoutSuccessesFromExactlyInfeasibleStates) {
+  // Whatever the grid claims, no action sequence saves a start outside the exact
+  // discrete-time braking condition; the simulation must agree.
+  const std::string dir = TempDir("accsim");
+  SolveOnce("acc --grid acc-coarse", dir);
+  std::string out;
+  const int rc = RunFrdp("verify " + dir + " -q --sim-policy nearest --samples 300", &out);
+  EXPECT_TRUE(rc == 0 || rc == 1) << out;
+  const auto v = ReadJson(dir + "/verify.json");
+  nlohmann::json c;
+  ASSERT_TRUE(FindCheck(v, "acc_simulation_consistency", &c)) << out;
+  EXPECT_EQ(c["status"], "pass") << c.dump();
+  EXPECT_GT(c["details"]["exactly_infeasible_starts"].get<int>(), 0);
+  ASSERT_TRUE(FindCheck(v, "simulation_fr", &c));
+  const double lo = c["details"]["wilson95"][0], hi = c["details"]["wilson95"][1],
+               f = c["details"]["fraction_reached"];
+  EXPECT_LE(lo, f);
+  EXPECT_GE(hi, f);
   fs::remove_all(dir);
 }
 

@@ -33,10 +33,12 @@ nlohmann::json Report::ToJson() const {
 
 namespace {
 
-// γ·max_a Q(x, a) at free node i: the risky Bellman update (SPEC §1; free nodes have
-// g + c = 0 and (1-g)(1+c) = 1).
+// The operator at free node i (SPEC §1; free nodes have g + c = 0 and (1-g)(1+c) = 1):
+// risky Bellman γ·max_a Q(x, a), or D^π's γ·Q(x, π(x)) when `policy` is given. Both are
+// monotone γ-contractions, which is all the interval argument needs.
 inline double Bellman(const SuccessorTable& t, double gamma, const double* F, std::int64_t i,
-                      Semantics sem) {
+                      Semantics sem, const std::vector<std::int32_t>* policy) {
+  if (policy) return gamma * QValue(t, F, i, (*policy)[i], sem);
   return gamma * MaxQ(t, F, i, sem, nullptr);
 }
 
@@ -49,7 +51,8 @@ void RequireValues(const SuccessorTable& t, const std::vector<double>& F, const 
 }  // namespace
 
 ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
-                                 const std::vector<double>& F, Semantics sem) {
+                                 const std::vector<double>& F, Semantics sem,
+                                 const std::vector<std::int32_t>* policy) {
   RequireValues(t, F, "residual");
   ResidualResult r;
   const double eps = RoundingEpsilon(t.K);
@@ -68,7 +71,7 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
 #pragma omp for schedule(static) nowait
     for (std::int64_t k = 0; k < nf; ++k) {
       const std::int64_t i = t.free_nodes[k];
-      const double d = std::abs(Bellman(t, gamma, F.data(), i, sem) - F[i]);
+      const double d = std::abs(Bellman(t, gamma, F.data(), i, sem, policy) - F[i]);
       if (d > my || my_worst < 0) {
         my = std::max(my, d);
         my_worst = i;
@@ -89,12 +92,13 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
 }
 
 IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std::vector<double>& F,
-                                Semantics sem, const IntervalOptions& opt) {
+                                Semantics sem, const IntervalOptions& opt,
+                                const std::vector<std::int32_t>* policy) {
   RequireValues(t, F, "interval iteration");
   FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
   IntervalResult iv;
   const double eps = RoundingEpsilon(t.K);
-  const ResidualResult rr = RecomputeResidual(t, gamma, F, sem);
+  const ResidualResult rr = RecomputeResidual(t, gamma, F, sem, policy);
   // β = (r⁺ + 3ε)/(1-γ) with r⁺ ≥ the exact residual: then D*L_0 - L_0 ≥ (1-γ)β - r ≥ 3ε, so
   // the numerical test fl(D*L_0) - ε ≥ L_0 below has a margin of ε (relative 1e-12 extra
   // covers the rounding of β itself).
@@ -113,8 +117,8 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
 #pragma omp parallel for schedule(static) reduction(+ : bad)
   for (std::int64_t k = 0; k < nf; ++k) {
     const std::int64_t i = t.free_nodes[k];
-    if (Bellman(t, gamma, iv.L.data(), i, sem) - eps < iv.L[i]) ++bad;
-    if (Bellman(t, gamma, iv.U.data(), i, sem) + eps > iv.U[i]) ++bad;
+    if (Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps < iv.L[i]) ++bad;
+    if (Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps > iv.U[i]) ++bad;
   }
   iv.bracket_violations = bad;
   iv.bracket_verified = bad == 0;
@@ -138,8 +142,8 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
 #pragma omp parallel for schedule(static) reduction(max : w)
       for (std::int64_t k = 0; k < nf; ++k) {
         const std::int64_t i = t.free_nodes[k];
-        L2[i] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem) - eps);
-        U2[i] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem) + eps);
+        L2[i] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps);
+        U2[i] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps);
         w = std::max(w, U2[i] - L2[i]);
       }
       iv.L.swap(L2);
@@ -276,7 +280,8 @@ Interval WilsonInterval(std::int64_t k, std::int64_t n, double z) {
   const double denom = 1 + z2 / nn;
   const double centre = (p + z2 / (2 * nn)) / denom;
   const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At k = 0 (k = n) the lower (upper) end is exactly 0 (1); do not let rounding move it.
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 }  // namespace frdp::verify

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "common/error.h"
 #include "common/progress.h"
@@ -66,7 +67,11 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   Timer timer(opt.progress);
 
   // terminal_values
-  const ResidualResult rr = RecomputeResidual(t, gamma, F, sem);
+  // A risky-Bellman run stores F ≈ F*; any other run (e.g. FRPI) stores F ≈ F^π of its
+  // stored policy, so the residual and the intervals use D^π there.
+  const bool optimal = in.result.value("method", std::string("risky-bellman")) == "risky-bellman";
+  const std::vector<std::int32_t>* op_policy = optimal ? nullptr : &policy;
+  const ResidualResult rr = RecomputeResidual(t, gamma, F, sem, op_policy);
   rep.Add(Make(Tag("terminal_values", tag), rr.terminal_mismatch == 0 && rr.max_abs <= 1.0,
                Str(rr.terminal_mismatch, " goal/violation nodes differ from +1/-1; max |F| = ",
                    rr.max_abs, " (must be <= 1)"),
@@ -86,7 +91,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   timer.Lap("residual");
 
   // bound and intervals
-  const IntervalResult iv = CertifyIntervals(t, gamma, F, sem, opt.intervals);
+  const IntervalResult iv = CertifyIntervals(t, gamma, F, sem, opt.intervals, op_policy);
   const double b_tol = b_s + 8 * eps / one_minus;
   rep.Add(Make(Tag("bound", tag), iv.bracket_verified && iv.max_deviation <= b_tol,
                Str(iv.bracket_verified ? "" : "initial bracket F +- beta NOT verified; ",
@@ -151,11 +156,12 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
                  {{"label_mismatch", label_mismatch}, {"contradictions", contradictions}}));
   }
 
-  // greedy_policy
+  // greedy_policy (a risky-Bellman run's policy is greedy for F; FRPI's need not be)
   const GreedyResult gr = CheckGreedy(t, F, policy, sem);
-  rep.Add(Make(Tag("greedy_policy", tag), gr.not_greedy == 0 && gr.bad_index == 0,
-               Str(gr.not_greedy, " free nodes where Q(x, pi(x)) < max_a Q(x, a) - 2eps, ",
-                   gr.bad_index, " invalid actions; max gap ", gr.max_gap),
+  rep.Add(Make(Tag("greedy_policy", tag), (gr.not_greedy == 0 || !optimal) && gr.bad_index == 0,
+               Str(optimal ? "" : "(policy run: greediness reported, not required) ", gr.not_greedy,
+                   " free nodes where Q(x, pi(x)) < max_a Q(x, a) - 2eps, ", gr.bad_index,
+                   " invalid actions; max gap ", gr.max_gap),
                {{"not_greedy", gr.not_greedy},
                 {"bad_index", gr.bad_index},
                 {"max_gap", gr.max_gap},
@@ -233,7 +239,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
 }
 
 void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
-               double b_s, Report& rep, json& summary) {
+               double b_s, const SimulationResult* sim, Report& rep, json& summary) {
   const Grid& grid = *in.grid;
   const ParamSet& P = in.model->params();
   AccParams p;
@@ -355,10 +361,33 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
             {"max_grid_faster_steps", max_fast},
             {"max_grid_slower_steps", max_slow}}));
   summary["acc"] = {{"unsafe_area", unsafe * cell}, {"conservative_area", conservative * cell}};
+
+  // The simulation against the exact condition: no action sequence saves a start that
+  // violates the discrete-time braking condition, so a simulated success from such a start
+  // would be a bug in the simulation (or in the condition).
+  if (sim) {
+    std::int64_t impossible = 0, successes = 0, infeasible_starts = 0;
+    for (const ClassResult* c : {&sim->claimed_fr, &sim->claimed_infeasible, &sim->boundary})
+      for (const Trajectory& tr : c->runs) {
+        const bool exact = AccFeasibleDiscrete(tr.x0[0], tr.x0[1], p);
+        infeasible_starts += !exact;
+        if (tr.outcome != Outcome::kGoal) continue;
+        ++successes;
+        impossible += !exact;
+      }
+    rep.Add(Make("acc_simulation_consistency", impossible == 0,
+                 Str(impossible, " of ", successes,
+                     " simulated successes start outside the exact discrete-time feasible set (",
+                     infeasible_starts, " simulated starts are outside it)"),
+                 {{"impossible_successes", impossible},
+                  {"successes", successes},
+                  {"exactly_infeasible_starts", infeasible_starts}}));
+  }
 }
 
-void VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
-                      const std::vector<double>& F, double b_s, Report& rep, json& summary) {
+SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
+                                  const std::vector<double>& F, double b_s, Report& rep,
+                                  json& summary) {
   const auto* cm = dynamic_cast<const ContinuousModel*>(in.model);
   SimulationOptions so = opt.simulation;
   so.seed = opt.seed;
@@ -413,6 +442,7 @@ void VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
   summary["simulation"] = {{"fr_fraction", fr.fraction()},
                            {"fr_wilson95", {fr.ci.lo, fr.ci.hi}},
                            {"seconds", s.seconds}};
+  return s;
 }
 
 void VerifyExact(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
@@ -528,9 +558,10 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
                 in.result.at(key).at("solver"), nullptr, false, rep, sum, nullptr);
   }
   VerifyExpansion(in, rep);
+  std::unique_ptr<SimulationResult> sim;
   if (in.model->kind() == Model::Kind::kContinuous) {
     if (opt.simulate) {
-      VerifySimulation(in, opt, F, b_s, rep, sum);
+      sim = std::make_unique<SimulationResult>(VerifySimulation(in, opt, F, b_s, rep, sum));
     } else {
       rep.Add({"simulation_fr", "not_applicable", "simulation disabled (--no-simulate)",
                json::object()});
@@ -539,7 +570,7 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
     rep.Add({"simulation_fr", "not_applicable", "tabular model: no continuous-time dynamics",
              json::object()});
   }
-  if (in.model->name() == "acc") VerifyAcc(in, opt, F, b_s, rep, sum);
+  if (in.model->name() == "acc") VerifyAcc(in, opt, F, b_s, sim.get(), rep, sum);
   if (in.model->kind() == Model::Kind::kTabular) {
     if (sem == Semantics::kExpected && !Fpi.empty()) {
       VerifyExact(in, opt, F, Fpi, b_s, rep, sum);

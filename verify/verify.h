@@ -57,8 +57,10 @@ struct ResidualResult {
   std::int64_t terminal_mismatch = 0;  // goal nodes ≠ 1 or violation nodes ≠ -1
 };
 /// F has num_nodes + 2 entries (sinks last).
+/// With `policy`, the residual of D^π (a policy-evaluation run) instead of D*.
 ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
-                                 const std::vector<double>& F, Semantics sem);
+                                 const std::vector<double>& F, Semantics sem,
+                                 const std::vector<std::int32_t>* policy = nullptr);
 
 // ---------------------------------------------------------------------------------------
 // Interval iteration: certified L ≤ F* ≤ U per node.
@@ -87,8 +89,10 @@ struct IntervalResult {
   double undecided_volume = 0;
   double max_deviation = 0;  // max_i max(F_i - L_i, U_i - F_i): certified ‖F - F*‖∞
 };
+/// With `policy`, brackets F^π (D^π is monotone too) instead of F*.
 IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std::vector<double>& F,
-                                Semantics sem, const IntervalOptions& options);
+                                Semantics sem, const IntervalOptions& options,
+                                const std::vector<std::int32_t>* policy = nullptr);
 
 // ---------------------------------------------------------------------------------------
 // The paper's properties.
