@@ -24,3 +24,5 @@ add_frdp_test(test_cli SOURCES test_cli.cpp LIBS frdp_core nlohmann_json::nlohma
 add_dependencies(test_cli frdp)
 add_frdp_test(test_check SOURCES test_check.cpp LIBS frdp_check nlohmann_json::nlohmann_json)
 add_dependencies(test_check frdp)
+add_frdp_test(test_verify SOURCES test_verify.cpp LIBS frdp_verify frdp_core)
+add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frdp_core LABELS long)

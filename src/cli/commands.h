@@ -10,5 +10,6 @@ void AddSolveCommand(CLI::App& app, int* exit_code);
 void AddListCommands(CLI::App& app, int* exit_code);
 void AddPlotCommand(CLI::App& app, int* exit_code);
 void AddCheckCommand(CLI::App& app, int* exit_code);
+void AddVerifyCommand(CLI::App& app, int* exit_code);
 
 }  // namespace frdp::cli

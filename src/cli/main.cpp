@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   frdp::cli::AddListCommands(app, &exit_code);
   frdp::cli::AddPlotCommand(app, &exit_code);
   frdp::cli::AddCheckCommand(app, &exit_code);
+  frdp::cli::AddVerifyCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
