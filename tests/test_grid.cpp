@@ -31,6 +31,14 @@ TEST(Grid, IndexMultiAndPointRoundTrip) {
   EXPECT_EQ(g.stride(0), 20);
 }
 
+TEST(Grid, NodesHitTheBoxEndsAndAreSymmetricAboutZero) {
+  const Axis a{"ds", "m", -10, 10, 201, false};
+  EXPECT_EQ(a.node(0), -10.0);
+  EXPECT_EQ(a.node(200), 10.0);
+  for (int i = 0; i <= 200; ++i) EXPECT_EQ(a.node(i), -a.node(200 - i)) << i;
+  EXPECT_EQ(a.node(101), 0.1);  // the goal edge |ds| <= 0.1 is a node
+}
+
 TEST(Grid, PeriodicAxisExcludesItsUpperEnd) {
   const Axis a{"phase", "rad", 0, 2 * M_PI, 8, true};
   EXPECT_DOUBLE_EQ(a.spacing(), 2 * M_PI / 8);

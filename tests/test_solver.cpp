@@ -123,7 +123,9 @@ TEST_P(FrozenLakeMaps, SureSemanticsNeverExceedsExpectedAndEqualsItWithoutSlip) 
     const double tol = e.summary.bound + w.summary.bound + 1e-15;
     for (std::int64_t i = 0; i < t.num_nodes; ++i) {
       EXPECT_LE(w.F[i], e.F[i] + tol) << slip << " node " << i;
-      if (std::string(slip) == "slippery=false") EXPECT_NEAR(w.F[i], e.F[i], tol);
+      if (std::string(slip) == "slippery=false") {
+        EXPECT_NEAR(w.F[i], e.F[i], tol);
+      }
     }
   }
 }
@@ -159,7 +161,9 @@ TEST(RiskyBellman, AccFixedPointSatisfiesAnIndependentlyWrittenEquation) {
   };
   for (int i = 0; i < n0; ++i) {
     for (int j = 0; j < n1; ++j) {
-      const double ds = -10 + i * h0, dv = -5 + j * h1;
+      // Node coordinates as weighted means of the box ends (exact ends, symmetric about 0).
+      const double ds = (-10.0 * (n0 - 1 - i) + 10.0 * i) / (n0 - 1);
+      const double dv = (-5.0 * (n1 - 1 - j) + 5.0 * j) / (n1 - 1);
       if (std::abs(ds) <= 0.1 && std::abs(dv) <= 0.1) continue;  // goal node: F = 1
       // Per action the value of the successor; on a classification edge every value the
       // successor could take (violation -1, goal +1, interpolated) is admitted.

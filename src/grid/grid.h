@@ -31,7 +31,13 @@ struct Axis {
   bool periodic = false;
 
   double spacing() const { return periodic ? (hi - lo) / n : (hi - lo) / (n - 1); }
-  double node(int i) const { return lo + i * spacing(); }
+  /// Node coordinate, computed as a weighted mean of lo and hi so that the end nodes are
+  /// exact and nodes symmetric about 0 are exact negatives (lo + i·h would put the node
+  /// meant to be 0.1 on [-10, 10] with h = 0.1 at 0.10000000000000142).
+  double node(int i) const {
+    if (periodic) return lo + (hi - lo) * i / n;
+    return (lo * (n - 1 - i) + hi * i) / (n - 1);
+  }
 };
 
 enum class Interpolation { kMultilinear, kSimplex };
