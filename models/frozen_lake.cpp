@@ -88,6 +88,12 @@ class FrozenLake final : public TabularModel {
   }
   bool InGoal(std::int64_t s) const override { return Cell(s) == 'G'; }
   bool Violates(std::int64_t s) const override { return Cell(s) == 'H'; }
+  std::vector<std::int64_t> initial_states() const override {
+    std::vector<std::int64_t> s;
+    for (std::int64_t i = 0; i < num_states(); ++i)
+      if (Cell(i) == 'S') s.push_back(i);
+    return s;
+  }
 
  private:
   char Cell(std::int64_t s) const { return map_[s / cols_][s % cols_]; }

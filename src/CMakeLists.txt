@@ -15,6 +15,10 @@ add_library(frdp_core STATIC
   regions/regions.cpp
   io/npy.cpp
   io/run_dir.cpp
+  frpi/evaluation.cpp
+  frpi/frpi.cpp
+  frpi/baselines.cpp
+  learn/learners.cpp
 )
 target_include_directories(frdp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
   ${SUITESPARSE_INCLUDE_DIR})

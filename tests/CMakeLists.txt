@@ -13,3 +13,7 @@ function(add_frdp_test name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
+
+add_frdp_test(test_frpi SOURCES test_frpi.cpp ${PROJECT_SOURCE_DIR}/src/cli/problem.cpp
+  LIBS frdp_core CLI11::CLI11)
+target_include_directories(test_frpi PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -4,6 +4,7 @@ add_executable(frdp
   problem.cpp
   cmd_solve.cpp
   cmd_list.cpp
+  cmd_frpi.cpp
 )
 target_include_directories(frdp PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(frdp PRIVATE frdp_core CLI11::CLI11)

@@ -8,5 +8,6 @@ namespace frdp::cli {
 /// Every subcommand sets `*exit_code` when it runs.
 void AddSolveCommand(CLI::App& app, int* exit_code);
 void AddListCommands(CLI::App& app, int* exit_code);
+void AddFrpiCommands(CLI::App& app, int* exit_code);  // frpi, learn
 
 }  // namespace frdp::cli

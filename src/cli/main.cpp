@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   frdp::cli::AddSolveCommand(app, &exit_code);
   frdp::cli::AddListCommands(app, &exit_code);
+  frdp::cli::AddFrpiCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

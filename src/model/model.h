@@ -113,6 +113,8 @@ class TabularModel : public Model {
   virtual std::vector<Outcome> Transitions(std::int64_t s, int a) const = 0;
   virtual bool InGoal(std::int64_t s) const = 0;
   virtual bool Violates(std::int64_t s) const = 0;
+  /// Start states of an episode (uniform), e.g. FrozenLake's S; empty if the model has none.
+  virtual std::vector<std::int64_t> initial_states() const { return {}; }
 
  protected:
   using Model::Model;

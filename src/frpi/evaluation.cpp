@@ -1,0 +1,298 @@
+#include "frpi/evaluation.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "common/error.h"
+#include "solve/operators.h"
+
+namespace frdp {
+
+std::vector<double> PolicySystem::TerminalValues() const {
+  const SuccessorTable& t = *table;
+  std::vector<double> X(t.num_nodes + 2, 0.0);
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    if (t.kind[i] == NodeKind::kGoal) X[i] = goal_value;
+    if (t.kind[i] == NodeKind::kViolation) X[i] = violation_value;
+  }
+  X[t.goal_sink()] = goal_value;
+  X[t.violation_sink()] = violation_value;
+  return X;
+}
+
+double PolicySystem::Apply(const double* X, std::int64_t i) const {
+  const double b = rhs ? (*rhs)[i] : 0.0;
+  return b + gamma * QValue(*table, X, i, (*policy)[i], Semantics::kExpected);
+}
+
+PolicySystem FrSystem(const SuccessorTable& t, double gamma,
+                      const std::vector<std::int32_t>& policy) {
+  return PolicySystem{&t, gamma, &policy, nullptr, 1.0, -1.0};
+}
+
+std::vector<double> PolicyReward(const SuccessorTable& t, const std::vector<std::int32_t>& policy) {
+  std::vector<double> r(t.num_nodes, 0.0);
+  for (std::int64_t i : t.free_nodes) r[i] = t.reward[i * t.num_actions + policy[i]];
+  return r;
+}
+
+namespace {
+
+void CheckSystem(const PolicySystem& sys) {
+  const SuccessorTable& t = *sys.table;
+  FRDP_THROW_UNLESS(sys.gamma > 0 && sys.gamma < 1,
+                    Str("gamma must be in (0, 1), got ", sys.gamma));
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(sys.policy->size()) == t.num_nodes,
+                    Str("policy has ", sys.policy->size(), " entries, expected ", t.num_nodes));
+  for (std::int64_t i : t.free_nodes)
+    FRDP_THROW_UNLESS((*sys.policy)[i] >= 0 && (*sys.policy)[i] < t.num_actions,
+                      Str("policy action ", (*sys.policy)[i], " at node ", i, " is not in [0, ",
+                          t.num_actions, ")"));
+}
+
+// X ← T X on every free node (Jacobi); terminal entries are reset to their values.
+double JacobiApply(const PolicySystem& sys, const std::vector<double>& X,
+                   std::vector<double>& out) {
+  const SuccessorTable& t = *sys.table;
+  out = X;
+  double change = 0;
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+#pragma omp parallel for schedule(static) reduction(max : change)
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int64_t i = t.free_nodes[k];
+    const double v = sys.Apply(X.data(), i);
+    out[i] = v;
+    change = std::max(change, std::abs(v - X[i]));
+  }
+  return change;
+}
+
+// Terminal entries of a warm start are overwritten with the system's terminal values.
+void ResetTerminals(const PolicySystem& sys, std::vector<double>& X) {
+  const SuccessorTable& t = *sys.table;
+  if (static_cast<std::int64_t>(X.size()) != t.num_nodes + 2) {
+    X = sys.TerminalValues();
+    return;
+  }
+  const std::vector<double> term = sys.TerminalValues();
+  for (std::int64_t i = 0; i < t.num_nodes + 2; ++i)
+    if (i >= t.num_nodes || t.kind[i] != NodeKind::kFree) X[i] = term[i];
+}
+
+}  // namespace
+
+SweepSummary IterateSystem(const PolicySystem& sys, const SolverOptions& opt,
+                           std::vector<double>& X, const SweepObserver& observer) {
+  CheckSystem(sys);
+  std::string why;
+  FRDP_THROW_UNLESS(opt.IsValid(&why), "solver options: " + why);
+  FRDP_THROW_UNLESS(opt.semantics == Semantics::kExpected,
+                    "policy evaluation of V and FRPI use expected semantics only (the sure "
+                    "semantics is not a linear system); drop --semantics sure");
+  const auto start = std::chrono::steady_clock::now();
+  const SuccessorTable& t = *sys.table;
+  ResetTerminals(sys, X);
+  SweepSummary s;
+  std::vector<double> next;
+  double certify_below = opt.tol;  // Gauss–Seidel: certify once a sweep's change is this small
+  auto certify = [&]() {
+    s.residual = JacobiApply(sys, X, next);
+    ++s.sweeps;
+    X.swap(next);
+    if (observer) observer(X);
+    return s.residual <= opt.tol;
+  };
+  while (s.sweeps < opt.max_sweeps) {
+    if (opt.method == Method::kJacobi) {
+      if (certify()) {
+        s.termination = Termination::kConverged;
+        break;
+      }
+      continue;
+    }
+    double change = 0;
+    for (std::int64_t i : t.free_nodes) {
+      const double v = sys.Apply(X.data(), i);
+      change = std::max(change, std::abs(v - X[i]));
+      X[i] = v;
+    }
+    ++s.sweeps;
+    if (observer) observer(X);
+    if (change <= certify_below) {
+      if (certify()) {
+        s.termination = Termination::kConverged;
+        break;
+      }
+      certify_below = std::min(change, certify_below) / 2;
+    }
+  }
+  if (s.termination != Termination::kConverged) certify();
+  s.bound = sys.gamma / (1 - sys.gamma) * s.residual;
+  s.seconds = SecondsSince(start);
+  return s;
+}
+
+SweepSummary SolveSystemDirect(const PolicySystem& sys, std::vector<double>& X) {
+  CheckSystem(sys);
+  const auto start = std::chrono::steady_clock::now();
+  const SuccessorTable& t = *sys.table;
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  std::vector<std::int64_t> pos(t.num_nodes, -1);
+  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes[k]] = k;
+  X = sys.TerminalValues();
+  // (I - γ P_π) X_free = b + γ Σ_{terminal targets} w X_terminal.
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(nf * (t.K + 1));
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int64_t i = t.free_nodes[k];
+    trip.emplace_back(k, k, 1.0);
+    if (sys.rhs) rhs[k] = (*sys.rhs)[i];
+    const std::int64_t e = t.Entry(i, (*sys.policy)[i]);
+    for (int j = 0; j < t.K; ++j) {
+      const double w = t.w[e + j];
+      if (w == 0) continue;
+      const std::int32_t target = t.idx[e + j];
+      if (target < t.num_nodes && pos[target] >= 0)
+        trip.emplace_back(k, pos[target], -sys.gamma * w);
+      else
+        rhs[k] += sys.gamma * w * X[target];
+    }
+  }
+  Eigen::SparseMatrix<double> A(nf, nf);
+  A.setFromTriplets(trip.begin(), trip.end());
+  A.makeCompressed();
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(A);
+  FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK failed");
+  const Eigen::VectorXd x = lu.solve(rhs);
+  FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK solve failed");
+  for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes[k]] = x[k];
+  SweepSummary s;
+  std::vector<double> next;
+  s.residual = JacobiApply(sys, X, next);
+  X.swap(next);
+  s.sweeps = 1;
+  s.direct = true;
+  s.termination = Termination::kConverged;
+  s.bound = sys.gamma / (1 - sys.gamma) * s.residual;
+  s.seconds = SecondsSince(start);
+  return s;
+}
+
+GreedyChoice RegionWiseGreedy(const SuccessorTable& t, double gamma, const double* F,
+                              const double* V, std::int64_t i, double zero_tol, double v_tie,
+                              int current) {
+  const int A = t.num_actions;
+  auto qv = [&](int a) {
+    return t.reward[i * A + a] + gamma * QValue(t, V, i, a, Semantics::kExpected);
+  };
+  // The F-ties tolerance: two estimates within zero_tol of the truth differ by ≤ 2 zero_tol.
+  const double f_tie = 2 * zero_tol + 4 * std::numeric_limits<double>::epsilon();
+  GreedyChoice c;
+  double qf[64];
+  std::vector<double> qf_heap;
+  double* q = qf;
+  if (A > 64) {
+    qf_heap.resize(A);
+    q = qf_heap.data();
+  }
+  double qf_max = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < A; ++a) {
+    q[a] = QValue(t, F, i, a, Semantics::kExpected);
+    qf_max = std::max(qf_max, q[a]);
+  }
+  c.in_region = F[i] > zero_tol;
+  auto admissible = [&](int a) { return c.in_region ? q[a] > zero_tol : q[a] >= qf_max - f_tie; };
+  if (c.in_region) {
+    bool any = false;
+    for (int a = 0; a < A && !any; ++a) any = q[a] > zero_tol;
+    if (!any) c.in_region = false;
+  }
+  double best = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < A; ++a) {
+    if (!admissible(a)) continue;
+    const double v = qv(a);
+    if (v > best) {
+      best = v;
+      c.action = a;
+    }
+  }
+  c.value = best;
+  if (current >= 0 && current < A && current != c.action && admissible(current)) {
+    const double v = qv(current);
+    if (v >= best - v_tie) {
+      c.action = current;
+      c.value = v;
+    }
+  }
+  return c;
+}
+
+std::vector<double> SolveFeasibleReachableBellman(const SuccessorTable& t, double gamma,
+                                                  const std::vector<double>& F_star,
+                                                  double zero_tol, double goal_value,
+                                                  double violation_value, const SolverOptions& opt,
+                                                  SweepSummary* summary) {
+  FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F_star.size()) == t.num_nodes + 2,
+                    Str("F* has ", F_star.size(), " entries, expected ", t.num_nodes + 2));
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::int32_t> none(t.num_nodes, 0);
+  PolicySystem term{&t, gamma, &none, nullptr, goal_value, violation_value};
+  std::vector<double> V = term.TerminalValues(), next;
+  // (T V)(x) = Q_V of the region-wise greedy action: a max over a fixed (F*-determined)
+  // action set per node, hence a γ-contraction; Jacobi sweeps with the a-posteriori bound.
+  auto apply = [&](const std::vector<double>& X, std::vector<double>& out) {
+    out = X;
+    double change = 0;
+    const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+#pragma omp parallel for schedule(static) reduction(max : change)
+    for (std::int64_t k = 0; k < nf; ++k) {
+      const std::int64_t i = t.free_nodes[k];
+      const double v =
+          RegionWiseGreedy(t, gamma, F_star.data(), X.data(), i, zero_tol, 0, -1).value;
+      out[i] = v;
+      change = std::max(change, std::abs(v - X[i]));
+    }
+    return change;
+  };
+  // Gauss–Seidel sweeps in place; once a sweep changes V by at most tol, one Jacobi
+  // application certifies ‖V - T V‖∞ (the bound holds for the returned T V).
+  SweepSummary s;
+  double certify_below = opt.tol;
+  while (s.sweeps < opt.max_sweeps) {
+    double change = 0;
+    for (std::int64_t i : t.free_nodes) {
+      const double v =
+          RegionWiseGreedy(t, gamma, F_star.data(), V.data(), i, zero_tol, 0, -1).value;
+      change = std::max(change, std::abs(v - V[i]));
+      V[i] = v;
+    }
+    ++s.sweeps;
+    if (change > certify_below) continue;
+    s.residual = apply(V, next);
+    ++s.sweeps;
+    V.swap(next);
+    if (s.residual <= opt.tol) {
+      s.termination = Termination::kConverged;
+      break;
+    }
+    certify_below = std::min(change, certify_below) / 2;
+  }
+  if (s.termination != Termination::kConverged) {
+    s.residual = apply(V, next);
+    ++s.sweeps;
+    V.swap(next);
+  }
+  s.bound = gamma / (1 - gamma) * s.residual;
+  s.seconds = SecondsSince(start);
+  if (summary) *summary = s;
+  return V;
+}
+
+}  // namespace frdp

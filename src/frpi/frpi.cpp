@@ -1,0 +1,211 @@
+#include "frpi/frpi.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "common/error.h"
+
+namespace frdp {
+
+std::string ToString(Evaluation e) {
+  return e == Evaluation::kDirect ? "direct" : e == Evaluation::kIterative ? "iterative" : "auto";
+}
+
+Evaluation ParseEvaluation(const std::string& s) {
+  if (s == "auto") return Evaluation::kAuto;
+  if (s == "iterative") return Evaluation::kIterative;
+  if (s == "direct") return Evaluation::kDirect;
+  throw UserError(Str("unknown evaluation '", s, "' (expected auto, iterative or direct)"));
+}
+
+bool FrpiOptions::IsValid(std::string* why) const {
+  if (!solver.IsValid(why)) return false;
+  if (solver.semantics != Semantics::kExpected) {
+    *why = "FRPI uses expected semantics only (V^pi and F^pi are linear systems)";
+    return false;
+  }
+  if (max_iterations < 1) {
+    *why = Str("max_iterations must be >= 1, got ", max_iterations);
+    return false;
+  }
+  if (!std::isfinite(goal_value) || !std::isfinite(violation_value)) {
+    *why = Str("goal and violation values must be finite, got ", goal_value, ", ", violation_value);
+    return false;
+  }
+  return true;
+}
+
+RegionChange CompareRegions(const std::vector<std::int8_t>& before,
+                            const std::vector<std::int8_t>& after, std::size_t max_listed) {
+  FRDP_ASSERT(before.size() == after.size());
+  constexpr auto kFr = static_cast<std::int8_t>(RegionLabel::kFr);
+  RegionChange c;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    const bool was = before[i] == kFr, is = after[i] == kFr;
+    if (!was && is) ++c.gained;
+    if (was && !is) {
+      ++c.lost;
+      if (c.lost_nodes.size() < max_listed) c.lost_nodes.push_back(static_cast<std::int64_t>(i));
+    }
+  }
+  return c;
+}
+
+namespace {
+
+bool UseDirect(const SuccessorTable& t, const FrpiOptions& o) {
+  if (o.evaluation == Evaluation::kDirect) return true;
+  if (o.evaluation == Evaluation::kIterative) return false;
+  return static_cast<std::int64_t>(t.free_nodes.size()) <= o.direct_max_free_nodes;
+}
+
+SweepSummary Solve(const PolicySystem& sys, const FrpiOptions& o, bool direct,
+                   std::vector<double>& X, const SweepObserver& observer) {
+  if (!direct) return IterateSystem(sys, o.solver, X, observer);
+  SweepSummary s = SolveSystemDirect(sys, X);
+  if (observer) observer(X);
+  return s;
+}
+
+std::vector<std::int32_t> InitialPolicy(const SuccessorTable& t, const FrpiOptions& o) {
+  if (o.initial_policy.empty()) return std::vector<std::int32_t>(t.num_nodes, t.num_actions / 2);
+  FRDP_THROW_UNLESS(
+      static_cast<std::int64_t>(o.initial_policy.size()) == t.num_nodes,
+      Str("initial policy has ", o.initial_policy.size(), " entries, expected ", t.num_nodes));
+  std::vector<std::int32_t> p = o.initial_policy;
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    if (t.kind[i] != NodeKind::kFree) {
+      p[i] = 0;
+      continue;
+    }
+    FRDP_THROW_UNLESS(
+        p[i] >= 0 && p[i] < t.num_actions,
+        Str("initial policy action ", p[i], " at node ", i, " is not in [0, ", t.num_actions, ")"));
+  }
+  return p;
+}
+
+}  // namespace
+
+PolicyEvaluation EvaluatePolicyFrAndValue(const SuccessorTable& t, double gamma,
+                                          const std::vector<std::int32_t>& policy,
+                                          const FrpiOptions& o) {
+  std::string why;
+  FRDP_THROW_UNLESS(o.IsValid(&why), "FRPI options: " + why);
+  const bool direct = UseDirect(t, o);
+  PolicyEvaluation e;
+  const std::vector<double> r = PolicyReward(t, policy);
+  const PolicySystem vsys{&t, gamma, &policy, &r, o.goal_value, o.violation_value};
+  e.v_eval = Solve(vsys, o, direct, e.V, nullptr);
+  e.f_eval = Solve(FrSystem(t, gamma, policy), o, direct, e.F, nullptr);
+  return e;
+}
+
+FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
+                   Progress& progress) {
+  std::string why;
+  FRDP_THROW_UNLESS(o.IsValid(&why), "FRPI options: " + why);
+  FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
+  for (std::int64_t s : o.initial_states)
+    FRDP_THROW_UNLESS(s >= 0 && s < t.num_nodes,
+                      Str("initial state ", s, " is not a node in [0, ", t.num_nodes, ")"));
+  const auto start = std::chrono::steady_clock::now();
+  const bool direct = UseDirect(t, o);
+  FrpiResult res;
+  std::vector<std::int32_t> policy = InitialPolicy(t, o);
+  std::vector<double> F, V;  // warm starts across iterations
+  std::vector<std::int8_t> labels, prev_labels;
+  std::int64_t sweeps = 0, changes = 0;
+  const std::int64_t n = t.num_nodes;
+  progress.Begin("FRPI", o.max_iterations);
+  for (int k = 0; k < o.max_iterations; ++k) {
+    const auto it_start = std::chrono::steady_clock::now();
+    FrpiIteration it;
+    it.iteration = k;
+    it.policy_changes = changes;
+    // 1. Policy evaluation: V^π = r_π + γ P_π V^π.
+    const std::vector<double> r = PolicyReward(t, policy);
+    const PolicySystem vsys{&t, gamma, &policy, &r, o.goal_value, o.violation_value};
+    it.v_eval = Solve(vsys, o, direct, V, nullptr);
+    sweeps += it.v_eval.sweeps;
+    // 2. FR region identification: F^π = D^π F^π (Alg. 1).
+    std::int64_t f_sweeps = 0;
+    SweepObserver observer;
+    if (o.region_observer)
+      observer = [&](const std::vector<double>& X) { o.region_observer(sweeps + ++f_sweeps, X); };
+    it.f_eval = Solve(FrSystem(t, gamma, policy), o, direct, F, observer);
+    sweeps += it.f_eval.sweeps;
+    const double bF = it.f_eval.bound, bV = it.v_eval.bound;
+    // Region labels at the certified tolerance, and Theorem 5.5's check.
+    labels.resize(n);
+    for (std::int64_t i = 0; i < n; ++i) {
+      const RegionLabel l = Classify(F[i], bF);
+      labels[i] = static_cast<std::int8_t>(l);
+      it.fr += l == RegionLabel::kFr;
+      it.infeasible += l == RegionLabel::kInfeasible;
+      it.unreachable += l == RegionLabel::kUnreachable;
+    }
+    it.feasible = it.fr + it.unreachable;
+    if (k > 0) it.change = CompareRegions(prev_labels, labels);
+    if (res.history_complete) {
+      if (static_cast<std::int64_t>(res.fr_history.size() + n) <= o.history_limit_bytes) {
+        res.fr_history.insert(res.fr_history.end(), labels.begin(), labels.end());
+      } else {
+        res.history_complete = false;
+        res.fr_history.clear();
+        res.fr_history.shrink_to_fit();
+      }
+    }
+    it.v_initial = std::numeric_limits<double>::quiet_NaN();
+    if (!o.initial_states.empty()) {
+      double sum = 0;
+      for (std::int64_t s : o.initial_states) sum += V[s];
+      it.v_initial = sum / static_cast<double>(o.initial_states.size());
+    }
+    // 3. Region-wise policy improvement. A new action must beat the current one by more
+    // than the evaluation uncertainty 2γ b_V (plus rounding), so the iteration terminates.
+    std::vector<std::int32_t> next = policy;
+    changes = 0;
+    for (std::int64_t i : t.free_nodes) {
+      const double v_tie = 2 * gamma * bV + 1e-12 * (1 + std::abs(V[i]));
+      const GreedyChoice c =
+          RegionWiseGreedy(t, gamma, F.data(), V.data(), i, bF, v_tie, policy[i]);
+      if (c.action != policy[i]) {
+        next[i] = c.action;
+        ++changes;
+      }
+    }
+    ++sweeps;  // the improvement pass
+    it.cumulative_sweeps = sweeps;
+    it.seconds = SecondsSince(it_start);
+    res.trace.push_back(it);
+    res.F_bound = bF;
+    res.V_bound = bV;
+    prev_labels.swap(labels);
+    if (progress.enabled()) {
+      char detail[96];
+      std::snprintf(detail, sizeof detail, "iterations, FR %lld, %lld actions changed",
+                    static_cast<long long>(it.fr), static_cast<long long>(changes));
+      progress.Update(k + 1, detail);
+    }
+    if (changes == 0) {
+      res.termination = Termination::kConverged;
+      break;
+    }
+    if (k + 1 == o.max_iterations) break;  // keep the last evaluated policy with its F, V
+    policy.swap(next);
+  }
+  progress.End();
+  for (std::int64_t i = 0; i < n; ++i)
+    if (t.kind[i] != NodeKind::kFree) policy[i] = -1;
+  res.policy = std::move(policy);
+  res.F = std::move(F);
+  res.V = std::move(V);
+  res.total_sweeps = sweeps;
+  res.seconds = SecondsSince(start);
+  return res;
+}
+
+}  // namespace frdp

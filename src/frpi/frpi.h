@@ -1,0 +1,96 @@
+// Feasible Reachable Policy Iteration (paper Alg. 2) on a successor table.
+//
+// Each iteration k, for the current policy π_k:
+//   1. policy evaluation    V^π  = r_π + γ P_π V^π         (frpi/evaluation.h conventions),
+//   2. FR region identification F^π = D^π F^π  (paper eq. 4, Alg. 1), region {F^π > b_F},
+//   3. region-wise improvement (RegionWiseGreedy): in-region argmax r + γ E V^π(x') subject
+//      to E[F^π(x')] > b_F, out-of-region argmax E[F^π(x')],
+// until no node changes its action. Theorem 5.5 says {F^{π_{k+1}} > 0} ⊇ {F^{π_k} > 0};
+// every iteration's region is compared with the previous one (CompareRegions) and the
+// nodes that left it, if any, are listed in the trace.
+//
+//   FrpiOptions opt;                                   // GS sweeps, tol 1e-9, auto direct
+//   FrpiResult r = RunFrpi(table, gamma, opt, progress);
+//   r.trace.back().fr;                                 // final FR region size
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "dynamics/successors.h"
+#include "frpi/evaluation.h"
+#include "regions/regions.h"
+#include "solve/solver.h"
+
+namespace frdp {
+
+enum class Evaluation { kAuto, kIterative, kDirect };
+std::string ToString(Evaluation);
+Evaluation ParseEvaluation(const std::string&);
+
+struct FrpiOptions {
+  SolverOptions solver;  // iterative evaluations: method, tol, max_sweeps
+  Evaluation evaluation = Evaluation::kAuto;
+  std::int64_t direct_max_free_nodes = kDefaultDirectMaxFreeNodes;  // auto: direct if ≤
+  int max_iterations = 1000;
+  double goal_value = 0;                     // V on goal nodes and the goal sink (reward units)
+  double violation_value = 0;                // V on violating nodes and the violation sink
+  std::vector<std::int32_t> initial_policy;  // num_nodes actions; empty = middle action A/2
+  std::vector<std::int64_t> initial_states;  // the initial distribution (uniform); empty = none
+  std::int64_t history_limit_bytes = 64LL << 20;  // fr_history kept while it fits
+  /// Called after every F^π sweep with the cumulative sweep count of the run (V sweeps,
+  /// F sweeps and one pass per improvement) and the current F estimate.
+  std::function<void(std::int64_t, const std::vector<double>&)> region_observer;
+  bool IsValid(std::string* why) const;
+};
+
+/// How a region {F > tol} changed from one iteration to the next.
+struct RegionChange {
+  std::int64_t gained = 0, lost = 0;
+  std::vector<std::int64_t> lost_nodes;  // the first max_listed nodes that left the FR region
+  bool shrank() const { return lost > 0; }
+};
+/// Compares two label arrays (RegionLabel values: 1 FR, 0, -1): a node with label 1 in
+/// `before` and not in `after` was lost. Sizes must match.
+RegionChange CompareRegions(const std::vector<std::int8_t>& before,
+                            const std::vector<std::int8_t>& after, std::size_t max_listed = 100);
+
+struct FrpiIteration {
+  int iteration = 0;
+  std::int64_t policy_changes = 0;  // nodes whose action the improvement before it changed
+  std::int64_t fr = 0, feasible = 0, infeasible = 0, unreachable = 0;
+  double v_initial = 0;  // mean V^π over the initial states (NaN if none)
+  SweepSummary v_eval, f_eval;
+  std::int64_t cumulative_sweeps = 0;
+  RegionChange change;  // against the previous iteration (none for the first)
+  double seconds = 0;
+};
+
+struct FrpiResult {
+  Termination termination = Termination::kMaxSweeps;  // converged = policy stable
+  std::vector<std::int32_t> policy;                   // num_nodes, -1 on terminal nodes
+  std::vector<double> F, V;                           // num_nodes + 2 each
+  double F_bound = 0, V_bound = 0;
+  std::vector<FrpiIteration> trace;
+  std::vector<std::int8_t> fr_history;  // iterations × num_nodes region labels
+  bool history_complete = true;         // false if it outgrew history_limit_bytes
+  std::int64_t total_sweeps = 0;
+  double seconds = 0;
+};
+
+FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& options,
+                   Progress& progress);
+
+/// V^π and F^π of one policy by the same evaluations FRPI uses.
+struct PolicyEvaluation {
+  std::vector<double> F, V;
+  SweepSummary f_eval, v_eval;
+};
+PolicyEvaluation EvaluatePolicyFrAndValue(const SuccessorTable& t, double gamma,
+                                          const std::vector<std::int32_t>& policy,
+                                          const FrpiOptions& options);
+
+}  // namespace frdp

@@ -1,0 +1,280 @@
+// FRPI (Alg. 2), V* (eq. 8), the baselines and the learners against closed forms, against
+// the risky Bellman F* (eq. 9) and against the paper's properties (Theorem 5.5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "cli/problem.h"
+#include "frpi/baselines.h"
+#include "frpi/frpi.h"
+#include "io/npy.h"
+#include "learn/learners.h"
+#include "model/registry.h"
+
+namespace frdp {
+namespace {
+
+// A deterministic chain of n free nodes 0..n-1 with two actions: 0 steps left, 1 steps
+// right; stepping left of node 0 violates, stepping right of node n-1 reaches the goal.
+// Reward r(x, u) = -1 per step. Closed forms (d = n - i steps to the goal):
+//   F*(i) = γ^d,  V^π(i) = -(1 - γ^d)/(1 - γ) + γ^d v_goal under "always right".
+SuccessorTable Chain(int n) {
+  SuccessorTable t;
+  t.num_nodes = n;
+  t.num_actions = 2;
+  t.K = 1;
+  t.kind.assign(n, NodeKind::kFree);
+  for (int i = 0; i < n; ++i) t.free_nodes.push_back(i);
+  t.idx.resize(2 * n);
+  t.w.assign(2 * n, 1.0);
+  t.reward.assign(2 * n, -1.0);
+  for (int i = 0; i < n; ++i) {
+    t.idx[t.Entry(i, 0)] = i == 0 ? t.violation_sink() : i - 1;
+    t.idx[t.Entry(i, 1)] = i == n - 1 ? t.goal_sink() : i + 1;
+  }
+  return t;
+}
+
+FrpiOptions DirectOptions(double goal_value) {
+  FrpiOptions o;
+  o.evaluation = Evaluation::kDirect;
+  o.goal_value = goal_value;
+  return o;
+}
+
+TEST(CompareRegions, ListsTheNodesThatLeftTheFrRegion) {
+  // A synthetic shrinking sequence: node 1 leaves the FR region, node 2 joins it.
+  const std::vector<std::int8_t> before{1, 1, 0, -1}, after{1, 0, 1, -1};
+  const RegionChange c = CompareRegions(before, after);
+  EXPECT_TRUE(c.shrank());
+  EXPECT_EQ(c.lost, 1);
+  EXPECT_EQ(c.gained, 1);
+  ASSERT_EQ(c.lost_nodes.size(), 1u);
+  EXPECT_EQ(c.lost_nodes[0], 1);
+  EXPECT_FALSE(CompareRegions(after, after).shrank());
+}
+
+TEST(Frpi, OnAChainReachesTheClosedFormsOfFAndV) {
+  const int n = 12;
+  const double gamma = 0.9, v_goal = 5;
+  const SuccessorTable t = Chain(n);
+  FrpiOptions o = DirectOptions(v_goal);
+  o.initial_policy.assign(n, 0);  // always left: every node starts infeasible
+  Progress quiet(false);
+  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  ASSERT_EQ(r.termination, Termination::kConverged);
+  // A direct solve's certified bound is the residual's; the closed forms hold within it
+  // plus rounding in the closed form itself (a few ulps of the largest |V|).
+  const double tolV = r.V_bound + 64 * std::numeric_limits<double>::epsilon() * 10;
+  for (int i = 0; i < n; ++i) {
+    const int d = n - i;
+    EXPECT_EQ(r.policy[i], 1) << "node " << i;
+    EXPECT_NEAR(r.F[i], std::pow(gamma, d), r.F_bound + 1e-15) << "node " << i;
+    EXPECT_NEAR(r.V[i], -(1 - std::pow(gamma, d)) / (1 - gamma) + std::pow(gamma, d) * v_goal, tolV)
+        << "node " << i;
+  }
+  for (std::size_t k = 1; k < r.trace.size(); ++k)
+    EXPECT_FALSE(r.trace[k].change.shrank()) << "iteration " << k;
+  EXPECT_EQ(r.trace.back().fr, n);
+}
+
+TEST(FeasibleReachableBellman, OnAChainEqualsTheClosedForm) {
+  const int n = 8;
+  const double gamma = 0.95, v_goal = 2;
+  const SuccessorTable t = Chain(n);
+  std::vector<double> F = t.InitialValues();
+  for (int i = 0; i < n; ++i) F[i] = std::pow(gamma, n - i);
+  SolverOptions so;
+  SweepSummary s;
+  const auto V = SolveFeasibleReachableBellman(t, gamma, F, 0, v_goal, 0, so, &s);
+  ASSERT_EQ(s.termination, Termination::kConverged);
+  for (int i = 0; i < n; ++i) {
+    const double g = std::pow(gamma, n - i);
+    EXPECT_NEAR(V[i], -(1 - g) / (1 - gamma) + g * v_goal, s.bound + 1e-12) << "node " << i;
+  }
+}
+
+TEST(ConstraintDecay, OnAChainWithoutGoalIsGammaToTheStepsToViolation) {
+  // Every action steps left (both actions of the chain point left), so G(i) = γ^{i+1}.
+  const int n = 6;
+  const double gamma = 0.9;
+  SuccessorTable t = Chain(n);
+  for (int i = 0; i < n; ++i) t.idx[t.Entry(i, 1)] = t.idx[t.Entry(i, 0)];
+  SolverOptions so;
+  const BaselineSolution g = SolveConstraintDecay(t, gamma, so, nullptr);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(g.X[i], std::pow(gamma, i + 1), g.summary.bound + 1e-15);
+  // With the goal reachable, G = 0: violation can be avoided forever.
+  const BaselineSolution g2 = SolveConstraintDecay(Chain(n), gamma, so, nullptr);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(g2.X[i], 0.0, g2.summary.bound + 1e-15);
+}
+
+TEST(DiscountedHj, OnAChainWithoutGoalMatchesTheClosedForm) {
+  // Forced left from node i with h = -1 on free nodes and h = +1 at the violation sink:
+  // V_h(i) = (1-γ)(-1) + γ max{-1, V_h(i-1)} with V_h(-1) = 1, so V_h(i) = -1 + 2 γ^{i+1}.
+  const int n = 6;
+  const double gamma = 0.8;
+  SuccessorTable t = Chain(n);
+  for (int i = 0; i < n; ++i) t.idx[t.Entry(i, 1)] = t.idx[t.Entry(i, 0)];
+  std::vector<double> h(n, -1.0);
+  SolverOptions so;
+  const BaselineSolution v = SolveDiscountedHj(t, gamma, h, so);
+  for (int i = 0; i < n; ++i)
+    EXPECT_NEAR(v.X[i], -1 + 2 * std::pow(gamma, i + 1), v.summary.bound + 1e-15) << i;
+}
+
+struct Case {
+  std::string map;
+  bool slippery;
+};
+
+class FrozenLakeFrpi : public ::testing::TestWithParam<Case> {};
+
+// FRPI's final region equals the maximum FR region of F*, and its V equals V* of eq. 8 on it.
+TEST_P(FrozenLakeFrpi, FinalRegionIsTheRiskyBellmanRegionAndVIsVStar) {
+  cli::ProblemArgs args;
+  args.model_or_config = "frozen-lake";
+  args.sets = {"map=" + GetParam().map,
+               std::string("slippery=") + (GetParam().slippery ? "true" : "false")};
+  const cli::Problem p = cli::ResolveProblem(args);
+  Progress quiet(false);
+  const SuccessorTable t = cli::BuildTable(p, quiet);
+  const double gamma = p.model->gamma();
+  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
+  FrpiOptions o;
+  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  ASSERT_EQ(r.termination, Termination::kConverged);
+  SweepSummary vs;
+  const auto v_star =
+      SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound, 0, 0, p.solver, &vs);
+  // A policy greedy within v_tie = 2γ b_V (+ rounding) of an evaluation within b_V is within
+  // (v_tie + 2γ b_V)/(1-γ) of optimal; V* itself is within its bound.
+  double vmax = 1;
+  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
+  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    EXPECT_EQ(Classify(r.F[i], r.F_bound), Classify(star.F[i], star.summary.bound))
+        << "state " << i;
+    if (Classify(star.F[i], star.summary.bound) == RegionLabel::kFr) {
+      EXPECT_NEAR(r.V[i], v_star[i], tolV) << "state " << i;
+    }
+    // Without slipping V^π = F^π/γ on the region, so maximising V maximises F: F^π = F*.
+    if (!GetParam().slippery) {
+      EXPECT_NEAR(r.F[i], star.F[i], r.F_bound + star.summary.bound) << "state " << i;
+    }
+  }
+  for (const FrpiIteration& it : r.trace) EXPECT_FALSE(it.change.shrank()) << it.iteration;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMaps, FrozenLakeFrpi,
+                         ::testing::Values(Case{"gym-4x4", true}, Case{"gym-4x4", false},
+                                           Case{"gym-8x8", true}, Case{"gym-8x8", false},
+                                           Case{"frpi-11x11", true}, Case{"frpi-11x11", false}),
+                         [](const auto& info) {
+                           std::string s = info.param.map +
+                                           (info.param.slippery ? "_slippery" : "_not_slippery");
+                           for (char& c : s)
+                             if (c == '-') c = '_';
+                           return s;
+                         });
+
+TEST(Learners, AreDeterministicForAGivenSeed) {
+  ParamSet params = FindModel("frozen-lake").defaults();
+  params.SetAssignment("map=gym-4x4");
+  const auto model = FindModel("frozen-lake").make(params);
+  const auto& tab = dynamic_cast<const TabularModel&>(*model);
+  for (Learner l : {Learner::kPenalty, Learner::kFpi, Learner::kFrpi}) {
+    LearnOptions o;
+    o.learner = l;
+    o.episodes = 300;
+    o.seed = 42;
+    const LearnResult a = Learn(tab, o), b = Learn(tab, o);
+    EXPECT_EQ(a.Q, b.Q) << ToString(l);
+    EXPECT_EQ(a.Qc, b.Qc) << ToString(l);
+    EXPECT_EQ(a.visits, b.visits) << ToString(l);
+    EXPECT_EQ(a.episode_return, b.episode_return) << ToString(l);
+    o.seed = 43;
+    EXPECT_NE(Learn(tab, o).visits, a.visits) << ToString(l) << ": the seed has no effect";
+  }
+}
+
+TEST(Learners, RejectBadOptionsNamingTheValue) {
+  LearnOptions o;
+  o.alpha = 1.5;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("alpha must be in (0, 1], got 1.5"), std::string::npos) << why;
+}
+
+TEST(FrpiCommand, RefusesAPolicyOfTheWrongShapeWithExitTwoAndNoOutput) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "frdp_test_frpi_eval";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // A 3x3 int32 policy for the 4x4 map.
+  const std::string pol = (dir / "policy.npy").string();
+  {
+    std::vector<std::int32_t> p(9, 0);
+    WriteNpy(pol, {3, 3}, p.data());
+  }
+  const std::string out = (dir / "run").string();
+  const std::string cmd = std::string(FRDP_BINARY) +
+                          " frpi frozen-lake --set map=gym-4x4 -q --evaluate " + pol + " -o " +
+                          out + " 2> " + (dir / "err.txt").string();
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_FALSE(fs::exists(out));
+  std::ifstream in(dir / "err.txt");
+  const std::string err((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(err.find("has shape (3, 3), expected the run's grid shape (4, 4)"), std::string::npos)
+      << err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace frdp
+
+namespace frdp {
+namespace {
+
+// ACC on acc-coarse: FRPI's final region equals F*'s and V = V* of eq. 8 on it, with the goal
+// value large enough that every goal-reaching return beats staying put (10 goal_reward/(1-γ)).
+// With the CLI's default v_goal = goal_reward/(1-γ) the final region misses 28 of 15831
+// boundary nodes (src/frpi/README.md); that is reported, not asserted.
+TEST(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
+  cli::ProblemArgs args;
+  args.model_or_config = "acc";
+  args.grid = "acc-coarse";
+  const cli::Problem p = cli::ResolveProblem(args);
+  Progress quiet(false);
+  const SuccessorTable t = cli::BuildTable(p, quiet);
+  const double gamma = p.model->gamma();
+  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
+  FrpiOptions o;
+  o.evaluation = Evaluation::kDirect;
+  o.goal_value = 10 * p.model->params().Double("goal_reward") / (1 - gamma);
+  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  ASSERT_EQ(r.termination, Termination::kConverged);
+  SweepSummary vs;
+  const auto v_star = SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound,
+                                                    o.goal_value, 0, p.solver, &vs);
+  double vmax = 1;
+  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
+  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  std::int64_t mismatches = 0;
+  double dV = 0;
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    const RegionLabel want = Classify(star.F[i], star.summary.bound);
+    mismatches += Classify(r.F[i], r.F_bound) != want;
+    if (want == RegionLabel::kFr) dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_LE(dV, tolV);
+}
+
+}  // namespace
+}  // namespace frdp
