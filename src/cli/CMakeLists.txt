@@ -8,6 +8,7 @@ add_executable(frdp
   cmd_check.cpp
   cmd_verify.cpp
   figures.cpp
+  cmd_frpi.cpp
 )
 target_include_directories(frdp PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(frdp PRIVATE frdp_core frdp_plots frdp_check frdp_verify CLI11::CLI11)

@@ -11,5 +11,6 @@ void AddListCommands(CLI::App& app, int* exit_code);
 void AddPlotCommand(CLI::App& app, int* exit_code);
 void AddCheckCommand(CLI::App& app, int* exit_code);
 void AddVerifyCommand(CLI::App& app, int* exit_code);
+void AddFrpiCommands(CLI::App& app, int* exit_code);  // frpi, learn
 
 }  // namespace frdp::cli

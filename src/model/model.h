@@ -117,6 +117,8 @@ class TabularModel : public Model {
   virtual bool Violates(std::int64_t s) const = 0;
   /// Rows of characters, one per grid row, for map figures (empty if the model has none).
   virtual std::vector<std::string> map_rows() const { return {}; }
+  /// Start states of an episode (uniform), e.g. FrozenLake's S; empty if the model has none.
+  virtual std::vector<std::int64_t> initial_states() const { return {}; }
 
  protected:
   using Model::Model;
