@@ -207,4 +207,66 @@ std::string MapSvg(const TabularModel& model, const std::vector<double>& F,
   return FrozenLakeFigure(map, v, a, opt);
 }
 
+std::string SnapshotsSvg(const Grid& grid, const SliceSpec& slice,
+                         const std::vector<std::vector<RegionSnapshot>>& rows,
+                         const std::vector<double>& reference, const std::string& reference_label,
+                         const std::string& title) {
+  std::string desc;
+  const Field2D ref = SliceField(grid, reference, slice, &desc);
+  std::vector<Panel> panels;
+  int columns = 1;
+  for (const auto& row : rows) columns = std::max(columns, static_cast<int>(row.size()));
+  for (const auto& row : rows) {
+    for (int k = 0; k < columns; ++k) {
+      Panel p;
+      if (k < static_cast<int>(row.size())) {
+        p.title = row[k].title;
+        PanelLayer region{SliceField(grid, row[k].region, slice, nullptr), {}};
+        region.levels.push_back({0.5, k == 0 ? "region of the snapshot" : "", "#b2182b", false,
+                                 1.4, 0.45, true});
+        p.layers.push_back(region);
+        PanelLayer r{ref, {}};
+        r.levels.push_back({0.5, k == 0 ? reference_label : "", "#111111", true, 1.4, 0.0, true});
+        p.layers.push_back(r);
+      }
+      panels.push_back(p);
+    }
+  }
+  SmallMultiplesOptions opt;
+  opt.title = title;
+  opt.subtitle = desc.empty() ? "" : "slice: " + desc;
+  opt.columns = columns;
+  return SmallMultiples(panels, opt);
+}
+
+std::string RegionSizeSvg(const std::vector<SizeCurve>& curves, double reference_count,
+                          const std::string& reference_label, const std::string& title,
+                          const std::string& frpi_evaluation) {
+  std::vector<Series> series;
+  double x_max = 1;
+  for (const auto& c : curves) {
+    Series s;
+    s.label = c.label;
+    s.x = c.sweeps;
+    s.y = c.count;
+    s.markers = true;
+    for (double x : c.sweeps) x_max = std::max(x_max, x);
+    series.push_back(s);
+  }
+  Series ref;
+  ref.label = reference_label;
+  ref.x = {0, x_max};
+  ref.y = {reference_count, reference_count};
+  ref.dashed = true;
+  ref.color = "#111111";
+  series.push_back(ref);
+  LineChartOptions opt;
+  opt.title = title;
+  if (frpi_evaluation.find("direct") != std::string::npos)
+    opt.subtitle = "FRPI evaluates each policy by a direct solve, counted as one sweep";
+  opt.x_label = "sweeps (operator applications)";
+  opt.y_label = "nodes in the region";
+  return LineChart(series, opt);
+}
+
 }  // namespace frdp::plots

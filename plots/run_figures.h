@@ -57,4 +57,27 @@ std::string ConvergenceSvg(const std::vector<double>& change, const std::string&
 std::string MapSvg(const TabularModel& model, const std::vector<double>& F,
                    const std::vector<std::int32_t>& policy, const std::string& title);
 
+/// One region snapshot: node labels (or any field whose {v > 0.5} is the region) and a title.
+struct RegionSnapshot {
+  std::string title;
+  std::vector<double> region;  // grid.size() values, 1 inside
+};
+
+/// Small multiples of region snapshots (the paper's Figs. 7–8, exact): one panel per
+/// snapshot, its region filled, with the reference region (e.g. F* > bound) drawn dashed in
+/// every panel. Rows are the snapshot lists given (e.g. FRPI iterations, FPI sweeps).
+std::string SnapshotsSvg(const Grid& grid, const SliceSpec& slice,
+                         const std::vector<std::vector<RegionSnapshot>>& rows,
+                         const std::vector<double>& reference, const std::string& reference_label,
+                         const std::string& title);
+
+/// Region size against sweeps: one series per named curve (x: sweeps, y: node count).
+struct SizeCurve {
+  std::string label;
+  std::vector<double> sweeps, count;
+};
+std::string RegionSizeSvg(const std::vector<SizeCurve>& curves, double reference_count,
+                          const std::string& reference_label, const std::string& title,
+                          const std::string& frpi_evaluation = "");
+
 }  // namespace frdp::plots

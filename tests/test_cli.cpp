@@ -160,6 +160,19 @@ TEST_F(Cli, PlotDrawsSlicesAndProjectionsOfHigherDimensionalRuns) {
   EXPECT_FALSE(fs::exists(Out("fig3")));
 }
 
+TEST_F(Cli, PlotOfAnFrpiRunDrawsIterationsAgainstFpiAndRegionSizes) {
+  ASSERT_EQ(Frdp("frpi acc --grid acc-coarse -q --out " + Out("f")).code, 0);
+  const CliResult r = Frdp("plot " + Out("f") + " --out " + Out("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  ExpectRendersCleanly(Out("fig/frpi_vs_fpi.svg"));
+  ExpectRendersCleanly(Out("fig/region_sizes.svg"));
+  std::ifstream in(Out("fig/frpi_vs_fpi.svg"));
+  const std::string svg((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(svg.find("FRPI iteration 0"), std::string::npos);
+  EXPECT_NE(svg.find("FPI sweep 1:"), std::string::npos);
+  EXPECT_NE(svg.find("maximum FR region"), std::string::npos);
+}
+
 TEST_F(Cli, UnknownModelIsRefusedWithTheKnownNames) {
   ExpectRefused("solve acd", "unknown model 'acd' (known: acc, quad-hover");
 }
