@@ -173,6 +173,28 @@ TEST_F(Cli, PlotOfAnFrpiRunDrawsIterationsAgainstFpiAndRegionSizes) {
   EXPECT_NE(svg.find("maximum FR region"), std::string::npos);
 }
 
+// Issue 5's third must-show: the tabular learners' exported regions check against the exact
+// F* with a report. Without slip, a learned region can only be wrong by missing states: a
+// state that Q-learning labels FR was reached from safely, so none is truly infeasible.
+TEST_F(Cli, FrozenLakeLearnersRegionsCheckAgainstTheExactFStar) {
+  ASSERT_EQ(Frdp("solve frozen-lake --set map=gym-4x4 --set slippery=false -q --out " + Out("truth")).code, 0);
+  for (const char* learner : {"penalty", "fpi", "frpi"}) {
+    const std::string dir = Out(std::string("learn-") + learner);
+    const CliResult l = Frdp(std::string("learn frozen-lake --learner ") + learner +
+                             " --episodes 5000 --seed 7 --set map=gym-4x4 --set slippery=false -o " + dir);
+    ASSERT_EQ(l.code, 0) << l.output;
+    const CliResult c = Frdp("check --truth " + Out("truth") + " --learned " + dir +
+                             "/region.npy --report " + dir + "/check.json -q");
+    ASSERT_EQ(c.code, 0) << learner << ": " << c.output;
+    std::ifstream in(dir + "/check.json");
+    const nlohmann::json rep = nlohmann::json::parse(in);
+    const double iou = rep["metrics"]["iou"].get<double>();
+    EXPECT_GT(iou, 0.0) << learner;
+    EXPECT_LE(iou, 1.0) << learner;
+    EXPECT_EQ(rep["metrics"]["unsafe_inclusion"].get<double>(), 0.0) << learner;
+  }
+}
+
 TEST_F(Cli, UnknownModelIsRefusedWithTheKnownNames) {
   ExpectRefused("solve acd", "unknown model 'acd' (known: acc, quad-hover");
 }
