@@ -3,6 +3,7 @@
 // flow), the γ-contraction property, agreement of Jacobi, Gauss–Seidel and the direct
 // UMFPACK solve within their certified bounds, and the ACC braking condition.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -258,6 +259,21 @@ TEST(RiskyBellman, JacobiAndGaussSeidelAgreeWithinTheirBounds) {
   EXPECT_LE(s.summary.residual, 1e-9);
   const double tol = j.summary.bound + s.summary.bound;
   for (std::int64_t i = 0; i < t.num_nodes; ++i) ASSERT_NEAR(j.F[i], s.F[i], tol) << i;
+}
+
+TEST(RiskyBellman, ResultsAreBitwiseIdenticalForOneAndTwoThreads) {
+  const auto model = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *model);
+  const SuccessorTable t = TableOf(*model, &g);
+  for (Method m : {Method::kGaussSeidel, Method::kJacobi}) {
+    omp_set_num_threads(1);
+    const FrSolution one = Solve(t, model->gamma(), m);
+    omp_set_num_threads(2);
+    const FrSolution two = Solve(t, model->gamma(), m);
+    EXPECT_EQ(one.summary.sweeps, two.summary.sweeps);
+    EXPECT_EQ(one.F, two.F) << ToString(m);
+    EXPECT_EQ(one.policy, two.policy);
+  }
 }
 
 TEST(FrOperator, DirectUmfpackSolveMatchesIterationWithinTheBound) {

@@ -22,30 +22,34 @@ enum class Semantics { kExpected, kSure };
 std::string ToString(Semantics);
 Semantics ParseSemantics(const std::string&);
 
-/// Q(x, u) for node `i`, action `a`; F has num_nodes + 2 entries (sinks last).
-inline double QValue(const SuccessorTable& t, const double* F, std::int64_t i, int a,
-                     Semantics sem) {
+/// Q(x, u) for node `i`, action `a`, reading values through `F(j)` (j a node or sink index).
+template <typename Reader>
+inline double QValueRead(const SuccessorTable& t, const Reader& F, std::int64_t i, int a,
+                         Semantics sem) {
   const std::int64_t e = t.Entry(i, a);
   const std::int32_t* idx = &t.idx[e];
   const double* w = &t.w[e];
   if (sem == Semantics::kExpected) {
     double q = 0;
-    for (int k = 0; k < t.K; ++k) q += w[k] * F[idx[k]];
+    for (int k = 0; k < t.K; ++k) q += w[k] * F(idx[k]);
     return q;
   }
   double q = 1.0;
-  for (int k = 0; k < t.K; ++k)
-    if (w[k] > 0 && F[idx[k]] < q) q = F[idx[k]];
+  for (int k = 0; k < t.K; ++k) {
+    const double f = F(idx[k]);
+    if (w[k] > 0 && f < q) q = f;
+  }
   return q;
 }
 
 /// max_u Q(x, u) over actions, and the first maximising action.
-inline double MaxQ(const SuccessorTable& t, const double* F, std::int64_t i, Semantics sem,
-                   int* best) {
-  double q = QValue(t, F, i, 0, sem);
+template <typename Reader>
+inline double MaxQRead(const SuccessorTable& t, const Reader& F, std::int64_t i, Semantics sem,
+                       int* best) {
+  double q = QValueRead(t, F, i, 0, sem);
   int b = 0;
   for (int a = 1; a < t.num_actions; ++a) {
-    const double qa = QValue(t, F, i, a, sem);
+    const double qa = QValueRead(t, F, i, a, sem);
     if (qa > q) {
       q = qa;
       b = a;
@@ -53,6 +57,18 @@ inline double MaxQ(const SuccessorTable& t, const double* F, std::int64_t i, Sem
   }
   if (best) *best = b;
   return q;
+}
+
+/// Q(x, u) for node `i`, action `a`; F has num_nodes + 2 entries (sinks last).
+inline double QValue(const SuccessorTable& t, const double* F, std::int64_t i, int a,
+                     Semantics sem) {
+  return QValueRead(t, [F](std::int32_t j) { return F[j]; }, i, a, sem);
+}
+
+/// max_u Q(x, u) over actions, and the first maximising action.
+inline double MaxQ(const SuccessorTable& t, const double* F, std::int64_t i, Semantics sem,
+                   int* best) {
+  return MaxQRead(t, [F](std::int32_t j) { return F[j]; }, i, sem, best);
 }
 
 /// out = D* F (Jacobi application) on every node, sinks copied; returns ‖out - F‖∞.

@@ -37,8 +37,24 @@ bool SolverOptions::IsValid(std::string* why) const {
 
 namespace {
 
-// Shared iteration for D* and D^π. `value(F, i)` is γ·Q at node i for the operator;
-// `jacobi(F, out)` applies the operator to all nodes and returns the change.
+// Block Gauss–Seidel: the free nodes are cut into kGsBlocks contiguous blocks (a number that
+// does not depend on the thread count, so results are identical for any number of threads).
+// Within a block the update is in place, node by node, as in Gauss–Seidel; values of other
+// blocks are read from the previous sweep. Blocks run in parallel.
+constexpr int kGsBlocks = 16;
+constexpr std::int64_t kMinNodesPerBlock = 1024;  // smaller problems: one block, plain GS
+
+// Reads node j from the in-place array if j is in the current block, else from the snapshot.
+struct BlockReader {
+  const double* current;
+  const double* previous;
+  std::int64_t lo, hi;
+  double operator()(std::int32_t j) const { return (j >= lo && j < hi) ? current[j] : previous[j]; }
+};
+
+// Shared iteration for D* and D^π. `value(read, i)` is γ·Q at node i for the operator,
+// reading values through `read(j)`; `jacobi(F, out)` applies the operator to all nodes and
+// returns the change.
 template <typename NodeValue, typename JacobiApply>
 FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& opt,
                    Progress& progress, const std::string& what, NodeValue value,
@@ -49,7 +65,16 @@ FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& o
   const auto start = std::chrono::steady_clock::now();
   FrSolution s;
   SolveSummary& sum = s.summary;
-  std::vector<double> F = t.InitialValues(), next;
+  std::vector<double> F = t.InitialValues(), next, previous;
+  // Block boundaries: chunk k of the free-node list covers nodes [node_lo[k], node_lo[k+1]).
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const int blocks = nf >= kGsBlocks * kMinNodesPerBlock ? kGsBlocks : 1;
+  std::vector<std::int64_t> chunk(blocks + 1), node_lo(blocks + 1);
+  for (int b = 0; b <= blocks; ++b) {
+    chunk[b] = nf * b / blocks;
+    node_lo[b] = b == blocks ? t.num_nodes + 2 : (nf ? t.free_nodes[chunk[b]] : 0);
+  }
+  if (blocks == 1) node_lo[0] = 0;
   progress.Begin(what);
   double certify_below = opt.tol;  // GS: certify when the sweep change drops below this
   while (sum.sweeps < opt.max_sweeps) {
@@ -67,10 +92,16 @@ FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& o
       }
     } else {
       change = 0;
-      for (std::int64_t i : t.free_nodes) {
-        const double v = value(F.data(), i);
-        change = std::max(change, std::abs(v - F[i]));
-        F[i] = v;
+      previous = F;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : change)
+      for (int b = 0; b < blocks; ++b) {
+        const BlockReader read{F.data(), previous.data(), node_lo[b], node_lo[b + 1]};
+        for (std::int64_t k = chunk[b]; k < chunk[b + 1]; ++k) {
+          const std::int64_t i = t.free_nodes[k];
+          const double v = value(read, i);
+          change = std::max(change, std::abs(v - previous[i]));
+          F[i] = v;
+        }
       }
       ++sum.sweeps;
       sum.history.push_back(change);
@@ -115,7 +146,7 @@ FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const Solver
   const Semantics sem = opt.semantics;
   FrSolution s = Iterate(
       t, gamma, opt, progress, "risky Bellman " + ToString(opt.method),
-      [&](const double* F, std::int64_t i) { return gamma * MaxQ(t, F, i, sem, nullptr); },
+      [&](const auto& read, std::int64_t i) { return gamma * MaxQRead(t, read, i, sem, nullptr); },
       [&](const std::vector<double>& F, std::vector<double>& out) {
         return ApplyRiskyBellman(t, gamma, F, out, sem);
       });
@@ -136,7 +167,9 @@ FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
   const Semantics sem = opt.semantics;
   FrSolution s = Iterate(
       t, gamma, opt, progress, "FR operator " + ToString(opt.method),
-      [&](const double* F, std::int64_t i) { return gamma * QValue(t, F, i, policy[i], sem); },
+      [&](const auto& read, std::int64_t i) {
+        return gamma * QValueRead(t, read, i, policy[i], sem);
+      },
       [&](const std::vector<double>& F, std::vector<double>& out) {
         return ApplyFrOperator(t, gamma, policy, F, out, sem);
       });

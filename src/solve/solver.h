@@ -1,7 +1,10 @@
 // Fixed-point solvers for F* (risky Bellman, paper eq. 9) and F^π (FR region
 // identification, paper Alg. 1) on a successor table.
 //
-// Jacobi: F_{k+1} = D F_k. Gauss–Seidel: the same update in place, node by node.
+// Jacobi: F_{k+1} = D F_k. Gauss–Seidel: the same update in place, node by node, in 16
+// contiguous blocks of the free nodes that run in parallel (within a block in place, across
+// blocks from the previous sweep; the block count does not depend on the thread count, so
+// results are bitwise identical for any number of threads; small problems use one block).
 // Stopping: the sweep stops once the certified residual r = ‖F - D F‖∞ ≤ tol. The solver
 // returns D F (one last Jacobi application of the operator to the final sweep) so that the
 // a-posteriori bound ‖D F - F*‖∞ ≤ γ/(1-γ) · r holds for exactly the array it returns
