@@ -2,8 +2,10 @@
 // (max over actions), and interpolation stencils. Run: build/bench/frdp_bench
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 
+#include "dynamics/integrator.h"
 #include "dynamics/successors.h"
 #include "model/registry.h"
 #include "solve/operators.h"
@@ -27,6 +29,39 @@ void BM_AccSuccessors(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * g.size() * acc.num_actions());
 }
 BENCHMARK(BM_AccSuccessors)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond);
+
+// Quadrotor hover successors on a 6-D grid (simplex stencils): pairs per second, and the
+// largest deviation of the successor states from a tight-tolerance (rtol 1e-13) reference,
+// in state units, as a counter.
+void BM_QuadHoverSuccessors(benchmark::State& state) {
+  const auto model = MakeModel("quad-hover", FindModel("quad-hover").defaults());
+  const auto& quad = dynamic_cast<const ContinuousModel&>(*model);
+  const int n = static_cast<int>(state.range(0));
+  std::vector<Axis> axes;
+  for (const StateAxis& a : quad.state()) axes.push_back({a.name, a.unit, a.lo, a.hi, n, a.periodic});
+  const Grid g(axes, Interpolation::kSimplex);
+  Progress quiet(false);
+  for (auto _ : state) {
+    SuccessorTable t = BuildSuccessors(quad, g, {}, quiet);
+    benchmark::DoNotOptimize(t.idx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * g.size() * quad.num_actions());
+  // Accuracy against a tight reference on a sample of (state, action) pairs.
+  FlowIntegrator normal(quad, {}), tight(quad, {1e-13, 1e-15});
+  std::mt19937 rng(3);
+  double dev = 0;
+  std::vector<double> x(6), y1(6), y2(6);
+  for (int k = 0; k < 2000; ++k) {
+    for (int d = 0; d < 6; ++d)
+      x[d] = std::uniform_real_distribution<double>(axes[d].lo, axes[d].hi)(rng);
+    const auto& u = quad.actions()[k % quad.num_actions()];
+    normal.Step(x.data(), u.data(), quad.dt(), y1.data());
+    tight.Step(x.data(), u.data(), quad.dt(), y2.data());
+    for (int d = 0; d < 6; ++d) dev = std::max(dev, std::abs(y1[d] - y2[d]));
+  }
+  state.counters["max_dev_vs_rtol1e-13"] = dev;
+}
+BENCHMARK(BM_QuadHoverSuccessors)->Arg(9)->Arg(11)->Unit(benchmark::kMillisecond);
 
 void BM_AccRiskyBellmanSweep(benchmark::State& state) {
   const auto model = MakeModel("acc", FindModel("acc").defaults());
