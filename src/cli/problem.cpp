@@ -12,6 +12,7 @@
 #include "io/run_dir.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
+#include "models/file_model.h"
 
 namespace fs = std::filesystem;
 
@@ -91,12 +92,24 @@ T Get(const toml::table& t, const char* key, T def, const std::string& where) {
   return *node.template value<T>();
 }
 
+// A config's `model = "path.toml"`: the path as given, else relative to the config's directory.
+std::string ModelFilePath(const std::string& model, const std::string& config_path) {
+  if (fs::is_regular_file(model)) return model;
+  const fs::path beside = fs::path(config_path).parent_path() / model;
+  FRDP_THROW_UNLESS(fs::is_regular_file(beside),
+                    Str(config_path, ": model file '", model, "' not found (neither as given nor in ",
+                        fs::path(config_path).parent_path().string(), ")"));
+  return beside.string();
+}
+
 }  // namespace
 
 Problem ResolveProblem(const ProblemArgs& args) {
   Problem p;
   toml::table config;
   std::string model_name = args.model_or_config;
+  // A .toml argument is a model file if it has [[state]] tables, else a config file.
+  std::shared_ptr<const models::ModelFile> model_file;
   if (args.model_or_config.ends_with(".toml")) {
     p.config_path = args.model_or_config;
     FRDP_THROW_UNLESS(fs::is_regular_file(p.config_path),
@@ -107,15 +120,25 @@ Problem ResolveProblem(const ProblemArgs& args) {
       throw UserError(Str(p.config_path, ":", e.source().begin.line, ":", e.source().begin.column,
                           ": malformed TOML: ", e.description()));
     }
-    CheckKeys(config, p.config_path,
-              {"model", "grid", "out", "params", "solver", "integrator"});
-    const auto m = config["model"].value<std::string>();
-    FRDP_THROW_UNLESS(m.has_value(), Str(p.config_path, ": needs model = \"NAME\""));
-    model_name = *m;
+    if (models::IsModelFile(config)) {
+      model_file = models::ReadModelFile(p.config_path);
+      p.config_path.clear();
+      config = toml::table{};
+    } else {
+      CheckKeys(config, p.config_path,
+                {"model", "grid", "out", "params", "solver", "integrator"});
+      const auto m = config["model"].value<std::string>();
+      FRDP_THROW_UNLESS(m.has_value(), Str(p.config_path,
+                                           ": needs model = \"NAME\" (or [[state]] tables, if it "
+                                           "is meant as a model file)"));
+      model_name = *m;
+      if (model_name.ends_with(".toml"))
+        model_file = models::ReadModelFile(ModelFilePath(model_name, p.config_path));
+    }
   }
 
   // Model parameters: defaults, then the config's [params], then --set.
-  const ModelEntry& entry = FindModel(model_name);
+  const ModelEntry entry = model_file ? model_file->entry() : FindModel(model_name);
   ParamSet params = entry.defaults();
   if (const toml::table* t = config["params"].as_table()) {
     params.SetFromToml(*t, p.config_path + " [params]");
@@ -137,8 +160,15 @@ Problem ResolveProblem(const ProblemArgs& args) {
   } else if (const toml::table* gt = config["grid"].as_table()) {
     p.grid = GridFromToml(*gt, *p.model, "inline", p.config_path + " [grid]");
     p.grid_source = p.config_path + " [grid]";
+  } else if (model_file && model_file->grid() && !config["grid"]) {
+    const toml::table& gt = *model_file->grid();
+    p.grid = GridFromToml(gt, *p.model, gt["name"].value_or(std::string("inline")),
+                          model_file->path() + " [grid]");
+    p.grid_source = model_file->path() + " [grid]";
   } else {
     const std::string g = config["grid"].value_or(p.model->default_grid());
+    FRDP_THROW_UNLESS(!g.empty(), Str("model '", p.model->name(),
+                                      "' has no [grid] and no default_grid; give --grid"));
     p.grid = LoadGrid(g, *p.model);
     p.grid_source = g;
   }
@@ -170,6 +200,8 @@ Problem ResolveProblem(const ProblemArgs& args) {
   if (!args.max_memory.empty()) p.successors.memory_limit = ParseBytes(args.max_memory);
   FRDP_THROW_UNLESS(args.threads >= 0, Str("--threads must be >= 0, got ", args.threads));
   if (args.threads > 0) omp_set_num_threads(args.threads);
+  // A file model's expressions must be finite at every node (named if not).
+  models::CheckFileModelAtNodes(*p.model, p.grid);
 
   p.out = !args.out.empty() ? args.out
                             : config["out"].value_or(
@@ -194,7 +226,13 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
   try {
     Problem p;
     const std::string name = j.at("model").at("name").get<std::string>();
-    const ModelEntry& entry = FindModel(name);
+    // A file model is rebuilt from the text recorded in the run, not from the file, which
+    // may have changed since.
+    std::shared_ptr<const models::ModelFile> model_file;
+    if (j.at("model").contains("file_text"))
+      model_file = models::ParseModelFile(j.at("model").at("file_text").get<std::string>(),
+                                          j.at("model").at("file").get<std::string>());
+    const ModelEntry entry = model_file ? model_file->entry() : FindModel(name);
     ParamSet params = entry.defaults();
     params.SetFromJson(j.at("model").at("params"), where);
     p.model = entry.make(params);
@@ -253,6 +291,10 @@ nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
                 {"kind", m.kind() == Model::Kind::kTabular ? "tabular" : "continuous"},
                 {"description", m.description()},
                 {"params", m.params().ToJson()}};
+  if (const models::ModelFile* f = models::FileOf(m)) {
+    model["file"] = f->path();
+    model["file_text"] = f->text();
+  }
   if (!p.config_path.empty()) j["config"] = p.config_path;
   j["model"] = model;
   json axes = json::array();
