@@ -215,4 +215,66 @@ TEST_F(Cli, ModelsAndGridsAreListed) {
     EXPECT_NE(g.output.find(name), std::string::npos) << name;
 }
 
+// Model files (issue 8): `frdp solve path/to/model.toml` treats a file model like a
+// built-in one, and its runs reload from the text result.json records.
+std::string Example(const std::string& name) {
+  return std::string(FRDP_SOURCE_DIR) + "/models/examples/" + name;
+}
+
+TEST_F(Cli, SolveTreatsAModelFileLikeABuiltInModelAndRunsReloadWithoutTheFile) {
+  const std::string model = Out("my-unicycle.toml");
+  fs::copy_file(Example("unicycle.toml"), model);
+  const CliResult r = Frdp("solve " + model + " -q --out " + Out("u"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(Out("u/result.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["model"]["name"], "unicycle");
+  EXPECT_EQ(j["model"]["file"], model);
+  EXPECT_NE(j["model"]["file_text"].get<std::string>().find("[dynamics]"), std::string::npos);
+  EXPECT_EQ(j["grid"]["name"], "unicycle-coarse");  // the file's inline [grid]
+  EXPECT_EQ(j["grid"]["axes"][2]["periodic"], true);
+  EXPECT_EQ(j["integrator"]["drift_free_axes"], nlohmann::json::array({0, 1}));
+  EXPECT_GT(j["sets"]["fr"]["count"].get<std::int64_t>(), 0);
+  EXPECT_GT(j["sets"]["infeasible"]["count"].get<std::int64_t>(), 0);
+  // The model file is gone: `frdp plot` rebuilds the model from result.json.
+  fs::remove(model);
+  const CliResult p = Frdp("plot " + Out("u") + " --slice theta=1.57 --out " + Out("fig"));
+  ASSERT_EQ(p.code, 0) << p.output;
+  ExpectRendersCleanly(Out("u/figures/F.svg"));
+  ExpectRendersCleanly(Out("fig/F.svg"));
+}
+
+TEST_F(Cli, ConfigFileMayNameAModelFileBesideIt) {
+  fs::create_directories(Out("cfg/m"));
+  fs::copy_file(Example("acc.toml"), Out("cfg/m/acc.toml"));
+  std::ofstream(Out("cfg/run.toml"))
+      << "model = \"m/acc.toml\"\n[grid]\n[[grid.axis]]\nname = \"ds\"\n"
+         "n = 41\n[[grid.axis]]\nname = \"dv\"\nn = 21\n"
+         "[params]\nu_max = 2.0\n";
+  const CliResult r =
+      Frdp("solve " + Out("cfg/run.toml") + " -q --set num_actions=5 --out " + Out("c"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(Out("c/result.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["grid"]["axes"][0]["n"], 41);
+  EXPECT_EQ(j["model"]["params"]["u_max"], 2.0);
+  EXPECT_EQ(j["actions"], nlohmann::json::parse("[[-2.0], [-1.0], [0.0], [1.0], [2.0]]"));
+  EXPECT_EQ(j["model"]["file"], Out("cfg/m/acc.toml"));
+}
+
+TEST_F(Cli, ModelFileWithANaNAtANodeIsRefusedNamingTheNode) {
+  ExpectRefused(
+      std::string("solve ") + FRDP_TEST_DATA_DIR + "/model-nan.toml",
+      "model-nan.toml:21: [dynamics] q = \"u*sqrt(p)\" is NaN at the grid node (p = -1, q = -1) "
+      "with action (u = -1)");
+}
+
+TEST_F(Cli, ModelFileWithAnUnknownSymbolIsRefusedWithFileAndLine) {
+  ExpectRefused(
+      std::string("solve ") + FRDP_TEST_DATA_DIR + "/model-unknown-symbol.toml",
+      "model-unknown-symbol.toml:20: [dynamics] q = \"u*sqrt(abs(pp))\": unknown symbol 'pp'");
+  ExpectRefused("solve " + Example("acc.toml") + " --set u_max=-1",
+                "input 'u' has lo = 1 above hi = -1");
+}
+
 }  // namespace

@@ -1,7 +1,7 @@
 // The model contract, one suite instantiated for every registered continuous model
 // (like OMPL's StateSpace::sanityChecks): finite f, h, r over the default box; drift-free
 // axes really do not enter f; the flow commutes with translations along them; the default
-// grid matches the state.
+// grid matches the state. Model files (models/examples/*.toml) are held to the same contract.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +11,7 @@
 #include "dynamics/integrator.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
+#include "models/file_model.h"
 
 namespace frdp {
 namespace {
@@ -18,7 +19,12 @@ namespace {
 class ContinuousModelContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    model_ = MakeModel(GetParam(), FindModel(GetParam()).defaults());
+    if (GetParam().ends_with(".toml")) {
+      file_ = models::ReadModelFile(std::string(FRDP_SOURCE_DIR) + "/" + GetParam());
+      model_ = file_->entry().make(file_->entry().defaults());
+    } else {
+      model_ = MakeModel(GetParam(), FindModel(GetParam()).defaults());
+    }
     m_ = dynamic_cast<const ContinuousModel*>(model_.get());
     ASSERT_NE(m_, nullptr);
   }
@@ -27,6 +33,7 @@ class ContinuousModelContract : public ::testing::TestWithParam<std::string> {
     for (const StateAxis& a : m_->state()) x.push_back(std::uniform_real_distribution<double>(a.lo, a.hi)(rng));
     return x;
   }
+  std::shared_ptr<const models::ModelFile> file_;
   std::unique_ptr<Model> model_;
   const ContinuousModel* m_ = nullptr;
 };
@@ -86,7 +93,9 @@ TEST_P(ContinuousModelContract, FlowCommutesWithTranslationsAlongDriftFreeAxes) 
 }
 
 TEST_P(ContinuousModelContract, DefaultGridMatchesTheState) {
-  const Grid g = LoadGrid(m_->default_grid(), *m_);
+  // A model file's inline [grid] is its default.
+  const Grid g = file_ && file_->grid() ? GridFromToml(*file_->grid(), *m_, "inline", GetParam())
+                                        : LoadGrid(m_->default_grid(), *m_);
   const auto s = m_->state();
   ASSERT_EQ(g.dim(), static_cast<int>(s.size()));
   for (int d = 0; d < g.dim(); ++d) {
@@ -97,6 +106,9 @@ TEST_P(ContinuousModelContract, DefaultGridMatchesTheState) {
 
 INSTANTIATE_TEST_SUITE_P(Models, ContinuousModelContract,
                          ::testing::Values("acc", "quad-hover", "quad-track"));
+INSTANTIATE_TEST_SUITE_P(ModelFiles, ContinuousModelContract,
+                         ::testing::Values("models/examples/acc.toml",
+                                           "models/examples/unicycle.toml"));
 
 TEST(Params, UnknownParameterIsNamedWithTheKnownOnes) {
   ParamSet p = FindModel("acc").defaults();
