@@ -6,6 +6,7 @@
 
 #include "dynamics/successors.h"
 #include "model/registry.h"
+#include "models/file_model.h"
 #include "solve/operators.h"
 
 namespace frdp {
@@ -27,6 +28,37 @@ void BM_AccSuccessors(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * g.size() * acc.num_actions());
 }
 BENCHMARK(BM_AccSuccessors)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond);
+
+// The same successor building for the ACC written as a model file (models/examples/acc.toml):
+// what evaluating muparser expressions instead of compiled code costs (issue 8: at most 3x).
+// Arg 1: the file as shipped (f, h, r expressions; the goal box a native shape). Arg 2:
+// every function an expression (the goal as `where = "abs(ds) <= goal_ds && ..."`).
+void BM_AccFileSuccessors(benchmark::State& state) {
+  const std::string path = std::string(FRDP_SOURCE_DIR) + "/models/examples/acc.toml";
+  std::string text = models::ReadModelFile(path)->text();
+  if (state.range(1) == 2) {
+    const size_t at = text.find("inside_box = { ds = [");
+    text.replace(at, text.find('\n', at) - at,
+                 "where = \"abs(ds) <= goal_ds && abs(dv) <= goal_dv\"");
+  }
+  const auto file = models::ParseModelFile(text, path);
+  const auto model = file->entry().make(file->entry().defaults());
+  const auto& acc = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g =
+      AccGrid(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2 + 1);
+  Progress quiet(false);
+  for (auto _ : state) {
+    SuccessorTable t = BuildSuccessors(acc, g, {}, quiet);
+    benchmark::DoNotOptimize(t.idx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * g.size() * acc.num_actions());
+}
+BENCHMARK(BM_AccFileSuccessors)
+    ->Args({201, 1})
+    ->Args({201, 2})
+    ->Args({1001, 1})
+    ->Args({1001, 2})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_AccRiskyBellmanSweep(benchmark::State& state) {
   const auto model = MakeModel("acc", FindModel("acc").defaults());

@@ -96,9 +96,10 @@ T Get(const toml::table& t, const char* key, T def, const std::string& where) {
 std::string ModelFilePath(const std::string& model, const std::string& config_path) {
   if (fs::is_regular_file(model)) return model;
   const fs::path beside = fs::path(config_path).parent_path() / model;
-  FRDP_THROW_UNLESS(fs::is_regular_file(beside),
-                    Str(config_path, ": model file '", model, "' not found (neither as given nor in ",
-                        fs::path(config_path).parent_path().string(), ")"));
+  FRDP_THROW_UNLESS(
+      fs::is_regular_file(beside),
+      Str(config_path, ": model file '", model, "' not found (neither as given nor in ",
+          fs::path(config_path).parent_path().string(), ")"));
   return beside.string();
 }
 
@@ -125,8 +126,7 @@ Problem ResolveProblem(const ProblemArgs& args) {
       p.config_path.clear();
       config = toml::table{};
     } else {
-      CheckKeys(config, p.config_path,
-                {"model", "grid", "out", "params", "solver", "integrator"});
+      CheckKeys(config, p.config_path, {"model", "grid", "out", "params", "solver", "integrator"});
       const auto m = config["model"].value<std::string>();
       FRDP_THROW_UNLESS(m.has_value(), Str(p.config_path,
                                            ": needs model = \"NAME\" (or [[state]] tables, if it "

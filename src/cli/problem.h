@@ -16,6 +16,10 @@
 //   [integrator]
 //   rtol = 1e-10
 //   atol = 1e-12
+//
+// A .toml argument with [[state]] tables is a model file instead (models/file_model.h,
+// models/examples/README.md), solved like a built-in model; a config's model may name one:
+// model = "models/examples/acc.toml" (as given, else relative to the config's directory).
 #pragma once
 
 #include <memory>
