@@ -29,3 +29,4 @@ add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frd
 add_frdp_test(test_frpi SOURCES test_frpi.cpp ${PROJECT_SOURCE_DIR}/src/cli/problem.cpp
   LIBS frdp_core CLI11::CLI11)
 target_include_directories(test_frpi PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_frdp_test(test_file_model SOURCES test_file_model.cpp LIBS frdp_core)
