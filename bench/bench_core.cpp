@@ -29,7 +29,7 @@ void BM_AccSuccessors(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * g.size() * acc.num_actions());
 }
-BENCHMARK(BM_AccSuccessors)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AccSuccessors)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Quadrotor hover successors on a 6-D grid (simplex stencils): pairs per second, and the
 // largest deviation of the successor states from a tight-tolerance (rtol 1e-13) reference,
@@ -62,7 +62,7 @@ void BM_QuadHoverSuccessors(benchmark::State& state) {
   }
   state.counters["max_dev_vs_rtol1e-13"] = dev;
 }
-BENCHMARK(BM_QuadHoverSuccessors)->Arg(9)->Arg(11)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QuadHoverSuccessors)->Arg(9)->Arg(11)->Unit(benchmark::kMillisecond)->UseRealTime();
 // The same successor building for the ACC written as a model file (models/examples/acc.toml):
 // what evaluating muparser expressions instead of compiled code costs (issue 8: at most 3x).
 // Arg 1: the file as shipped (f, h, r expressions; the goal box a native shape). Arg 2:
@@ -108,7 +108,21 @@ void BM_AccRiskyBellmanSweep(benchmark::State& state) {
   const double bytes = double(t.free_nodes.size()) * t.num_actions * t.K * (4 + 8);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes));
 }
-BENCHMARK(BM_AccRiskyBellmanSweep)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AccRiskyBellmanSweep)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// STREAM triad a = b + 3 c over 3 x 512 MB (OpenMP): the memory bandwidth the sweep is
+// compared against, measured in the same run. Bytes counted as STREAM does (3 x 8 per element).
+void BM_StreamTriad(benchmark::State& state) {
+  const std::size_t n = std::size_t(1) << 26;
+  std::vector<double> a(n, 1.0), b(n, 2.0), c(n, 3.0);
+  for (auto _ : state) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
+    benchmark::DoNotOptimize(a.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * 3 * 8 * n));
+}
+BENCHMARK(BM_StreamTriad)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Stencil(benchmark::State& state) {
   const int dim = static_cast<int>(state.range(0));

@@ -22,6 +22,15 @@ enum class Semantics { kExpected, kSure };
 std::string ToString(Semantics);
 Semantics ParseSemantics(const std::string&);
 
+namespace internal {
+template <int K, typename Reader>
+inline double Dot(const std::int32_t* idx, const double* w, const Reader& F) {
+  double q = 0;
+  for (int k = 0; k < K; ++k) q += w[k] * F(idx[k]);
+  return q;
+}
+}  // namespace internal
+
 /// Q(x, u) for node `i`, action `a`, reading values through `F(j)` (j a node or sink index).
 template <typename Reader>
 inline double QValueRead(const SuccessorTable& t, const Reader& F, std::int64_t i, int a,
@@ -30,9 +39,19 @@ inline double QValueRead(const SuccessorTable& t, const Reader& F, std::int64_t 
   const std::int32_t* idx = &t.idx[e];
   const double* w = &t.w[e];
   if (sem == Semantics::kExpected) {
-    double q = 0;
-    for (int k = 0; k < t.K; ++k) q += w[k] * F(idx[k]);
-    return q;
+    // Fixed-size loops for the common stencil sizes, so the compiler unrolls them.
+    switch (t.K) {
+      case 1: return internal::Dot<1>(idx, w, F);
+      case 3: return internal::Dot<3>(idx, w, F);
+      case 4: return internal::Dot<4>(idx, w, F);
+      case 7: return internal::Dot<7>(idx, w, F);
+      case 8: return internal::Dot<8>(idx, w, F);
+      default: {
+        double q = 0;
+        for (int k = 0; k < t.K; ++k) q += w[k] * F(idx[k]);
+        return q;
+      }
+    }
   }
   double q = 1.0;
   for (int k = 0; k < t.K; ++k) {
