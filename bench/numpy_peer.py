@@ -14,8 +14,10 @@ import scipy.sparse as sp
 
 
 def acc_tables(n0, n1, dt=0.1, gamma=0.99, u_max=1.0, na=21):
-    ds = np.linspace(-10, 10, n0)
-    dv = np.linspace(-5, 5, n1)
+    # frdp's node formula (lo (n-1-i) + hi i) / (n-1): exact ends, symmetric about 0.
+    i0, i1 = np.arange(n0), np.arange(n1)
+    ds = (-10.0 * (n0 - 1 - i0) + 10.0 * i0) / (n0 - 1)
+    dv = (-5.0 * (n1 - 1 - i1) + 5.0 * i1) / (n1 - 1)
     S, V = np.meshgrid(ds, dv, indexing="ij")
     S, V = S.ravel(), V.ravel()
     N = n0 * n1
@@ -75,7 +77,7 @@ def main():
     numpy_ms = 1e3 * float(np.median(times))
 
     bench = os.path.join(args.build, "bench", "frdp_bench")
-    out = subprocess.run([bench, f"--benchmark_filter=BM_AccRiskyBellmanSweep/{n0}$",
+    out = subprocess.run([bench, f"--benchmark_filter=BM_AccRiskyBellmanSweep/{n0}/",
                           "--benchmark_repetitions=5", "--benchmark_format=json"],
                          capture_output=True, text=True, check=True)
     runs = [r for r in json.loads(out.stdout)["benchmarks"] if r.get("aggregate_name") == "median"]

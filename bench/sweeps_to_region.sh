@@ -6,7 +6,7 @@
 #   bench/sweeps_to_region.sh [path/to/frdp]      (about 5 minutes on 2 cores)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-frdp="${1:-$here/../build/src/cli/frdp}"
+frdp="${1:-$here/../build/frdp}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 rows=""

@@ -8,26 +8,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_util.h"
 #include "io/npy.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliResult {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-CliResult Frdp(const std::string& args) {
-  const std::string cmd = std::string(FRDP_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using frdp::test_util::CliResult;
+using frdp::test_util::Frdp;
 
 class Cli : public ::testing::Test {
  protected:
