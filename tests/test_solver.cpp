@@ -11,6 +11,7 @@
 #include <queue>
 #include <random>
 
+#include "common/error.h"
 #include "dynamics/successors.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
@@ -342,6 +343,8 @@ TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
   const Grid g = LoadGrid("acc-coarse", *model);
   const SuccessorTable t = TableOf(*model, &g);
   double x[2], node[2];
+  std::vector<std::int32_t> sidx(t.K);
+  std::vector<double> sw(t.K);
   std::int64_t interpolated = 0;
   double worst = 0;
   for (std::int64_t i : t.free_nodes) {
@@ -349,13 +352,13 @@ TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
     for (int a = 0; a < t.num_actions; ++a) {
       const double u = model->actions()[a][0];
       const double s1 = x[0] + x[1] * 0.1 - u * 0.005, v1 = x[1] - u * 0.1;
-      const std::int64_t e = t.Entry(i, a);
-      if (t.idx[e] >= t.num_nodes && t.w[e] == 1.0) continue;  // sink
+      t.PairStencil(i, a, sidx.data(), sw.data());
+      if (sidx[0] >= t.num_nodes && sw[0] == 1.0) continue;  // sink
       double ps = 0, pv = 0;
       for (int k = 0; k < t.K; ++k) {
-        g.Point(t.idx[e + k], node);
-        ps += t.w[e + k] * node[0];
-        pv += t.w[e + k] * node[1];
+        g.Point(sidx[k], node);
+        ps += sw[k] * node[0];
+        pv += sw[k] * node[1];
       }
       worst = std::max({worst, std::abs(ps - s1), std::abs(pv - v1)});
       ++interpolated;
@@ -363,6 +366,66 @@ TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
   }
   EXPECT_GT(interpolated, 100000);
   EXPECT_LE(worst, 1e-9);
+}
+
+// The translation-invariant storage is an exact re-encoding of the explicit table: for every
+// pair the same class, and the same Q on a random F up to rounding of the weights (1e-12).
+class InvariantStorage : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(InvariantStorage, GivesTheSameQAsTheExplicitTableForEveryPair) {
+  const auto model = Make(GetParam());
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  std::vector<Axis> axes;
+  for (const StateAxis& a : c.state()) axes.push_back({a.name, a.unit, a.lo, a.hi, 7, a.periodic});
+  if (GetParam() == "acc") axes = LoadGrid("acc-coarse", *model).axes();
+  const Grid g(axes, axes.size() > 3 ? Interpolation::kSimplex : Interpolation::kMultilinear);
+  ASSERT_TRUE(InvariantStorageApplies(c, g));
+  Progress quiet(false);
+  SuccessorOptions o;
+  o.storage = TableStorage::kExplicit;
+  const SuccessorTable te = BuildSuccessors(c, g, o, quiet);
+  o.storage = TableStorage::kInvariant;
+  const SuccessorTable ti = BuildSuccessors(c, g, o, quiet);
+  ASSERT_TRUE(ti.invariant);
+  EXPECT_EQ(ti.invariant_fallbacks, 0);
+  EXPECT_EQ(ti.pairs_to_goal, te.pairs_to_goal);
+  EXPECT_EQ(ti.pairs_to_violation, te.pairs_to_violation);
+  EXPECT_EQ(ti.out_of_box_face, te.out_of_box_face);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> F = te.InitialValues();
+  for (std::int64_t i : te.free_nodes) F[i] = u(rng);
+  // Expected semantics: the same weights up to rounding. (Sure semantics takes the minimum
+  // over the entries of positive weight, and the explicit table keeps weights of ~1e-14
+  // that are rounding noise where the invariant one snaps a fraction of < 1e-10 to 0; the
+  // two supports then differ, so it is compared on the solution below only.)
+  double worst = 0;
+  for (std::int64_t i : te.free_nodes)
+    for (int a = 0; a < te.num_actions; ++a)
+      worst = std::max(worst, std::abs(QValue(te, F.data(), i, a, Semantics::kExpected) -
+                                       QValue(ti, F.data(), i, a, Semantics::kExpected)));
+  // Snapping moves a weight by at most 1e-10 per entry, |F| <= 1.
+  EXPECT_LE(worst, ti.K * 2e-10 + 1e-12);
+  const FrSolution se = Solve(te, model->gamma()), si = Solve(ti, model->gamma());
+  for (std::int64_t i = 0; i < te.num_nodes; ++i)
+    ASSERT_NEAR(se.F[i], si.F[i], se.summary.bound + si.summary.bound + 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Successors, InvariantStorage, ::testing::Values("acc", "quad-hover"));
+
+TEST(Successors, InvariantStorageIsRefusedWherePeriodicDriftFreeAxesForbidIt) {
+  const auto model = Make("quad-track");
+  const Grid g = LoadGrid("quad-track-coarse", *model);
+  EXPECT_FALSE(InvariantStorageApplies(dynamic_cast<const ContinuousModel&>(*model), g));
+  SuccessorOptions o;
+  o.storage = TableStorage::kInvariant;
+  Progress quiet(false);
+  try {
+    BuildSuccessors(dynamic_cast<const ContinuousModel&>(*model), g, o, quiet);
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not admit invariant storage"), std::string::npos);
+  }
 }
 
 TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {

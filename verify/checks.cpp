@@ -227,6 +227,8 @@ InvarianceResult CheckInvariance(const SuccessorTable& t, const std::vector<doub
   RequireValues(t, Fpi, "invariance");
   InvarianceResult r;
   const double eps = RoundingEpsilon(t.K);
+  std::vector<std::int32_t> sidx(t.K);
+  std::vector<double> sw(t.K);
   for (std::int64_t i : t.free_nodes) {
     if (!(Fpi[i] > zero_tol)) continue;
     ++r.region_nodes;
@@ -237,10 +239,10 @@ InvarianceResult CheckInvariance(const SuccessorTable& t, const std::vector<doub
       r.worst_node = i;
     }
     if (!(q > eps)) ++r.violations;
-    const std::int64_t e = t.Entry(i, a);
+    t.PairStencil(i, a, sidx.data(), sw.data());
     for (int k = 0; k < t.K; ++k) {
-      const std::int32_t j = t.idx[e + k];
-      if (t.w[e + k] <= 0) continue;
+      const std::int32_t j = sidx[k];
+      if (sw[k] <= 0) continue;
       const bool inside = j == t.goal_sink() ||
                           (j < t.num_nodes && (t.kind[j] == NodeKind::kGoal || Fpi[j] > zero_tol));
       if (!inside) {

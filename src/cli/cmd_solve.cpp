@@ -54,6 +54,7 @@ int RunSolve(const SolveArgs& a) {
   Problem p = ResolveProblem(a.problem);
   RunDir::ValidateTarget(p.out);
   Progress progress(!a.problem.quiet);
+  p.successors.rewards = false;  // F* needs no rewards
   const SuccessorTable table = BuildTable(p, progress);
   const double gamma = p.model->gamma();
   const double cell = p.tabular() ? 1.0 : p.grid.cell_volume();
@@ -68,7 +69,8 @@ int RunSolve(const SolveArgs& a) {
   j["method"] = "risky-bellman";
   j["solver"] = DescribeSolve(p.solver, sol.summary);
   j["sets"] = regions.ToJson();
-  j["memory_estimate_bytes"] = EstimateSolveBytes(p.grid, p.model->num_actions());
+  if (const ContinuousModel* c = p.continuous())
+    j["memory_estimate_bytes"] = EstimateSolveBytes(*c, p.grid, p.successors);
 
   const plots::SliceSpec slice = plots::ParseSlice(p.grid, a.slice, "", false);
   RunDir dir(p.out);

@@ -45,6 +45,9 @@ void AddProblemOptions(CLI::App* cmd, ProblemArgs* a) {
                   "refuse runs whose memory estimate exceeds this (bytes, or with k/M/G suffix); "
                   "default: MemAvailable");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)");
+  cmd->add_option("--table", a->table,
+                  "successor storage: auto (default: translation-invariant where the model's "
+                  "drift-free axes allow it), explicit, invariant");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
 }
 
@@ -198,6 +201,7 @@ Problem ResolveProblem(const ProblemArgs& args) {
   FRDP_THROW_UNLESS(p.successors.integrator.rtol > 0 && p.successors.integrator.atol > 0,
                     "integrator tolerances rtol and atol must be > 0");
   if (!args.max_memory.empty()) p.successors.memory_limit = ParseBytes(args.max_memory);
+  if (!args.table.empty()) p.successors.storage = ParseTableStorage(args.table);
   FRDP_THROW_UNLESS(args.threads >= 0, Str("--threads must be >= 0, got ", args.threads));
   if (args.threads > 0) omp_set_num_threads(args.threads);
   // A file model's expressions must be finite at every node (named if not).
@@ -267,12 +271,13 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
 
 SuccessorTable BuildTable(const Problem& p, Progress& progress) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
-  const double est = EstimateSolveBytes(p.grid, p.model->num_actions());
+  bool invariant = false;
+  const double est = EstimateSolveBytes(*p.continuous(), p.grid, p.successors, &invariant);
   if (progress.enabled())
-    std::fprintf(stderr, "[frdp] %s on %s: %lld nodes x %d actions, memory estimate %s\n",
+    std::fprintf(stderr, "[frdp] %s on %s: %lld nodes x %d actions, %s table, memory estimate %s\n",
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
-                 FormatBytes(est).c_str());
+                 invariant ? "invariant" : "explicit", FormatBytes(est).c_str());
   return BuildSuccessors(*p.continuous(), p.grid, p.successors, progress);
 }
 
@@ -336,6 +341,8 @@ nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
                 {"violation", violation_nodes},
                 {"free", static_cast<std::int64_t>(t.free_nodes.size())}};
   j["successors"] = {{"pairs", static_cast<std::int64_t>(t.free_nodes.size()) * t.num_actions},
+                     {"storage", t.invariant ? "invariant" : "explicit"},
+                     {"invariant_fallbacks", t.invariant_fallbacks},
                      {"to_goal", t.pairs_to_goal},
                      {"to_violation", t.pairs_to_violation},
                      {"stencil_size", t.K},

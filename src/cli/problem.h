@@ -50,6 +50,7 @@ struct ProblemArgs {
   long long max_sweeps = 0;
   double rtol = 0, atol = 0;
   std::string max_memory;           // "" = MemAvailable; else bytes with optional k/M/G suffix
+  std::string table;                // "" = auto; explicit | invariant
   int threads = 0;
   bool quiet = false;
 };

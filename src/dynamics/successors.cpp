@@ -24,12 +24,80 @@ std::vector<double> SuccessorTable::InitialValues() const {
   return v;
 }
 
-double EstimateSolveBytes(const Grid& grid, int num_actions, int /*drift_free_axes*/) {
+std::string ToString(TableStorage s) {
+  switch (s) {
+    case TableStorage::kExplicit: return "explicit";
+    case TableStorage::kInvariant: return "invariant";
+    default: return "auto";
+  }
+}
+
+TableStorage ParseTableStorage(const std::string& s) {
+  if (s == "auto") return TableStorage::kAuto;
+  if (s == "explicit") return TableStorage::kExplicit;
+  if (s == "invariant") return TableStorage::kInvariant;
+  throw UserError(Str("unknown table storage '", s, "' (expected auto, explicit or invariant)"));
+}
+
+void SuccessorTable::PairStencil(std::int64_t node, int a, std::int32_t* idx_out,
+                                 double* w_out) const {
+  if (!invariant) {
+    const std::int64_t e = Entry(node, a);
+    std::copy(&idx[e], &idx[e] + K, idx_out);
+    std::copy(&w[e], &w[e] + K, w_out);
+    return;
+  }
+  const std::uint8_t c = pair_class[node * num_actions + a];
+  if (c != 0) {
+    std::fill(idx_out, idx_out + K, c == 1 ? goal_sink() : violation_sink());
+    std::fill(w_out, w_out + K, 0.0);
+    w_out[0] = 1.0;
+    return;
+  }
+  const std::int64_t e = SubEntry(node % sub_size, a);
+  for (int k = 0; k < K; ++k) {
+    idx_out[k] = static_cast<std::int32_t>(node + idx[e + k]);
+    w_out[k] = w[e + k];
+  }
+}
+
+namespace {
+
+// Drift-free axes as a leading block {0, ..., m-1} of non-periodic axes: m, else 0.
+int LeadingDriftFree(const ContinuousModel& model, const Grid& grid) {
+  std::vector<int> d = model.drift_free_axes();
+  std::sort(d.begin(), d.end());
+  for (size_t k = 0; k < d.size(); ++k)
+    if (d[k] != static_cast<int>(k) || grid.axis(d[k]).periodic) return 0;
+  return static_cast<int>(d.size()) < grid.dim() ? static_cast<int>(d.size()) : 0;
+}
+
+}  // namespace
+
+bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid) {
+  return LeadingDriftFree(model, grid) > 0;
+}
+
+double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant,
+                          std::int64_t sub_size, bool rewards) {
   const double n = static_cast<double>(grid.size());
   const double pairs = n * num_actions;
-  const double table = pairs * (grid.stencil_size() * (4.0 + 8.0) + 8.0);  // idx, w, reward
+  const double entry = grid.stencil_size() * (4.0 + 8.0);  // int32 index, float64 weight
+  const double table = invariant ? pairs * 1.0 + double(sub_size) * num_actions * entry
+                                 : pairs * entry;
+  const double reward = rewards ? pairs * 8.0 : 0.0;
   const double nodes = n * (1 + 8 + 3 * 8 + 4);  // kind, free list, F/F_new/scratch, policy
-  return table + nodes;
+  return table + reward + nodes;
+}
+
+double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
+                          const SuccessorOptions& options, bool* invariant) {
+  const int leading = LeadingDriftFree(model, grid);
+  const bool inv = options.storage != TableStorage::kExplicit && leading > 0;
+  std::int64_t sub_size = 1;
+  for (int d = leading; d < grid.dim(); ++d) sub_size *= grid.axis(d).n;
+  if (invariant) *invariant = inv;
+  return EstimateSolveBytes(grid, model.num_actions(), inv, sub_size, options.rewards);
 }
 
 namespace {
@@ -61,8 +129,30 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   const int n = grid.dim();
   const int A = model.num_actions();
   FRDP_THROW_UNLESS(A >= 1, Str("model '", model.name(), "' has no actions"));
-  RequireMemory(Str("grid '", grid.name(), "' (", grid.size(), " nodes x ", A, " actions)"),
-                EstimateSolveBytes(grid, A), options.memory_limit);
+
+  // Flow offsets δ(x_O, u) = Φ(x, u) - x over the sub-grid of the axes f depends on (O);
+  // drift-free axes are fixed at their first node.
+  std::vector<bool> drift_free(n, false);
+  for (int d : model.drift_free_axes()) {
+    FRDP_ASSERT(d >= 0 && d < n);
+    drift_free[d] = true;
+  }
+  std::vector<int> other;
+  for (int d = 0; d < n; ++d)
+    if (!drift_free[d]) other.push_back(d);
+  std::int64_t sub_size = 1;
+  for (int d : other) sub_size *= grid.axis(d).n;
+  const int leading = LeadingDriftFree(model, grid);
+  FRDP_THROW_UNLESS(options.storage != TableStorage::kInvariant || leading > 0,
+                    Str("model '", model.name(), "' on grid '", grid.name(),
+                        "' does not admit invariant storage (its drift-free axes must be the "
+                        "leading, non-periodic axes); use --table explicit or auto"));
+  const bool invariant = options.storage != TableStorage::kExplicit && leading > 0;
+
+  RequireMemory(Str("grid '", grid.name(), "' (", grid.size(), " nodes x ", A, " actions, ",
+                    invariant ? "invariant" : "explicit", " table)"),
+                EstimateSolveBytes(grid, A, invariant, sub_size, options.rewards),
+                options.memory_limit);
   RequireIndexable(grid);
 
   SuccessorTable t;
@@ -71,6 +161,8 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   t.K = grid.stencil_size();
   t.kind.resize(t.num_nodes);
   t.out_of_box_face.assign(2 * n, 0);
+  t.invariant = invariant;
+  t.sub_size = invariant ? sub_size : 0;
   const auto& actions = model.actions();
 
   // Node kinds, with violation winning over the goal: g := g (1 + c).
@@ -85,18 +177,6 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   for (std::int64_t i = 0; i < t.num_nodes; ++i)
     if (t.kind[i] == NodeKind::kFree) t.free_nodes.push_back(i);
 
-  // Flow offsets δ(x_O, u) = Φ(x, u) - x over the sub-grid of the axes f depends on (O);
-  // drift-free axes are fixed at their first node.
-  std::vector<bool> drift_free(n, false);
-  for (int d : model.drift_free_axes()) {
-    FRDP_ASSERT(d >= 0 && d < n);
-    drift_free[d] = true;
-  }
-  std::vector<int> other;
-  for (int d = 0; d < n; ++d)
-    if (!drift_free[d]) other.push_back(d);
-  std::int64_t sub_size = 1;
-  for (int d : other) sub_size *= grid.axis(d).n;
   std::vector<std::int64_t> sub_stride(n, 0);  // flat node multi-index → sub-grid index
   {
     std::int64_t s = 1;
@@ -110,6 +190,16 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   progress.Begin("integrating successors", num_flows);
   std::int64_t done = 0;
   const double dt = model.dt();
+  auto sub_multi = [&](std::int64_t s, int* multi) {
+    for (int d = n - 1; d >= 0; --d) {
+      if (drift_free[d]) {
+        multi[d] = 0;
+      } else {
+        multi[d] = static_cast<int>(s % grid.axis(d).n);
+        s /= grid.axis(d).n;
+      }
+    }
+  };
 #pragma omp parallel
   {
     FlowIntegrator flow(model, options.integrator);
@@ -119,15 +209,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
     for (std::int64_t f = 0; f < num_flows; ++f) {
       const std::int64_t s = f / A;
       const int a = static_cast<int>(f % A);
-      std::int64_t rem = s;
-      for (int d = n - 1; d >= 0; --d) {
-        if (drift_free[d]) {
-          multi[d] = 0;
-        } else {
-          multi[d] = static_cast<int>(rem % grid.axis(d).n);
-          rem /= grid.axis(d).n;
-        }
-      }
+      sub_multi(s, multi.data());
       for (int d = 0; d < n; ++d) x[d] = grid.axis(d).node(multi[d]);
       flow.Step(x.data(), actions[a].data(), dt, x1.data());
       for (int d = 0; d < n; ++d) offset[f * n + d] = x1[d] - x[d];
@@ -144,13 +226,80 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   progress.End();
   t.integrations = num_flows;
 
-  // Stencils of the exact successors x' = x + δ, classified at x' itself.
-  const std::int64_t entries = t.num_nodes * A * t.K;
-  t.idx.assign(entries, t.violation_sink());
-  t.w.assign(entries, 0.0);
-  t.reward.assign(t.num_nodes * A, 0.0);
+  // Invariant storage: the stencil of (s, a) relative to its node. On a drift-free axis k
+  // the successor coordinate is node + δ_k, i.e. node index i_k + o_k + f_k with
+  // o_k = floor(δ_k / h_k), f_k the remainder; on the other axes the cell of the exact
+  // successor coordinate, relative to the sub-node's own index.
+  std::vector<int> rel_lo_drift;       // per (s, a) and leading axis: o_k
+  std::vector<double> rel_frac_drift;  // per (s, a) and leading axis: f_k
+  if (invariant) {
+    t.idx.assign(num_flows * t.K, 0);
+    t.w.assign(num_flows * t.K, 0.0);
+    rel_lo_drift.assign(num_flows * leading, 0);
+    rel_frac_drift.assign(num_flows * leading, 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t f = 0; f < num_flows; ++f) {
+      std::array<int, 16> multi, i0, i1;
+      std::array<double, 16> frac, xn;
+      std::array<std::int64_t, 1 << 10> off;
+      std::array<double, 1 << 10> w;
+      sub_multi(f / A, multi.data());
+      for (int d = 0; d < n; ++d) {
+        const Axis& ax = grid.axis(d);
+        if (d < leading) {
+          const double t_rel = offset[f * n + d] / ax.spacing();
+          double o = std::floor(t_rel);
+          double fr = t_rel - o;
+          // Snap fractions within rounding of a node onto it (a successor that lands on a
+          // box face must not get a stencil corner beyond it).
+          if (fr > 1 - 1e-10) {
+            o += 1;
+            fr = 0;
+          } else if (fr < 1e-10) {
+            fr = 0;
+          }
+          i0[d] = static_cast<int>(o);
+          i1[d] = i0[d] + 1;
+          frac[d] = fr;
+          rel_lo_drift[f * leading + d] = i0[d];
+          rel_frac_drift[f * leading + d] = frac[d];
+        } else {
+          xn[d] = ax.node(multi[d]) + offset[f * n + d];
+          double c[1] = {xn[d]};
+          if (ax.periodic) {
+            const double period = ax.hi - ax.lo;
+            double tt = std::fmod(c[0] - ax.lo, period);
+            if (tt < 0) tt += period;
+            c[0] = ax.lo + tt;
+          } else {
+            c[0] = std::clamp(c[0], ax.lo, ax.hi);  // out-of-box pairs are classified apart
+          }
+          grid.AxisCell(d, c[0], &i0[d], &i1[d], &frac[d]);
+          i0[d] -= multi[d];
+          i1[d] -= multi[d];
+        }
+      }
+      grid.StencilFromCell(i0.data(), i1.data(), frac.data(), off.data(), w.data());
+      // Entries of weight 0 may name corners outside the grid at a box face: point them at
+      // the heaviest corner, which every in-box successor's stencil contains.
+      int heavy = 0;
+      for (int k = 1; k < t.K; ++k)
+        if (w[k] > w[heavy]) heavy = k;
+      for (int k = 0; k < t.K; ++k) {
+        t.idx[f * t.K + k] = static_cast<std::int32_t>(w[k] > 0 ? off[k] : off[heavy]);
+        t.w[f * t.K + k] = w[k];
+      }
+    }
+    t.pair_class.assign(t.num_nodes * A, 2);
+  } else {
+    t.idx.assign(t.num_nodes * A * t.K, t.violation_sink());
+    t.w.assign(t.num_nodes * A * t.K, 0.0);
+  }
+  if (options.rewards) t.reward.assign(t.num_nodes * A, 0.0);
+
+  // Classify every pair at its exact successor x' = x + δ.
   const int nfaces = 2 * n;
-  std::int64_t to_goal = 0, to_violation = 0, oob = 0;
+  std::int64_t to_goal = 0, to_violation = 0, oob = 0, fallbacks = 0;
   std::vector<std::int64_t> faces(nfaces, 0);
   progress.Begin("successor stencils", static_cast<long long>(t.free_nodes.size()));
 #pragma omp parallel
@@ -158,7 +307,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
     std::array<double, 16> x, xn;
     std::array<int, 16> multi;
     std::vector<std::int64_t> my_faces(nfaces, 0);
-    std::int64_t my_goal = 0, my_violation = 0, my_oob = 0;
+    std::int64_t my_goal = 0, my_violation = 0, my_oob = 0, my_fallbacks = 0;
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < t.free_nodes.size(); ++k) {
       const std::int64_t i = t.free_nodes[k];
@@ -169,24 +318,48 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
         s += sub_stride[d] * multi[d];
       }
       for (int a = 0; a < A; ++a) {
-        const std::int64_t e = t.Entry(i, a);
-        t.reward[i * A + a] = model.Reward(x.data(), actions[a].data());
+        if (options.rewards) t.reward[i * A + a] = model.Reward(x.data(), actions[a].data());
         const double* off = &offset[(s * A + a) * n];
         for (int d = 0; d < n; ++d) xn[d] = x[d] + off[d];
+        std::uint8_t cls = 0;
         const int face = grid.OutsideFace(xn.data());
         if (face >= 0) {
           ++my_faces[face];
           ++my_oob;
-          ++my_violation;
-          t.w[e] = 1.0;  // idx already the violation sink
+          cls = 2;
+        } else {
+          grid.Wrap(xn.data());
+          if (model.Violates(xn.data())) {
+            cls = 2;
+          } else if (model.InGoal(xn.data())) {
+            cls = 1;
+          }
+        }
+        if (cls == 1) ++my_goal;
+        if (cls == 2) ++my_violation;
+        if (invariant) {
+          if (cls == 0) {
+            // The relative stencil must stay on the grid along the drift-free axes: corner
+            // lo = i_k + o_k, and lo + 1 where the fraction is positive. (An in-box
+            // successor satisfies this up to rounding at a box face.)
+            const std::int64_t f = s * A + a;
+            for (int d = 0; d < leading && cls == 0; ++d) {
+              const int lo = multi[d] + rel_lo_drift[f * leading + d];
+              const int top = lo + (rel_frac_drift[f * leading + d] > 0 ? 1 : 0);
+              if (lo < 0 || top > grid.axis(d).n - 1) {
+                cls = 2;
+                ++my_fallbacks;
+                ++my_violation;
+              }
+            }
+          }
+          t.pair_class[i * A + a] = cls;
           continue;
         }
-        grid.Wrap(xn.data());
-        if (model.Violates(xn.data())) {
-          ++my_violation;
-          t.w[e] = 1.0;
-        } else if (model.InGoal(xn.data())) {
-          ++my_goal;
+        const std::int64_t e = t.Entry(i, a);
+        if (cls == 2) {
+          t.w[e] = 1.0;  // idx already the violation sink
+        } else if (cls == 1) {
           t.idx[e] = t.goal_sink();
           t.w[e] = 1.0;
         } else {
@@ -200,6 +373,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
       to_goal += my_goal;
       to_violation += my_violation;
       oob += my_oob;
+      fallbacks += my_fallbacks;
       for (int f = 0; f < nfaces; ++f) faces[f] += my_faces[f];
     }
   }
@@ -208,6 +382,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   t.pairs_to_violation = to_violation;
   t.out_of_box = oob;
   t.out_of_box_face = faces;
+  t.invariant_fallbacks = fallbacks;
   t.seconds = SecondsSince(start);
   return t;
 }

@@ -25,13 +25,28 @@ namespace frdp {
 
 enum class NodeKind : std::uint8_t { kFree = 0, kGoal = 1, kViolation = 2 };
 
+// Two storages. Explicit: idx/w hold the absolute stencil of every (node, action) pair at
+// Entry(i, a). Translation invariant (`invariant`, for models whose drift-free axes are the
+// leading grid axes and not periodic): the successor offset, and on a uniform grid the
+// stencil's node offsets and weights, depend only on the sub-node s = i mod sub_size (the
+// other coordinates) and the action, so idx holds offsets relative to i and w the weights
+// per (s, a) at SubEntry(s, a); pair_class gives each (node, action) its class: 0 use the
+// stencil, 1 goal sink, 2 violation sink (classified at the exact successor as always).
+// QValueRead and PairStencil read both.
 struct SuccessorTable {
   std::int64_t num_nodes = 0;
   int num_actions = 0;
   int K = 0;                        // stencil entries per (node, action)
-  std::vector<std::int32_t> idx;    // num_nodes * num_actions * K node or sink indices
+  std::vector<std::int32_t> idx;    // explicit: node or sink indices; invariant: offsets
   std::vector<double> w;            // matching weights, ≥ 0, summing to 1 per pair
-  std::vector<double> reward;       // r(x, u) per pair (expected reward for tabular models)
+  std::vector<double> reward;       // r(x, u) per pair (expected reward for tabular models);
+                                    // empty when built without rewards
+  bool invariant = false;
+  std::int64_t sub_size = 0;               // invariant: nodes per drift-free position
+  std::vector<std::uint8_t> pair_class;    // invariant: per (node, action), see above
+  std::int64_t invariant_fallbacks = 0;    // invariant: in-box pairs whose relative stencil
+                                           // left the grid (rounding at a box face), treated
+                                           // as violations (conservative)
   std::vector<NodeKind> kind;       // per node: g(x)(1+c(x)) = 1 → goal, c(x) = -1 → violation
   std::vector<std::int64_t> free_nodes;  // nodes that are neither goal nor violation
 
@@ -48,19 +63,39 @@ struct SuccessorTable {
   std::int64_t Entry(std::int64_t node, int a) const {
     return (node * num_actions + a) * static_cast<std::int64_t>(K);
   }
+  std::int64_t SubEntry(std::int64_t sub, int a) const {
+    return (sub * num_actions + a) * static_cast<std::int64_t>(K);
+  }
+  /// The absolute stencil of (node, a) in either storage: K node/sink indices and weights.
+  void PairStencil(std::int64_t node, int a, std::int32_t* idx_out, double* w_out) const;
   /// A value array of num_nodes + 2 entries: 0 on free nodes, +1 on goal nodes and the goal
   /// sink, -1 on violation nodes and the violation sink.
   std::vector<double> InitialValues() const;
 };
 
+enum class TableStorage { kAuto, kExplicit, kInvariant };
+std::string ToString(TableStorage);
+TableStorage ParseTableStorage(const std::string&);
+
 struct SuccessorOptions {
   IntegratorOptions integrator;
   std::uint64_t memory_limit = 0;  // bytes; 0 = MemAvailable
+  TableStorage storage = TableStorage::kAuto;  // auto: invariant where the model allows it
+  bool rewards = true;             // store r(x, u) per pair (FRPI needs it, F* does not)
 };
+
+/// Whether a continuous model on this grid admits translation-invariant storage.
+bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid);
 
 /// Bytes a successor table for this grid and action count needs (what BuildSuccessors and
 /// one solve allocate), for refusing grids before allocation.
-double EstimateSolveBytes(const Grid& grid, int num_actions, int drift_free_axes = 0);
+double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant = false,
+                          std::int64_t sub_size = 0, bool rewards = true);
+
+/// The estimate for exactly what BuildSuccessors will allocate for this model, grid and
+/// options (storage chosen as it will be); `*invariant` (optional) receives the choice.
+double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
+                          const SuccessorOptions& options, bool* invariant = nullptr);
 
 /// Integrates every (node, action) of a continuous model with SUNDIALS, exploiting
 /// drift-free axes. Refuses (UserError) grids whose estimate exceeds memory.

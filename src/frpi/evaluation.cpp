@@ -148,15 +148,17 @@ SweepSummary SolveSystemDirect(const PolicySystem& sys, std::vector<double>& X) 
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(nf * (t.K + 1));
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+  std::vector<std::int32_t> sidx(t.K);
+  std::vector<double> sw(t.K);
   for (std::int64_t k = 0; k < nf; ++k) {
     const std::int64_t i = t.free_nodes[k];
     trip.emplace_back(k, k, 1.0);
     if (sys.rhs) rhs[k] = (*sys.rhs)[i];
-    const std::int64_t e = t.Entry(i, (*sys.policy)[i]);
+    t.PairStencil(i, (*sys.policy)[i], sidx.data(), sw.data());
     for (int j = 0; j < t.K; ++j) {
-      const double w = t.w[e + j];
+      const double w = sw[j];
       if (w == 0) continue;
-      const std::int32_t target = t.idx[e + j];
+      const std::int32_t target = sidx[j];
       if (target < t.num_nodes && pos[target] >= 0)
         trip.emplace_back(k, pos[target], -sys.gamma * w);
       else

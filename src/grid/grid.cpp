@@ -91,29 +91,39 @@ void Grid::Wrap(double* x) const {
   }
 }
 
+void Grid::AxisCell(int d, double x, int* i0, int* i1, double* f) const {
+  const Axis& a = axes_[d];
+  const double t = (x - a.lo) / a.spacing();
+  int b = static_cast<int>(std::floor(t));
+  if (a.periodic) {
+    const double fr = t - b;
+    b %= a.n;
+    if (b < 0) b += a.n;
+    *i0 = b;
+    *i1 = (b + 1) % a.n;
+    *f = std::clamp(fr, 0.0, 1.0);
+  } else {
+    b = std::clamp(b, 0, a.n - 2);
+    *i0 = b;
+    *i1 = b + 1;
+    *f = std::clamp(t - b, 0.0, 1.0);
+  }
+}
+
 void Grid::Stencil(const double* x, std::int32_t* idx, double* w) const {
   const int n = dim();
   std::array<int, 16> i0, i1;
   std::array<double, 16> f;
-  for (int d = 0; d < n; ++d) {
-    const Axis& a = axes_[d];
-    const double t = (x[d] - a.lo) / a.spacing();
-    if (a.periodic) {
-      int b = static_cast<int>(std::floor(t));
-      double fr = t - b;
-      b %= a.n;
-      if (b < 0) b += a.n;
-      i0[d] = b;
-      i1[d] = (b + 1) % a.n;
-      f[d] = std::clamp(fr, 0.0, 1.0);
-    } else {
-      int b = static_cast<int>(std::floor(t));
-      b = std::clamp(b, 0, a.n - 2);
-      i0[d] = b;
-      i1[d] = b + 1;
-      f[d] = std::clamp(t - b, 0.0, 1.0);
-    }
-  }
+  for (int d = 0; d < n; ++d) AxisCell(d, x[d], &i0[d], &i1[d], &f[d]);
+  std::array<std::int64_t, 1 << 10> off;
+  FRDP_ASSERT(stencil_size() <= static_cast<int>(off.size()));
+  StencilFromCell(i0.data(), i1.data(), f.data(), off.data(), w);
+  for (int k = 0; k < stencil_size(); ++k) idx[k] = static_cast<std::int32_t>(off[k]);
+}
+
+void Grid::StencilFromCell(const int* i0, const int* i1, const double* f, std::int64_t* idx,
+                           double* w) const {
+  const int n = dim();
   if (interp_ == Interpolation::kMultilinear) {
     const int corners = 1 << n;
     for (int c = 0; c < corners; ++c) {
@@ -124,7 +134,7 @@ void Grid::Stencil(const double* x, std::int32_t* idx, double* w) const {
         k += strides_[d] * (up ? i1[d] : i0[d]);
         weight *= up ? f[d] : 1.0 - f[d];
       }
-      idx[c] = static_cast<std::int32_t>(k);
+      idx[c] = k;
       w[c] = weight;
     }
     return;
@@ -135,12 +145,12 @@ void Grid::Stencil(const double* x, std::int32_t* idx, double* w) const {
   std::stable_sort(order.begin(), order.begin() + n, [&](int a, int b) { return f[a] > f[b]; });
   std::int64_t k = 0;
   for (int d = 0; d < n; ++d) k += strides_[d] * i0[d];
-  idx[0] = static_cast<std::int32_t>(k);
+  idx[0] = k;
   w[0] = 1.0 - f[order[0]];
   for (int s = 0; s < n; ++s) {
     const int d = order[s];
     k += strides_[d] * (i1[d] - i0[d]);
-    idx[s + 1] = static_cast<std::int32_t>(k);
+    idx[s + 1] = k;
     w[s + 1] = (s + 1 < n) ? f[d] - f[order[s + 1]] : f[d];
   }
 }

@@ -79,6 +79,15 @@ class Grid {
   /// Interpolation stencil of a point inside the box (after Wrap): stencil_size() node
   /// indices and weights, weights ≥ 0 summing to 1. Points on the boundary are allowed.
   void Stencil(const double* x, std::int32_t* idx, double* w) const;
+  /// The interpolation cell of coordinate x on axis d (x inside the box, wrapped if
+  /// periodic): corner nodes i0, i1 and the fraction f ∈ [0, 1] towards i1.
+  void AxisCell(int d, double x, int* i0, int* i1, double* f) const;
+  /// The stencil of a cell given per axis: corner indices lo_idx[d] and hi_idx[d] (absolute,
+  /// or relative to some node: the offsets come out relative too) and the fractional
+  /// coordinate frac[d] ∈ [0, 1] towards hi_idx[d]. Writes stencil_size() flat offsets
+  /// Σ_d stride_d · index_d and weights.
+  void StencilFromCell(const int* lo_idx, const int* hi_idx, const double* frac,
+                       std::int64_t* offset, double* w) const;
   /// Σ_k w_k values[idx_k] with the stencil of x; `values` has size() entries.
   double Interpolate(const double* x, const double* values) const;
 

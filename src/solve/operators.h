@@ -24,9 +24,51 @@ Semantics ParseSemantics(const std::string&);
 
 namespace internal {
 template <int K, typename Reader>
-inline double Dot(const std::int32_t* idx, const double* w, const Reader& F) {
+inline double Dot(const std::int32_t* idx, const double* w, std::int64_t base, const Reader& F) {
   double q = 0;
-  for (int k = 0; k < K; ++k) q += w[k] * F(idx[k]);
+  for (int k = 0; k < K; ++k) q += w[k] * F(static_cast<std::int32_t>(base + idx[k]));
+  return q;
+}
+
+// Q of (i, a) with the sub-node `sub` of i already computed (invariant storage).
+template <typename Reader>
+inline double QOf(const SuccessorTable& t, const Reader& F, std::int64_t i, std::int64_t sub,
+                  int a, Semantics sem) {
+  const std::int32_t* idx;
+  const double* w;
+  std::int64_t base = 0;
+  if (t.invariant) {
+    const std::uint8_t c = t.pair_class[i * t.num_actions + a];
+    if (c != 0) return F(c == 1 ? t.goal_sink() : t.violation_sink());
+    const std::int64_t e = t.SubEntry(sub, a);
+    idx = &t.idx[e];
+    w = &t.w[e];
+    base = i;
+  } else {
+    const std::int64_t e = t.Entry(i, a);
+    idx = &t.idx[e];
+    w = &t.w[e];
+  }
+  if (sem == Semantics::kExpected) {
+    // Fixed-size loops for the common stencil sizes, so the compiler unrolls them.
+    switch (t.K) {
+      case 1: return Dot<1>(idx, w, base, F);
+      case 3: return Dot<3>(idx, w, base, F);
+      case 4: return Dot<4>(idx, w, base, F);
+      case 7: return Dot<7>(idx, w, base, F);
+      case 8: return Dot<8>(idx, w, base, F);
+      default: {
+        double q = 0;
+        for (int k = 0; k < t.K; ++k) q += w[k] * F(static_cast<std::int32_t>(base + idx[k]));
+        return q;
+      }
+    }
+  }
+  double q = 1.0;
+  for (int k = 0; k < t.K; ++k) {
+    const double f = F(static_cast<std::int32_t>(base + idx[k]));
+    if (w[k] > 0 && f < q) q = f;
+  }
   return q;
 }
 }  // namespace internal
@@ -35,40 +77,18 @@ inline double Dot(const std::int32_t* idx, const double* w, const Reader& F) {
 template <typename Reader>
 inline double QValueRead(const SuccessorTable& t, const Reader& F, std::int64_t i, int a,
                          Semantics sem) {
-  const std::int64_t e = t.Entry(i, a);
-  const std::int32_t* idx = &t.idx[e];
-  const double* w = &t.w[e];
-  if (sem == Semantics::kExpected) {
-    // Fixed-size loops for the common stencil sizes, so the compiler unrolls them.
-    switch (t.K) {
-      case 1: return internal::Dot<1>(idx, w, F);
-      case 3: return internal::Dot<3>(idx, w, F);
-      case 4: return internal::Dot<4>(idx, w, F);
-      case 7: return internal::Dot<7>(idx, w, F);
-      case 8: return internal::Dot<8>(idx, w, F);
-      default: {
-        double q = 0;
-        for (int k = 0; k < t.K; ++k) q += w[k] * F(idx[k]);
-        return q;
-      }
-    }
-  }
-  double q = 1.0;
-  for (int k = 0; k < t.K; ++k) {
-    const double f = F(idx[k]);
-    if (w[k] > 0 && f < q) q = f;
-  }
-  return q;
+  return internal::QOf(t, F, i, t.invariant ? i % t.sub_size : 0, a, sem);
 }
 
 /// max_u Q(x, u) over actions, and the first maximising action.
 template <typename Reader>
 inline double MaxQRead(const SuccessorTable& t, const Reader& F, std::int64_t i, Semantics sem,
                        int* best) {
-  double q = QValueRead(t, F, i, 0, sem);
+  const std::int64_t sub = t.invariant ? i % t.sub_size : 0;
+  double q = internal::QOf(t, F, i, sub, 0, sem);
   int b = 0;
   for (int a = 1; a < t.num_actions; ++a) {
-    const double qa = QValueRead(t, F, i, a, sem);
+    const double qa = internal::QOf(t, F, i, sub, a, sem);
     if (qa > q) {
       q = qa;
       b = a;

@@ -190,6 +190,8 @@ std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(nf * (t.K + 1));
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+  std::vector<std::int32_t> sidx(t.K);
+  std::vector<double> sw(t.K);
   for (std::int64_t k = 0; k < nf; ++k) {
     const std::int64_t i = t.free_nodes[k];
     const int a = policy[i];
@@ -197,11 +199,11 @@ std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
                       Str("policy action ", a, " at node ", i, " is not in [0, ", t.num_actions,
                           ")"));
     trip.emplace_back(k, k, 1.0);
-    const std::int64_t e = t.Entry(i, a);
+    t.PairStencil(i, a, sidx.data(), sw.data());
     for (int j = 0; j < t.K; ++j) {
-      const double w = t.w[e + j];
+      const double w = sw[j];
       if (w == 0) continue;
-      const std::int32_t target = t.idx[e + j];
+      const std::int32_t target = sidx[j];
       if (target < t.num_nodes && pos[target] >= 0) {
         trip.emplace_back(k, pos[target], -gamma * w);
       } else {
