@@ -94,21 +94,33 @@ BENCHMARK(BM_AccFileSuccessors)
     ->Args({1001, 2})
     ->Unit(benchmark::kMillisecond);
 
+// One fused risky-Bellman sweep (Jacobi, max over 21 actions) on ACC. Arg 1: 0 explicit
+// table (bytes counted: 12 per stencil entry read), 1 translation-invariant table (pairs/s).
 void BM_AccRiskyBellmanSweep(benchmark::State& state) {
   const auto model = MakeModel("acc", FindModel("acc").defaults());
   const auto& acc = dynamic_cast<const ContinuousModel&>(*model);
   const Grid g = AccGrid(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2 + 1);
   Progress quiet(false);
-  const SuccessorTable t = BuildSuccessors(acc, g, {}, quiet);
+  SuccessorOptions o;
+  o.rewards = false;
+  o.storage = state.range(1) ? TableStorage::kInvariant : TableStorage::kExplicit;
+  const SuccessorTable t = BuildSuccessors(acc, g, o, quiet);
   std::vector<double> F = t.InitialValues(), out;
   for (auto _ : state) {
     benchmark::DoNotOptimize(ApplyRiskyBellman(t, 0.99, F, out, Semantics::kExpected));
     F.swap(out);
   }
-  const double bytes = double(t.free_nodes.size()) * t.num_actions * t.K * (4 + 8);
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes));
+  const double pairs = double(t.free_nodes.size()) * t.num_actions;
+  if (!t.invariant)
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * pairs * t.K * (4 + 8)));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * pairs));
 }
-BENCHMARK(BM_AccRiskyBellmanSweep)->Arg(201)->Arg(1001)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AccRiskyBellmanSweep)
+    ->Args({201, 0})
+    ->Args({1001, 0})
+    ->Args({1001, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // STREAM triad a = b + 3 c over 3 x 512 MB (OpenMP): the memory bandwidth the sweep is
 // compared against, measured in the same run. Bytes counted as STREAM does (3 x 8 per element).

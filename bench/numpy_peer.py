@@ -61,6 +61,8 @@ def main():
     ap.add_argument("--n0", type=int, default=1001)
     ap.add_argument("--sweeps", type=int, default=10, help="timed sweeps (median reported)")
     ap.add_argument("--solve", action="store_true", help="also solve to 1e-9 and compare F")
+    ap.add_argument("--storage", type=int, default=1,
+                    help="frdp's table: 0 explicit, 1 translation invariant (default)")
     args = ap.parse_args()
     n0, n1, gamma = args.n0, args.n0 // 2 + 1, 0.99
 
@@ -77,7 +79,7 @@ def main():
     numpy_ms = 1e3 * float(np.median(times))
 
     bench = os.path.join(args.build, "bench", "frdp_bench")
-    out = subprocess.run([bench, f"--benchmark_filter=BM_AccRiskyBellmanSweep/{n0}/",
+    out = subprocess.run([bench, f"--benchmark_filter=BM_AccRiskyBellmanSweep/{n0}/{args.storage}/",
                           "--benchmark_repetitions=5", "--benchmark_format=json"],
                          capture_output=True, text=True, check=True)
     runs = [r for r in json.loads(out.stdout)["benchmarks"] if r.get("aggregate_name") == "median"]

@@ -114,7 +114,10 @@ std::vector<std::string> WriteFrpiFigures(const std::string& dir, const std::str
 
   // FPI's feasible-region estimate {G <= rho} after each sweep of its value iteration.
   Progress quiet(false);
-  const SuccessorTable t = BuildTable(p, quiet);
+  SuccessorOptions opts = p.successors;
+  opts.rewards = false;  // FPI's G needs no rewards
+  const SuccessorTable t = p.tabular() ? BuildSuccessors(*p.tabular(), opts)
+                                       : BuildSuccessors(*p.continuous(), p.grid, opts, quiet);
   std::vector<std::vector<double>> g_regions;
   plots::SizeCurve fpi_sizes;
   fpi_sizes.label = "FPI: feasible estimate {G <= " + Short(kFpiRho) + "}";

@@ -101,6 +101,7 @@ int RunVerify(VerifyArgs& a) {
   a.opt.simulation.integrator = p.successors.integrator;
 
   Progress progress(!a.quiet);
+  p.successors.rewards = false;  // the checks need no rewards
   const SuccessorTable table = BuildTable(p, progress);  // rebuilt from the model
   in.table = &table;
   nlohmann::json summary;
