@@ -1,7 +1,5 @@
 #include "frpi/evaluation.h"
 
-#include <Eigen/Sparse>
-#include <Eigen/UmfPackSupport>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -139,41 +137,8 @@ SweepSummary IterateSystem(const PolicySystem& sys, const SolverOptions& opt,
 SweepSummary SolveSystemDirect(const PolicySystem& sys, std::vector<double>& X) {
   CheckSystem(sys);
   const auto start = std::chrono::steady_clock::now();
-  const SuccessorTable& t = *sys.table;
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-  std::vector<std::int64_t> pos(t.num_nodes, -1);
-  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes[k]] = k;
   X = sys.TerminalValues();
-  // (I - γ P_π) X_free = b + γ Σ_{terminal targets} w X_terminal.
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(nf * (t.K + 1));
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
-  std::vector<std::int32_t> sidx(t.K);
-  std::vector<double> sw(t.K);
-  for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes[k];
-    trip.emplace_back(k, k, 1.0);
-    if (sys.rhs) rhs[k] = (*sys.rhs)[i];
-    t.PairStencil(i, (*sys.policy)[i], sidx.data(), sw.data());
-    for (int j = 0; j < t.K; ++j) {
-      const double w = sw[j];
-      if (w == 0) continue;
-      const std::int32_t target = sidx[j];
-      if (target < t.num_nodes && pos[target] >= 0)
-        trip.emplace_back(k, pos[target], -sys.gamma * w);
-      else
-        rhs[k] += sys.gamma * w * X[target];
-    }
-  }
-  Eigen::SparseMatrix<double> A(nf, nf);
-  A.setFromTriplets(trip.begin(), trip.end());
-  A.makeCompressed();
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(A);
-  FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK failed");
-  const Eigen::VectorXd x = lu.solve(rhs);
-  FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK solve failed");
-  for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes[k]] = x[k];
+  SolvePolicyLinearSystem(*sys.table, sys.gamma, *sys.policy, sys.rhs, X);
   SweepSummary s;
   std::vector<double> next;
   s.residual = JacobiApply(sys, X, next);

@@ -179,14 +179,16 @@ FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
   return s;
 }
 
-std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
-                                         const std::vector<std::int32_t>& policy) {
+void SolvePolicyLinearSystem(const SuccessorTable& t, double gamma,
+                             const std::vector<std::int32_t>& policy, const std::vector<double>* b,
+                             std::vector<double>& X) {
   FRDP_THROW_UNLESS(static_cast<std::int64_t>(policy.size()) == t.num_nodes,
                     Str("policy has ", policy.size(), " entries, expected ", t.num_nodes));
+  FRDP_ASSERT(static_cast<std::int64_t>(X.size()) == t.num_nodes + 2);
   const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
   std::vector<std::int64_t> pos(t.num_nodes, -1);
   for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes[k]] = k;
-  const std::vector<double> known = t.InitialValues();  // ±1 on terminal nodes and sinks
+  // (I - γ P_π) X_free = b + γ Σ_{terminal targets} w X_terminal.
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(nf * (t.K + 1));
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
@@ -199,6 +201,7 @@ std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
                       Str("policy action ", a, " at node ", i, " is not in [0, ", t.num_actions,
                           ")"));
     trip.emplace_back(k, k, 1.0);
+    if (b) rhs[k] = (*b)[i];
     t.PairStencil(i, a, sidx.data(), sw.data());
     for (int j = 0; j < t.K; ++j) {
       const double w = sw[j];
@@ -207,7 +210,7 @@ std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
       if (target < t.num_nodes && pos[target] >= 0) {
         trip.emplace_back(k, pos[target], -gamma * w);
       } else {
-        rhs[k] += gamma * w * known[target];
+        rhs[k] += gamma * w * X[target];
       }
     }
   }
@@ -220,8 +223,13 @@ std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
                     "direct policy evaluation: UMFPACK factorisation failed");
   const Eigen::VectorXd x = lu.solve(rhs);
   FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK solve failed");
-  std::vector<double> F = known;
-  for (std::int64_t k = 0; k < nf; ++k) F[t.free_nodes[k]] = x[k];
+  for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes[k]] = x[k];
+}
+
+std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
+                                         const std::vector<std::int32_t>& policy) {
+  std::vector<double> F = t.InitialValues();  // ±1 on terminal nodes and sinks
+  SolvePolicyLinearSystem(t, gamma, policy, nullptr, F);
   return F;
 }
 

@@ -63,6 +63,12 @@ FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const Solver
 FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
                           const std::vector<std::int32_t>& policy, const SolverOptions& options,
                           Progress& progress);
+/// Solves X_i = b_i + γ Σ_k w_k X[idx_k] (the stencil of (i, π(i))) on the free nodes by
+/// one sparse LU (UMFPACK); terminal nodes and sinks keep the values X holds on entry
+/// (num_nodes + 2 entries). `b` (num_nodes entries) may be null for b = 0.
+void SolvePolicyLinearSystem(const SuccessorTable& t, double gamma,
+                             const std::vector<std::int32_t>& policy, const std::vector<double>* b,
+                             std::vector<double>& X);
 /// F^π by a direct sparse solve of (I - γ P_π) F = γ b_π over the free nodes (UMFPACK), b_π
 /// the sinks' contribution (expected semantics only). Returns num_nodes + 2 values.
 std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
