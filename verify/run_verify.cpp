@@ -169,9 +169,12 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   if (gr.bad_index > 0) return;  // the policy checks below need valid actions
 
   // self_consistency: F^π by a method other than the solver's (direct sparse LU for the
-  // expected semantics; for the sure semantics, FR-operator iteration to 1e-13).
+  // expected semantics on up to kDirectSolveMaxFreeNodes free nodes — beyond that the LU's
+  // fill-in on 6-D stencils exhausts memory; otherwise Jacobi FR-operator iteration to 1e-13).
   std::vector<double> Fpi;
-  if (sem == Semantics::kExpected) {
+  const bool direct = sem == Semantics::kExpected &&
+                      static_cast<std::int64_t>(t.free_nodes.size()) <= kDirectSolveMaxFreeNodes;
+  if (direct) {
     Fpi = EvaluatePolicyDirect(t, gamma, policy);
   } else {
     SolverOptions so;
@@ -193,7 +196,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   const double sc_tol = (rr.residual_upper + 2 * eps + r_pi + eps) / one_minus;
   rep.Add(Make(
       Tag("self_consistency", tag), dist <= sc_tol && fpi_abs <= 1 + 1e-12,
-      Str("F^pi of the stored policy (", sem == Semantics::kExpected ? "direct LU" : "iteration",
+      Str("F^pi of the stored policy (", direct ? "direct LU" : "Jacobi iteration",
           ", residual ", r_pi, "): ||F^pi - F||_inf = ", dist,
           " <= (r + 2eps + r_pi)/(1-gamma) = ", sc_tol, "; ", region_diff, " nodes change region"),
       {{"distance", dist},

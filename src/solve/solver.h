@@ -63,6 +63,10 @@ FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const Solver
 FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
                           const std::vector<std::int32_t>& policy, const SolverOptions& options,
                           Progress& progress);
+/// Above this many free nodes a sparse LU of the policy system is not attempted by default:
+/// its fill-in on 6-D simplex stencils grows past the machine's memory.
+inline constexpr std::int64_t kDirectSolveMaxFreeNodes = 200000;
+
 /// Solves X_i = b_i + γ Σ_k w_k X[idx_k] (the stencil of (i, π(i))) on the free nodes by
 /// one sparse LU (UMFPACK); terminal nodes and sinks keep the values X holds on entry
 /// (num_nodes + 2 entries). `b` (num_nodes entries) may be null for b = 0.
