@@ -170,17 +170,20 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
 
   // self_consistency: F^π by a method other than the solver's (direct sparse LU for the
   // expected semantics on up to kDirectSolveMaxFreeNodes free nodes — beyond that the LU's
-  // fill-in on 6-D stencils exhausts memory; otherwise Jacobi FR-operator iteration to 1e-13).
+  // fill-in on 6-D stencils exhausts memory; otherwise FR-operator iteration, see below).
   std::vector<double> Fpi;
   const bool direct = sem == Semantics::kExpected &&
                       static_cast<std::int64_t>(t.free_nodes.size()) <= kDirectSolveMaxFreeNodes;
   if (direct) {
     Fpi = EvaluatePolicyDirect(t, gamma, policy);
   } else {
+    // Sure semantics (small tabular models): Jacobi to 1e-13. Large expected-semantics runs:
+    // block Gauss–Seidel on D^pi to 1e-10 (Jacobi would need ~ln(1e-13)/ln(gamma) sweeps);
+    // the tolerance below uses the measured residual r_pi of the result either way.
     SolverOptions so;
     so.semantics = sem;
-    so.tol = 1e-13;
-    so.method = Method::kJacobi;
+    so.tol = sem == Semantics::kSure ? 1e-13 : 1e-10;
+    so.method = sem == Semantics::kSure ? Method::kJacobi : Method::kGaussSeidel;
     Progress quiet(false);
     Fpi = EvaluatePolicy(t, gamma, policy, so, quiet).F;
   }
@@ -196,7 +199,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   const double sc_tol = (rr.residual_upper + 2 * eps + r_pi + eps) / one_minus;
   rep.Add(Make(
       Tag("self_consistency", tag), dist <= sc_tol && fpi_abs <= 1 + 1e-12,
-      Str("F^pi of the stored policy (", direct ? "direct LU" : "Jacobi iteration",
+      Str("F^pi of the stored policy (", direct ? "direct LU" : "FR-operator iteration",
           ", residual ", r_pi, "): ||F^pi - F||_inf = ", dist,
           " <= (r + 2eps + r_pi)/(1-gamma) = ", sc_tol, "; ", region_diff, " nodes change region"),
       {{"distance", dist},
