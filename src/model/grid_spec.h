@@ -17,13 +17,7 @@
 #include <vector>
 
 #include "grid/grid.h"
-#include "model/model.h"
-
-namespace toml {
-inline namespace v3 {
-class table;
-}
-}  // namespace toml
+#include "model/model.h"  // also forward-declares toml::table (model/params.h)
 
 namespace frdp {
 
