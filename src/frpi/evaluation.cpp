@@ -52,21 +52,75 @@ void CheckSystem(const PolicySystem& sys) {
                           t.num_actions, ")"));
 }
 
-// X ← T X on every free node (Jacobi); terminal entries are reset to their values.
-double JacobiApply(const PolicySystem& sys, const std::vector<double>& X,
-                   std::vector<double>& out) {
-  const SuccessorTable& t = *sys.table;
+// out = T X on every free node (Jacobi), `update(X, i)` the value at free node i; other
+// entries copied. Returns ‖T X - X‖∞ over the free nodes.
+template <typename Update>
+double ParallelApply(const SuccessorTable& t, const std::vector<double>& X,
+                     std::vector<double>& out, const Update& update) {
   out = X;
   double change = 0;
   const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
 #pragma omp parallel for schedule(static) reduction(max : change)
   for (std::int64_t k = 0; k < nf; ++k) {
     const std::int64_t i = t.free_nodes[k];
-    const double v = sys.Apply(X.data(), i);
+    const double v = update(X.data(), i);
     out[i] = v;
     change = std::max(change, std::abs(v - X[i]));
   }
   return change;
+}
+
+double JacobiApply(const PolicySystem& sys, const std::vector<double>& X,
+                   std::vector<double>& out) {
+  return ParallelApply(*sys.table, X, out,
+                       [&](const double* Y, std::int64_t i) { return sys.Apply(Y, i); });
+}
+
+// Fixed-point sweeps X ← T X (Jacobi, or Gauss–Seidel in place), stopping on the certified
+// residual: once a Gauss–Seidel sweep changes X by at most the running threshold, one
+// Jacobi application measures ‖X - T X‖∞ and its output is kept, so the bound
+// γ/(1-γ)·residual holds for the returned X. `observer` (may be empty) sees every sweep.
+template <typename Update>
+SweepSummary CertifiedSweeps(const SuccessorTable& t, double gamma, const SolverOptions& opt,
+                             bool jacobi, std::vector<double>& X, const Update& update,
+                             const SweepObserver& observer) {
+  SweepSummary s;
+  std::vector<double> next;
+  double certify_below = opt.tol;
+  auto certify = [&]() {
+    s.residual = ParallelApply(t, X, next, update);
+    ++s.sweeps;
+    X.swap(next);
+    if (observer) observer(X);
+    return s.residual <= opt.tol;
+  };
+  while (s.sweeps < opt.max_sweeps) {
+    if (jacobi) {
+      if (certify()) {
+        s.termination = Termination::kConverged;
+        break;
+      }
+      continue;
+    }
+    double change = 0;
+    for (std::int64_t i : t.free_nodes) {
+      const double v = update(X.data(), i);
+      change = std::max(change, std::abs(v - X[i]));
+      X[i] = v;
+    }
+    ++s.sweeps;
+    if (observer) observer(X);
+    if (change <= certify_below) {
+      if (certify()) {
+        s.termination = Termination::kConverged;
+        break;
+      }
+      certify_below = std::min(change, certify_below) / 2;
+    }
+  }
+  if (s.termination != Termination::kConverged) certify();
+  s.bound = gamma / (1 - gamma) * s.residual;
+  return s;
 }
 
 // Terminal entries of a warm start are overwritten with the system's terminal values.
@@ -92,44 +146,10 @@ SweepSummary IterateSystem(const PolicySystem& sys, const SolverOptions& opt,
                     "policy evaluation of V and FRPI use expected semantics only (the sure "
                     "semantics is not a linear system); drop --semantics sure");
   const auto start = std::chrono::steady_clock::now();
-  const SuccessorTable& t = *sys.table;
   ResetTerminals(sys, X);
-  SweepSummary s;
-  std::vector<double> next;
-  double certify_below = opt.tol;  // Gauss–Seidel: certify once a sweep's change is this small
-  auto certify = [&]() {
-    s.residual = JacobiApply(sys, X, next);
-    ++s.sweeps;
-    X.swap(next);
-    if (observer) observer(X);
-    return s.residual <= opt.tol;
-  };
-  while (s.sweeps < opt.max_sweeps) {
-    if (opt.method == Method::kJacobi) {
-      if (certify()) {
-        s.termination = Termination::kConverged;
-        break;
-      }
-      continue;
-    }
-    double change = 0;
-    for (std::int64_t i : t.free_nodes) {
-      const double v = sys.Apply(X.data(), i);
-      change = std::max(change, std::abs(v - X[i]));
-      X[i] = v;
-    }
-    ++s.sweeps;
-    if (observer) observer(X);
-    if (change <= certify_below) {
-      if (certify()) {
-        s.termination = Termination::kConverged;
-        break;
-      }
-      certify_below = std::min(change, certify_below) / 2;
-    }
-  }
-  if (s.termination != Termination::kConverged) certify();
-  s.bound = sys.gamma / (1 - sys.gamma) * s.residual;
+  SweepSummary s = CertifiedSweeps(
+      *sys.table, sys.gamma, opt, opt.method == Method::kJacobi, X,
+      [&](const double* Y, std::int64_t i) { return sys.Apply(Y, i); }, observer);
   s.seconds = SecondsSince(start);
   return s;
 }
@@ -211,52 +231,15 @@ std::vector<double> SolveFeasibleReachableBellman(const SuccessorTable& t, doubl
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::int32_t> none(t.num_nodes, 0);
   PolicySystem term{&t, gamma, &none, nullptr, goal_value, violation_value};
-  std::vector<double> V = term.TerminalValues(), next;
+  std::vector<double> V = term.TerminalValues();
   // (T V)(x) = Q_V of the region-wise greedy action: a max over a fixed (F*-determined)
-  // action set per node, hence a γ-contraction; Jacobi sweeps with the a-posteriori bound.
-  auto apply = [&](const std::vector<double>& X, std::vector<double>& out) {
-    out = X;
-    double change = 0;
-    const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-#pragma omp parallel for schedule(static) reduction(max : change)
-    for (std::int64_t k = 0; k < nf; ++k) {
-      const std::int64_t i = t.free_nodes[k];
-      const double v =
-          RegionWiseGreedy(t, gamma, F_star.data(), X.data(), i, zero_tol, 0, -1).value;
-      out[i] = v;
-      change = std::max(change, std::abs(v - X[i]));
-    }
-    return change;
-  };
-  // Gauss–Seidel sweeps in place; once a sweep changes V by at most tol, one Jacobi
-  // application certifies ‖V - T V‖∞ (the bound holds for the returned T V).
-  SweepSummary s;
-  double certify_below = opt.tol;
-  while (s.sweeps < opt.max_sweeps) {
-    double change = 0;
-    for (std::int64_t i : t.free_nodes) {
-      const double v =
-          RegionWiseGreedy(t, gamma, F_star.data(), V.data(), i, zero_tol, 0, -1).value;
-      change = std::max(change, std::abs(v - V[i]));
-      V[i] = v;
-    }
-    ++s.sweeps;
-    if (change > certify_below) continue;
-    s.residual = apply(V, next);
-    ++s.sweeps;
-    V.swap(next);
-    if (s.residual <= opt.tol) {
-      s.termination = Termination::kConverged;
-      break;
-    }
-    certify_below = std::min(change, certify_below) / 2;
-  }
-  if (s.termination != Termination::kConverged) {
-    s.residual = apply(V, next);
-    ++s.sweeps;
-    V.swap(next);
-  }
-  s.bound = gamma / (1 - gamma) * s.residual;
+  // action set per node, hence a γ-contraction; Gauss–Seidel with a certifying Jacobi step.
+  SweepSummary s = CertifiedSweeps(
+      t, gamma, opt, /*jacobi=*/false, V,
+      [&](const double* X, std::int64_t i) {
+        return RegionWiseGreedy(t, gamma, F_star.data(), X, i, zero_tol, 0, -1).value;
+      },
+      SweepObserver());
   s.seconds = SecondsSince(start);
   if (summary) *summary = s;
   return V;
