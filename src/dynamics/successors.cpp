@@ -147,12 +147,11 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
                     Str("model '", model.name(), "' on grid '", grid.name(),
                         "' does not admit invariant storage (its drift-free axes must be the "
                         "leading, non-periodic axes); use --table explicit or auto"));
-  const bool invariant = options.storage != TableStorage::kExplicit && leading > 0;
-
+  bool invariant = false;
+  const double estimate = EstimateSolveBytes(model, grid, options, &invariant);
   RequireMemory(Str("grid '", grid.name(), "' (", grid.size(), " nodes x ", A, " actions, ",
                     invariant ? "invariant" : "explicit", " table)"),
-                EstimateSolveBytes(grid, A, invariant, sub_size, options.rewards),
-                options.memory_limit);
+                estimate, options.memory_limit);
   RequireIndexable(grid);
 
   SuccessorTable t;
