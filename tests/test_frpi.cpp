@@ -243,8 +243,8 @@ namespace {
 
 // ACC on acc-coarse: FRPI's final region equals F*'s and V = V* of eq. 8 on it, with the goal
 // value large enough that every goal-reaching return beats staying put (10 goal_reward/(1-γ)).
-// With the CLI's default v_goal = goal_reward/(1-γ) the final region misses 28 of 15831
-// boundary nodes (src/frpi/README.md); that is reported, not asserted.
+// With the CLI's default v_goal = goal_reward/(1-γ) the final region misses 26 of 15831
+// boundary nodes; the next test shows why (eq. 8's own optimal policy misses them too).
 TEST(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
   cli::ProblemArgs args;
   args.model_or_config = "acc";
@@ -274,6 +274,67 @@ TEST(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
   }
   EXPECT_EQ(mismatches, 0);
   EXPECT_LE(dV, tolV);
+}
+
+}  // namespace
+}  // namespace frdp
+
+namespace frdp {
+namespace {
+
+// ACC on acc-coarse at the CLI's default goal value goal_reward/(1-γ): FRPI converges to the
+// optimum of eq. 8 — the same policy, V = V* within the bounds, the same FR region — and the
+// boundary nodes of {F* > 0} that FRPI's region misses are nodes where eq. 8's own optimal
+// policy π_8 is infeasible (F^{π_8} < 0). So on this stochastic (interpolated) grid no policy
+// attaining V* has the maximum FR region: "F^π = F* and V = V*" (issue 3) cannot both hold,
+// and FRPI gets the V* half exactly. (With a dominant goal value, the test above, both hold.)
+TEST(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNodes) {
+  cli::ProblemArgs args;
+  args.model_or_config = "acc";
+  args.grid = "acc-coarse";
+  const cli::Problem p = cli::ResolveProblem(args);
+  Progress quiet(false);
+  const SuccessorTable t = cli::BuildTable(p, quiet);
+  const double gamma = p.model->gamma();
+  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
+  FrpiOptions o;
+  o.evaluation = Evaluation::kDirect;
+  o.goal_value = p.model->params().Double("goal_reward") / (1 - gamma);
+  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  ASSERT_EQ(r.termination, Termination::kConverged);
+  SweepSummary vs;
+  const auto v_star = SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound,
+                                                    o.goal_value, 0, p.solver, &vs);
+  const auto pol8 = FeasibleReachableBellmanPolicy(t, gamma, star.F, v_star, star.summary.bound);
+  std::vector<std::int32_t> pol8_actions = pol8;
+  for (auto& a : pol8_actions) a = std::max(a, 0);
+  const PolicyEvaluation e8 = EvaluatePolicyFrAndValue(t, gamma, pol8_actions, o);
+  double vmax = 1;
+  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
+  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  std::int64_t missing = 0, outside_star = 0, region_diff = 0, missing_not_infeasible = 0;
+  double dV = 0;
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    const bool in_star = Classify(star.F[i], star.summary.bound) == RegionLabel::kFr;
+    const bool in_frpi = Classify(r.F[i], r.F_bound) == RegionLabel::kFr;
+    const bool in_8 = Classify(e8.F[i], e8.f_eval.bound) == RegionLabel::kFr;
+    region_diff += in_frpi != in_8;
+    outside_star += in_frpi && !in_star;
+    if (in_star && !in_frpi) {
+      ++missing;
+      missing_not_infeasible += !(e8.F[i] < -e8.f_eval.bound);
+    }
+    if (in_frpi) dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
+  }
+  EXPECT_EQ(region_diff, 0) << "FRPI's region differs from eq. 8's optimal policy's";
+  EXPECT_EQ(outside_star, 0) << "FRPI's region leaves the maximum FR region";
+  EXPECT_LE(dV, tolV) << "V differs from V* of eq. 8 on FRPI's region";
+  EXPECT_EQ(missing_not_infeasible, 0)
+      << "a node of {F* > 0} missed by FRPI where eq. 8's own policy is not infeasible";
+  // The shortfall is real on this grid (26 of 15 831 nodes when this was written); if it
+  // vanishes, FRPI reaches the maximum FR region here and the test above can say so.
+  EXPECT_GT(missing, 0);
+  EXPECT_LT(missing, 100);
 }
 
 }  // namespace

@@ -339,6 +339,30 @@ int RunFrpiCommand(const FrpiArgs& a) {
       {"region_shrank_in_iterations", shrinks},
       {"seconds", r.seconds}};
   j["sets"] = CountRegions(r.F, n, r.F_bound, cell, levels).ToJson();
+  // Eq. 8's own optimal policy and its F-region: on stochastic grids the part of {F* > 0}
+  // that no V*-optimal policy keeps (frpi/evaluation.h, FeasibleReachableBellmanPolicy).
+  const std::vector<std::int32_t> pol8 =
+      FeasibleReachableBellmanPolicy(t, gamma, star.F, v_star, bF_star);
+  const PolicyEvaluation e8 = EvaluatePolicyFrAndValue(
+      t, gamma,
+      [&] {
+        auto pol = pol8;
+        for (auto& x : pol) x = std::max(x, 0);
+        return pol;
+      }(),
+      opt);
+  std::vector<bool> fr8(n);
+  std::int64_t policy_diff = 0;
+  for (std::int64_t i = 0; i < n; ++i) fr8[i] = Classify(e8.F[i], e8.f_eval.bound) == RegionLabel::kFr;
+  for (std::int64_t i : t.free_nodes) policy_diff += r.policy[i] != pol8[i];
+  j["eq8_policy"] = {
+      {"definition",
+       "pi_8 = argmax_{u: E F*(x') > bound} r + gamma E V*(x') on {F* > bound} (eq. 8), "
+       "F*-greedy elsewhere; its own F-region {F^{pi_8} > 0}"},
+      {"fr_region_vs_maximum_fr", CompareSets(fr8, star_fr)},
+      {"frpi_fr_region_vs_eq8_fr_region", CompareSets(fr, fr8)},
+      {"frpi_policy_differences", policy_diff},
+      {"f_bound", e8.f_eval.bound}};
   j["frpi_vs_risky_bellman"] = {
       {"label_mismatches", label_mismatch},
       {"note", "labels of F^pi (bound f_bound) against labels of F* (bound risky_bellman bound)"},
@@ -474,6 +498,9 @@ int RunFrpiCommand(const FrpiArgs& a) {
       static_cast<long long>(label_mismatch));
   std::printf("  max|V - V*| on FR %.3g, region shrank in %lld iterations\n", dV,
               static_cast<long long>(shrinks));
+  std::printf("  eq. 8's optimal policy: FR %lld of F*'s, differs from FRPI's at %lld nodes\n",
+              static_cast<long long>(j["eq8_policy"]["fr_region_vs_maximum_fr"]["count"].get<std::int64_t>()),
+              static_cast<long long>(policy_diff));
   if (!row.empty()) std::printf("%s\n", row.c_str());
   std::printf("  wrote %s\n", dir.final_path().c_str());
   return r.termination == Termination::kConverged ? 0 : 3;

@@ -245,4 +245,18 @@ std::vector<double> SolveFeasibleReachableBellman(const SuccessorTable& t, doubl
   return V;
 }
 
+std::vector<std::int32_t> FeasibleReachableBellmanPolicy(const SuccessorTable& t, double gamma,
+                                                         const std::vector<double>& F_star,
+                                                         const std::vector<double>& V_star,
+                                                         double zero_tol) {
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F_star.size()) == t.num_nodes + 2 &&
+                        static_cast<std::int64_t>(V_star.size()) == t.num_nodes + 2,
+                    Str("F* and V* need ", t.num_nodes + 2, " entries, got ", F_star.size(), " and ",
+                        V_star.size()));
+  std::vector<std::int32_t> policy(t.num_nodes, -1);
+  for (std::int64_t i : t.free_nodes)
+    policy[i] = RegionWiseGreedy(t, gamma, F_star.data(), V_star.data(), i, zero_tol, 0, -1).action;
+  return policy;
+}
+
 }  // namespace frdp

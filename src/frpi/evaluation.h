@@ -105,4 +105,14 @@ std::vector<double> SolveFeasibleReachableBellman(
     const SuccessorTable& t, double gamma, const std::vector<double>& F_star, double zero_tol,
     double goal_value, double violation_value, const SolverOptions& options, SweepSummary* summary);
 
+/// The optimal policy of eq. 8: the RegionWiseGreedy action for (F*, V*) at every free node
+/// (-1 on terminal nodes). On deterministic models its F-region is {F* > 0}; on stochastic
+/// (interpolated, slippery) grids it can be smaller: U*(x) only asks E F*(x') > 0, while the
+/// policy's own continuation from x' maximises V, not F, so F^{π_8}(x) can be negative where
+/// F*(x) > 0 (measured on ACC acc-coarse: 26 of 15 831 boundary nodes, test AccFrpi.*).
+std::vector<std::int32_t> FeasibleReachableBellmanPolicy(const SuccessorTable& t, double gamma,
+                                                         const std::vector<double>& F_star,
+                                                         const std::vector<double>& V_star,
+                                                         double zero_tol);
+
 }  // namespace frdp
