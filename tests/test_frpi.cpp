@@ -59,6 +59,24 @@ TEST(CompareRegions, ListsTheNodesThatLeftTheFrRegion) {
   EXPECT_FALSE(CompareRegions(after, after).shrank());
 }
 
+// Observations at sweeps 3 (2 of 4 nodes wrong), 5 (right), 8 (1 wrong), 10, 12 (right):
+// first within at 5, stays within from 10 (not 9: sweep 9 was never observed).
+TEST(RegionTracker, StaysWithinFromTheFirstObservationAfterTheLastOneOutside) {
+  RegionTracker tr({true, true, false, false}, 0.01);
+  const std::vector<std::vector<bool>> seen = {{true, false, true, false},
+                                               {true, true, false, false},
+                                               {true, true, true, false},
+                                               {true, true, false, false},
+                                               {true, true, false, false}};
+  const std::int64_t sweeps[] = {3, 5, 8, 10, 12};
+  for (int k = 0; k < 5; ++k) tr.Observe(sweeps[k], [&](std::size_t i) { return seen[k][i]; });
+  EXPECT_EQ(tr.first_within, 5);
+  EXPECT_EQ(tr.SweepsToRegion(), 10);
+  EXPECT_EQ(tr.final_size, 2);
+  tr.Observe(13, [](std::size_t) { return true; });  // 2 of 2 wrong: outside again
+  EXPECT_EQ(tr.SweepsToRegion(), -1);
+}
+
 TEST(Frpi, OnAChainReachesTheClosedFormsOfFAndV) {
   const int n = 12;
   const double gamma = 0.9, v_goal = 5;
@@ -170,6 +188,42 @@ TEST_P(FrozenLakeFrpi, FinalRegionIsTheRiskyBellmanRegionAndVIsVStar) {
   for (const FrpiIteration& it : r.trace) EXPECT_FALSE(it.change.shrank()) << it.iteration;
 }
 
+// Truncated evaluation (modified policy iteration, one sweep of V and of F per iteration)
+// ends at the same answer: F*'s region and V = V* within the final iteration's bounds, since
+// FRPI stops only once both evaluations have converged and the policy is stable.
+TEST_P(FrozenLakeFrpi, TruncatedEvaluationEndsAtTheSameRegionAndV) {
+  cli::ProblemArgs args;
+  args.model_or_config = "frozen-lake";
+  args.sets = {"map=" + GetParam().map,
+               std::string("slippery=") + (GetParam().slippery ? "true" : "false")};
+  const cli::Problem p = cli::ResolveProblem(args);
+  Progress quiet(false);
+  const SuccessorTable t = cli::BuildTable(p, quiet);
+  const double gamma = p.model->gamma();
+  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
+  FrpiOptions o;
+  o.evaluation = Evaluation::kIterative;
+  o.evaluation_sweeps = 1;
+  o.max_iterations = 20000;
+  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  ASSERT_EQ(r.termination, Termination::kConverged);
+  ASSERT_TRUE(r.trace.back().evaluation_converged());
+  EXPECT_FALSE(r.trace.front().evaluation_converged()) << "one sweep should not converge";
+  SweepSummary vs;
+  const auto v_star =
+      SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound, 0, 0, p.solver, &vs);
+  double vmax = 1;
+  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
+  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    EXPECT_EQ(Classify(r.F[i], r.F_bound), Classify(star.F[i], star.summary.bound))
+        << "state " << i;
+    if (Classify(star.F[i], star.summary.bound) == RegionLabel::kFr) {
+      EXPECT_NEAR(r.V[i], v_star[i], tolV) << "state " << i;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMaps, FrozenLakeFrpi,
                          ::testing::Values(Case{"gym-4x4", true}, Case{"gym-4x4", false},
                                            Case{"gym-8x8", true}, Case{"gym-8x8", false},
@@ -232,6 +286,29 @@ TEST(FrpiCommand, RefusesAPolicyOfTheWrongShapeWithExitTwoAndNoOutput) {
   const std::string err((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(err.find("has shape (3, 3), expected the run's grid shape (4, 4)"), std::string::npos)
       << err;
+  fs::remove_all(dir);
+}
+
+TEST(FrpiCommand, RefusesTruncatedEvaluationWithADirectSolveOrNegativeSweeps) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "frdp_test_frpi_trunc";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "run").string();
+  for (const auto& [flags, message] :
+       {std::pair<std::string, std::string>{"--evaluation-sweeps -1",
+                                            "--evaluation-sweeps must be >= 0"},
+        {"--evaluation-sweeps 3 --evaluation direct",
+         "--evaluation-sweeps needs iterative evaluation"}}) {
+    const std::string cmd = std::string(FRDP_BINARY) + " frpi frozen-lake --set map=gym-4x4 -q " +
+                            flags + " -o " + out + " 2> " + (dir / "err.txt").string();
+    const int rc = std::system(cmd.c_str());
+    EXPECT_EQ(WEXITSTATUS(rc), 2) << flags;
+    EXPECT_FALSE(fs::exists(out)) << flags;
+    std::ifstream in(dir / "err.txt");
+    const std::string err((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(err.find(message), std::string::npos) << flags << ": " << err;
+  }
   fs::remove_all(dir);
 }
 
@@ -335,6 +412,42 @@ TEST(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNode
   // vanishes, FRPI reaches the maximum FR region here and the test above can say so.
   EXPECT_GT(missing, 0);
   EXPECT_LT(missing, 100);
+}
+
+// Truncated evaluation on ACC acc-coarse (5 sweeps of V and F per iteration) stops at the
+// same policy as full evaluation: eq. 8's optimum, with the same region and V = V*.
+TEST(AccFrpi, TruncatedEvaluationEndsAtTheSameOptimum) {
+  cli::ProblemArgs args;
+  args.model_or_config = "acc";
+  args.grid = "acc-coarse";
+  const cli::Problem p = cli::ResolveProblem(args);
+  Progress quiet(false);
+  const SuccessorTable t = cli::BuildTable(p, quiet);
+  const double gamma = p.model->gamma();
+  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
+  FrpiOptions o;
+  o.evaluation = Evaluation::kIterative;
+  o.evaluation_sweeps = 5;
+  o.goal_value = p.model->params().Double("goal_reward") / (1 - gamma);
+  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  ASSERT_EQ(r.termination, Termination::kConverged);
+  ASSERT_TRUE(r.trace.back().evaluation_converged());
+  SweepSummary vs;
+  const auto v_star = SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound,
+                                                    o.goal_value, 0, p.solver, &vs);
+  const auto pol8 = FeasibleReachableBellmanPolicy(t, gamma, star.F, v_star, star.summary.bound);
+  double vmax = 1;
+  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
+  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  std::int64_t policy_diff = 0;
+  double dV = 0;
+  for (std::int64_t i : t.free_nodes) {
+    policy_diff += r.policy[i] != pol8[i];
+    if (Classify(r.F[i], r.F_bound) == RegionLabel::kFr)
+      dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
+  }
+  EXPECT_EQ(policy_diff, 0);
+  EXPECT_LE(dV, tolV);
 }
 
 }  // namespace

@@ -18,7 +18,6 @@
 namespace frdp::cli {
 namespace {
 
-constexpr double kRegionAgreement = 0.01;  // "within 1%": |A Δ B| / |B| ≤ 0.01
 
 struct FrpiArgs {
   ProblemArgs problem;
@@ -26,6 +25,7 @@ struct FrpiArgs {
   std::string evaluation = "auto";
   long long direct_max_free_nodes = kDefaultDirectMaxFreeNodes;
   int max_iterations = 1000;
+  int evaluation_sweeps = 0;
   int initial_action = -1;
   double goal_value = std::numeric_limits<double>::quiet_NaN();
   double penalty = 0;
@@ -107,31 +107,12 @@ std::vector<double> ConstraintAtNodes(const Problem& p, const SuccessorTable& t)
   return h;
 }
 
-// Sweeps after which a per-sweep region estimate stays within 1% of the final region.
-struct RegionTracker {
-  std::vector<bool> final_region;
-  std::int64_t final_size = 0, last_outside = 0, first_within = -1, sweeps = 0;
-  explicit RegionTracker(std::vector<bool> f) : final_region(std::move(f)) {
-    for (bool b : final_region) final_size += b;
-  }
-  template <typename InRegion>
-  void Observe(std::int64_t sweep, InRegion in) {
-    std::int64_t sym = 0;
-    for (std::size_t i = 0; i < final_region.size(); ++i) sym += in(i) != final_region[i];
-    sweeps = sweep;
-    if (double(sym) > kRegionAgreement * double(final_size))
-      last_outside = sweep;
-    else if (first_within < 0)
-      first_within = sweep;
-  }
-  std::int64_t SweepsToRegion() const { return last_outside + 1; }
-};
 
 void WriteTrace(const RunDir& dir, const FrpiResult& r, const Grid& grid) {
   nlohmann::json tr = nlohmann::json::array();
   std::string csv =
       "iteration,policy_changes,fr,feasible,infeasible,unreachable,v_initial,v_sweeps,f_sweeps,"
-      "cumulative_sweeps,f_bound,v_bound,gained,lost,region\n";
+      "cumulative_sweeps,f_bound,v_bound,evaluation_converged,gained,lost,region\n";
   std::vector<int> multi(grid.dim());
   for (const FrpiIteration& it : r.trace) {
     const char* verdict = it.iteration == 0    ? "initial"
@@ -157,6 +138,7 @@ void WriteTrace(const RunDir& dir, const FrpiResult& r, const Grid& grid) {
          {"cumulative_sweeps", it.cumulative_sweeps},
          {"f_bound", it.f_eval.bound},
          {"v_bound", it.v_eval.bound},
+         {"evaluation_converged", it.evaluation_converged()},
          {"region", verdict},
          {"gained", it.change.gained},
          {"lost", it.change.lost},
@@ -165,7 +147,7 @@ void WriteTrace(const RunDir& dir, const FrpiResult& r, const Grid& grid) {
     csv += Str(it.iteration, ",", it.policy_changes, ",", it.fr, ",", it.feasible, ",",
                it.infeasible, ",", it.unreachable, ",", it.v_initial, ",", it.v_eval.sweeps, ",",
                it.f_eval.sweeps, ",", it.cumulative_sweeps, ",", it.f_eval.bound, ",",
-               it.v_eval.bound, ",", it.change.gained, ",", it.change.lost, ",", verdict, "\n");
+               it.v_eval.bound, ",", it.evaluation_converged() ? 1 : 0, ",", it.change.gained, ",", it.change.lost, ",", verdict, "\n");
   }
   WriteFileAtomic(dir.Path("trace.json"), tr.dump(2) + "\n");
   WriteFileAtomic(dir.Path("trace.csv"), csv);
@@ -193,6 +175,12 @@ int RunFrpiCommand(const FrpiArgs& a) {
   opt.evaluation = a.sweeps_to_region ? Evaluation::kIterative : ParseEvaluation(a.evaluation);
   opt.direct_max_free_nodes = a.direct_max_free_nodes;
   opt.max_iterations = a.max_iterations;
+  FRDP_THROW_UNLESS(a.evaluation_sweeps >= 0,
+                    Str("--evaluation-sweeps must be >= 0 (0 = to the tolerance), got ",
+                        a.evaluation_sweeps));
+  FRDP_THROW_UNLESS(a.evaluation_sweeps == 0 || opt.evaluation != Evaluation::kDirect,
+                    "--evaluation-sweeps needs iterative evaluation, not --evaluation direct");
+  opt.evaluation_sweeps = a.evaluation_sweeps;
   // V convention (frpi/evaluation.h): continuous models pay r = goal_reward on goal states,
   // read as an absorbing goal, V(goal) = goal_reward / (1 - γ); FrozenLake pays +1 on the
   // transition into G (in r(x, u)) and ends there, so its goal value is 0.
@@ -330,6 +318,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
        r.termination == Termination::kConverged ? "policy_stable" : "max_iterations"},
       {"iterations", static_cast<std::int64_t>(r.trace.size())},
       {"evaluation", r.trace.front().f_eval.direct ? "direct (UMFPACK)" : "iterative"},
+      {"evaluation_sweeps", opt.evaluation_sweeps},
       {"direct_max_free_nodes", opt.direct_max_free_nodes},
       {"total_sweeps", r.total_sweeps},
       {"f_bound", r.F_bound},
@@ -425,14 +414,14 @@ int RunFrpiCommand(const FrpiArgs& a) {
   // Sweeps until each region estimate stays within 1% of its final region.
   std::string row;
   if (a.sweeps_to_region) {
-    RegionTracker frpi_track(fr);
+    RegionTracker frpi_track(fr, 0.01);
     FrpiOptions o2 = opt;
     o2.region_observer = [&](std::int64_t s, const std::vector<double>& F) {
       frpi_track.Observe(s, [&](std::size_t i) { return F[i] > r.F_bound; });
     };
     Progress quiet(false);
     RunFrpi(t, gamma, o2, quiet);
-    RegionTracker fpi_track(g_feas);
+    RegionTracker fpi_track(g_feas, 0.01);
     std::int64_t gs = 0;
     SolveConstraintDecay(t, gamma, p.solver, [&](const std::vector<double>& X) {
       fpi_track.Observe(++gs, [&](std::size_t i) { return X[i] <= kFpiRho; });
@@ -442,6 +431,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
                               "difference / final size) of its own final region; FRPI counts V "
                               "sweeps, F sweeps and one pass per improvement"},
                              {"method", ToString(p.solver.method)},
+                             {"evaluation_sweeps", opt.evaluation_sweeps},
                              {"frpi",
                               {{"sweeps", frpi_track.SweepsToRegion()},
                                {"first_within", frpi_track.first_within},
@@ -454,6 +444,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
                                {"final_feasible", fpi_track.final_size}}}};
     row =
         Str("| ", p.model->name(), " | ", p.grid.name(), " | ", n, " | ", ToString(p.solver.method),
+            " | ", opt.evaluation_sweeps > 0 ? Str("≤ ", opt.evaluation_sweeps, " sweeps") : "full",
             " | ", frpi_track.SweepsToRegion(), " | ", frpi_track.first_within, " | ",
             r.total_sweeps, " (", r.trace.size(), " it.) | ", fpi_track.SweepsToRegion(), " | ",
             fpi_track.first_within, " | ", G.summary.sweeps, " |");
@@ -626,6 +617,10 @@ void AddFrpiCommands(CLI::App& app, int* exit_code) {
   cmd->add_option("--direct-max-nodes", args->direct_max_free_nodes,
                   "auto's limit on free nodes for the direct solve (default 200000)");
   cmd->add_option("--max-iterations", args->max_iterations, "FRPI iteration limit (default 1000)");
+  cmd->add_option("--evaluation-sweeps", args->evaluation_sweeps,
+                  "truncated evaluation (modified policy iteration): at most K sweeps of V^pi "
+                  "and of F^pi per iteration, warm-started; FRPI stops when the policy is "
+                  "stable and both evaluations have converged (default 0: evaluate fully)");
   cmd->add_option("--initial-action", args->initial_action,
                   "initial policy: this action everywhere (default: the middle index A/2)");
   cmd->add_option(

@@ -1,5 +1,6 @@
 #include "frpi/frpi.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,15 @@ bool FrpiOptions::IsValid(std::string* why) const {
   if (!solver.IsValid(why)) return false;
   if (solver.semantics != Semantics::kExpected) {
     *why = "FRPI uses expected semantics only (V^pi and F^pi are linear systems)";
+    return false;
+  }
+  if (evaluation_sweeps < 0) {
+    *why = Str("evaluation_sweeps must be >= 0 (0 = evaluate to the tolerance), got ",
+               evaluation_sweeps);
+    return false;
+  }
+  if (evaluation_sweeps > 0 && evaluation == Evaluation::kDirect) {
+    *why = "truncated evaluation (evaluation_sweeps > 0) needs iterative evaluation, not direct";
     return false;
   }
   if (max_iterations < 1) {
@@ -57,13 +67,14 @@ namespace {
 
 bool UseDirect(const SuccessorTable& t, const FrpiOptions& o) {
   if (o.evaluation == Evaluation::kDirect) return true;
+  if (o.evaluation_sweeps > 0) return false;
   if (o.evaluation == Evaluation::kIterative) return false;
   return static_cast<std::int64_t>(t.free_nodes.size()) <= o.direct_max_free_nodes;
 }
 
-SweepSummary Solve(const PolicySystem& sys, const FrpiOptions& o, bool direct,
+SweepSummary Solve(const PolicySystem& sys, const SolverOptions& so, bool direct,
                    std::vector<double>& X, const SweepObserver& observer) {
-  if (!direct) return IterateSystem(sys, o.solver, X, observer);
+  if (!direct) return IterateSystem(sys, so, X, observer);
   SweepSummary s = SolveSystemDirect(sys, X);
   if (observer) observer(X);
   return s;
@@ -98,8 +109,8 @@ PolicyEvaluation EvaluatePolicyFrAndValue(const SuccessorTable& t, double gamma,
   PolicyEvaluation e;
   const std::vector<double> r = PolicyReward(t, policy);
   const PolicySystem vsys{&t, gamma, &policy, &r, o.goal_value, o.violation_value};
-  e.v_eval = Solve(vsys, o, direct, e.V, nullptr);
-  e.f_eval = Solve(FrSystem(t, gamma, policy), o, direct, e.F, nullptr);
+  e.v_eval = Solve(vsys, o.solver, direct, e.V, nullptr);
+  e.f_eval = Solve(FrSystem(t, gamma, policy), o.solver, direct, e.F, nullptr);
   return e;
 }
 
@@ -113,6 +124,15 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
                       Str("initial state ", s, " is not a node in [0, ", t.num_nodes, ")"));
   const auto start = std::chrono::steady_clock::now();
   const bool direct = UseDirect(t, o);
+  const bool truncated = o.evaluation_sweeps > 0;
+  // Truncated phase: capped sweeps per evaluation until an evaluation first converges (the
+  // policy has then been stable for a while); from there on full evaluation, i.e. exact
+  // FRPI, which cannot cycle on evaluation noise (truncated estimates can: measured on
+  // acc-medium, 6 near-tied nodes flipping with period 7).
+  SolverOptions capped = o.solver;
+  if (truncated) capped.max_sweeps = std::min<std::int64_t>(capped.max_sweeps, o.evaluation_sweeps);
+  bool truncating = truncated;
+  const double target_bound = gamma / (1 - gamma) * o.solver.tol;
   FrpiResult res;
   std::vector<std::int32_t> policy = InitialPolicy(t, o);
   std::vector<double> F, V;  // warm starts across iterations
@@ -128,16 +148,24 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
     // 1. Policy evaluation: V^π = r_π + γ P_π V^π.
     const std::vector<double> r = PolicyReward(t, policy);
     const PolicySystem vsys{&t, gamma, &policy, &r, o.goal_value, o.violation_value};
-    it.v_eval = Solve(vsys, o, direct, V, nullptr);
+    const SolverOptions& eval_opt = truncating ? capped : o.solver;
+    it.v_eval = Solve(vsys, eval_opt, direct, V, nullptr);
     sweeps += it.v_eval.sweeps;
     // 2. FR region identification: F^π = D^π F^π (Alg. 1).
     std::int64_t f_sweeps = 0;
     SweepObserver observer;
     if (o.region_observer)
       observer = [&](const std::vector<double>& X) { o.region_observer(sweeps + ++f_sweeps, X); };
-    it.f_eval = Solve(FrSystem(t, gamma, policy), o, direct, F, observer);
+    it.f_eval = Solve(FrSystem(t, gamma, policy), eval_opt, direct, F, observer);
     sweeps += it.f_eval.sweeps;
-    const double bF = it.f_eval.bound, bV = it.v_eval.bound;
+    // Truncated evaluations are not certified: their regions and ties use the bound the
+    // converged answer will have (the stopping test below waits for convergence).
+    const bool evaluated = it.v_eval.termination == Termination::kConverged &&
+                           it.f_eval.termination == Termination::kConverged;
+    const double bF = it.f_eval.termination == Termination::kConverged
+                          ? it.f_eval.bound : std::min(it.f_eval.bound, target_bound);
+    const double bV = it.v_eval.termination == Termination::kConverged
+                          ? it.v_eval.bound : std::min(it.v_eval.bound, target_bound);
     // Region labels at the certified tolerance, and Theorem 5.5's check.
     labels.resize(n);
     for (std::int64_t i = 0; i < n; ++i) {
@@ -190,12 +218,13 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
                     static_cast<long long>(it.fr), static_cast<long long>(changes));
       progress.Update(k + 1, detail);
     }
-    if (changes == 0) {
+    if (evaluated) truncating = false;
+    if (changes == 0 && (evaluated || !truncated)) {
       res.termination = Termination::kConverged;
       break;
     }
     if (k + 1 == o.max_iterations) break;  // keep the last evaluated policy with its F, V
-    policy.swap(next);
+    if (changes > 0) policy.swap(next);
   }
   progress.End();
   for (std::int64_t i = 0; i < n; ++i)

@@ -36,6 +36,15 @@ struct FrpiOptions {
   Evaluation evaluation = Evaluation::kAuto;
   std::int64_t direct_max_free_nodes = kDefaultDirectMaxFreeNodes;  // auto: direct if ≤
   int max_iterations = 1000;
+  /// Truncated evaluation (modified policy iteration, as the paper's FRPI evaluates
+  /// partially): > 0 caps the V^π and F^π sweeps per iteration at this many (plus the
+  /// certifying one), warm-started; 0 evaluates to the tolerance. Needs iterative
+  /// evaluation. While an evaluation is unconverged, regions and ties use the target bound
+  /// γ/(1-γ)·tol; the run stops only when the policy is stable *and* both evaluations
+  /// converged, so the final iteration meets exactly the stopping test of full evaluation.
+  /// After the first converged evaluation the run continues with full evaluation (exact
+  /// FRPI), so evaluation noise cannot make it cycle.
+  int evaluation_sweeps = 0;
   double goal_value = 0;                     // V on goal nodes and the goal sink (reward units)
   double violation_value = 0;                // V on violating nodes and the violation sink
   std::vector<std::int32_t> initial_policy;  // num_nodes actions; empty = middle action A/2
@@ -58,14 +67,47 @@ struct RegionChange {
 RegionChange CompareRegions(const std::vector<std::int8_t>& before,
                             const std::vector<std::int8_t>& after, std::size_t max_listed = 100);
 
+/// The sweep from which a region estimate stays within `agreement` (symmetric difference /
+/// final size; the paper's "within 1%" is 0.01) of the final region. Estimates may be
+/// observed at some sweeps only (FRPI: its F^pi sweeps, not the V^pi sweeps and improvement
+/// passes in between), so the answer is the first observed sweep after the last one outside.
+struct RegionTracker {
+  std::vector<bool> final_region;
+  double agreement = 0.01;
+  std::int64_t final_size = 0, first_within = -1, stay_from = -1;
+  RegionTracker(std::vector<bool> final, double agreement_fraction)
+      : final_region(std::move(final)), agreement(agreement_fraction) {
+    for (bool b : final_region) final_size += b;
+  }
+  template <typename InRegion>
+  void Observe(std::int64_t sweep, InRegion in) {
+    std::int64_t sym = 0;
+    for (std::size_t i = 0; i < final_region.size(); ++i) sym += in(i) != final_region[i];
+    if (static_cast<double>(sym) > agreement * static_cast<double>(final_size)) {
+      stay_from = -1;
+    } else {
+      if (first_within < 0) first_within = sweep;
+      if (stay_from < 0) stay_from = sweep;
+    }
+  }
+  /// -1 if the last observation was outside.
+  std::int64_t SweepsToRegion() const { return stay_from; }
+};
+
 struct FrpiIteration {
   int iteration = 0;
   std::int64_t policy_changes = 0;  // nodes whose action the improvement before it changed
   std::int64_t fr = 0, feasible = 0, infeasible = 0, unreachable = 0;
   double v_initial = 0;  // mean V^π over the initial states (NaN if none)
-  SweepSummary v_eval, f_eval;
+  SweepSummary v_eval, f_eval;  // termination kMaxSweeps: truncated (evaluation_sweeps)
   std::int64_t cumulative_sweeps = 0;
   RegionChange change;  // against the previous iteration (none for the first)
+  /// Both evaluations reached the tolerance (always, unless truncated or at max_sweeps);
+  /// otherwise the labels and `change` are of estimates, not of F^π.
+  bool evaluation_converged() const {
+    return v_eval.termination == Termination::kConverged &&
+           f_eval.termination == Termination::kConverged;
+  }
   double seconds = 0;
 };
 
