@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <queue>
 #include <random>
 
@@ -15,6 +17,7 @@
 #include "dynamics/successors.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
+#include "models/file_model.h"
 #include "regions/regions.h"
 #include "solve/solver.h"
 
@@ -368,17 +371,122 @@ TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
   EXPECT_LE(worst, 1e-9);
 }
 
-// The translation-invariant storage is an exact re-encoding of the explicit table: for every
-// pair the same class, and the same Q on a random F up to rounding of the weights (1e-12).
-class InvariantStorage : public ::testing::TestWithParam<std::string> {};
+// A 3-D file model whose one drift-free axis (phi, periodic) sits between the two others,
+// so the sub-node is scattered over axes 0 and 2, and whose phase moves both ways by up to
+// several cells per step (phi' = 40 (q + r)): stencils wrap across the seam from either
+// side, partly and wholly.
+const char kScatteredModel[] = R"toml(name = "scattered"
+dt = 0.05
+gamma = 0.95
+[[state]]
+name = "q"
+unit = "1"
+lo = -1.0
+hi = 1.0
+[[state]]
+name = "phi"
+unit = "rad"
+lo = 0.0
+hi = "2*pi"
+periodic = true
+[[state]]
+name = "r"
+unit = "1"
+lo = -1.0
+hi = 1.0
+[[action]]
+name = "u"
+values = [-1, 0, 1]
+[dynamics]
+q = "u - q"
+phi = "40*(q + r)"
+r = "0.5*u - r*q"
+[[constraint]]
+h = "abs(r) - 0.9"
+[[goal]]
+where = "abs(phi - 3) + abs(q) <= 0.4"
+)toml";
 
-TEST_P(InvariantStorage, GivesTheSameQAsTheExplicitTableForEveryPair) {
-  const auto model = Make(GetParam());
-  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+std::string WriteScatteredModel(const std::string& extra = "") {
+  const std::string path = ::testing::TempDir() + "/scattered-model.toml";
+  std::ofstream(path) << extra << kScatteredModel;
+  return path;
+}
+
+struct StorageCase {
+  std::string label;
+  std::function<std::unique_ptr<Model>()> model;
+  std::function<Grid(const Model&)> grid;
+  bool wraps;  // pairs of class kPairWraps expected
+};
+
+std::ostream& operator<<(std::ostream& os, const StorageCase& c) { return os << c.label; }
+
+Grid UniformGrid(const Model& m, std::vector<int> n, Interpolation interp) {
   std::vector<Axis> axes;
-  for (const StateAxis& a : c.state()) axes.push_back({a.name, a.unit, a.lo, a.hi, 7, a.periodic});
-  if (GetParam() == "acc") axes = LoadGrid("acc-coarse", *model).axes();
-  const Grid g(axes, axes.size() > 3 ? Interpolation::kSimplex : Interpolation::kMultilinear);
+  const auto state = dynamic_cast<const ContinuousModel&>(m).state();
+  for (size_t d = 0; d < state.size(); ++d)
+    axes.push_back({state[d].name, state[d].unit, state[d].lo, state[d].hi, n[d],
+                    state[d].periodic});
+  return Grid(axes, interp);
+}
+
+std::vector<StorageCase> StorageCases() {
+  // ω·dt in phase cells of an 8-node phase axis: 1.5 (o = 1: partial and whole wraps) and
+  // -1.5 (o = -2 ≡ 6), on a circle small enough (radius 0.05) that the reference's jump of
+  // 1.5 cells (0.06 m) keeps some successors within the tracking constraint.
+  const double cell = 2 * M_PI / 8 / 0.02;
+  return {
+      {"acc_leading", [] { return Make("acc"); },
+       [](const Model& m) { return LoadGrid("acc-coarse", m); }, false},
+      {"quad_hover_leading", [] { return Make("quad-hover"); },
+       [](const Model& m) { return UniformGrid(m, {7, 7, 7, 7, 7, 7}, Interpolation::kSimplex); },
+       false},
+      {"quad_track_coarse", [] { return Make("quad-track"); },
+       [](const Model& m) { return LoadGrid("quad-track-coarse", m); }, true},
+      {"quad_track_fast_phase",
+       [cell] { return Make("quad-track", {Str("omega=", 1.5 * cell), "radius=0.05"}); },
+       [](const Model& m) {
+         return UniformGrid(m, {5, 5, 3, 3, 3, 3, 8}, Interpolation::kSimplex);
+       },
+       true},
+      {"quad_track_backward_phase",
+       [cell] { return Make("quad-track", {Str("omega=", -1.5 * cell), "radius=0.05"}); },
+       [](const Model& m) {
+         return UniformGrid(m, {5, 5, 3, 3, 3, 3, 8}, Interpolation::kMultilinear);
+       },
+       true},
+      {"scattered_periodic",
+       [] {
+         const auto file = models::ReadModelFile(WriteScatteredModel());
+         return file->entry().make(file->entry().defaults());
+       },
+       [](const Model& m) { return UniformGrid(m, {9, 12, 7}, Interpolation::kMultilinear); },
+       true},
+  };
+}
+
+// The absolute stencil as node → weight (entries of one index summed).
+std::map<std::int32_t, double> StencilMap(const SuccessorTable& t, std::int64_t i, int a) {
+  std::vector<std::int32_t> idx(t.K);
+  std::vector<double> w(t.K);
+  t.PairStencil(i, a, idx.data(), w.data());
+  std::map<std::int32_t, double> m;
+  for (int k = 0; k < t.K; ++k) m[idx[k]] += w[k];
+  return m;
+}
+
+// The translation-invariant storage is an exact re-encoding of the explicit table: for every
+// pair the same class and the same absolute stencil (node by node, up to the snapping of
+// fractions < 1e-10), hence the same Q on a random F, and the same F*. Drift-free axes
+// leading (ACC, hover), leading plus a trailing periodic phase (quad-track), and scattered
+// around a periodic one (a file model), where stencils wrap across the seam.
+class InvariantStorage : public ::testing::TestWithParam<StorageCase> {};
+
+TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) {
+  const auto model = GetParam().model();
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = GetParam().grid(*model);
   ASSERT_TRUE(InvariantStorageApplies(c, g));
   Progress quiet(false);
   SuccessorOptions o;
@@ -391,6 +499,31 @@ TEST_P(InvariantStorage, GivesTheSameQAsTheExplicitTableForEveryPair) {
   EXPECT_EQ(ti.pairs_to_goal, te.pairs_to_goal);
   EXPECT_EQ(ti.pairs_to_violation, te.pairs_to_violation);
   EXPECT_EQ(ti.out_of_box_face, te.out_of_box_face);
+  if (GetParam().wraps) {
+    EXPECT_GT(ti.pairs_wrapping, 0);
+  } else {
+    EXPECT_EQ(ti.pairs_wrapping, 0);
+  }
+  // Snapping moves a fraction by < 1e-10, so a weight by < 2e-10.
+  const double tol = 2e-10 + 1e-12;
+  double worst_w = 0;
+  std::int64_t mismatched = 0;
+  for (std::int64_t i : te.free_nodes) {
+    for (int a = 0; a < te.num_actions; ++a) {
+      auto me = StencilMap(te, i, a), mi = StencilMap(ti, i, a);
+      for (const auto& [j, w] : mi) me.emplace(j, 0.0);
+      for (const auto& [j, w] : me) {
+        const auto it = mi.find(j);
+        const double d = std::abs(w - (it == mi.end() ? 0.0 : it->second));
+        worst_w = std::max(worst_w, d);
+        if (d > tol && ++mismatched <= 5)
+          ADD_FAILURE() << "node " << i << " action " << a << ": index " << j << " weight "
+                        << w << " explicit vs " << (it == mi.end() ? 0.0 : it->second);
+      }
+    }
+  }
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_LE(worst_w, tol);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<double> F = te.InitialValues();
@@ -411,21 +544,65 @@ TEST_P(InvariantStorage, GivesTheSameQAsTheExplicitTableForEveryPair) {
     ASSERT_NEAR(se.F[i], si.F[i], se.summary.bound + si.summary.bound + 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(Successors, InvariantStorage, ::testing::Values("acc", "quad-hover"));
+INSTANTIATE_TEST_SUITE_P(Successors, InvariantStorage, ::testing::ValuesIn(StorageCases()),
+                         [](const auto& info) { return info.param.label; });
 
-TEST(Successors, InvariantStorageIsRefusedWherePeriodicDriftFreeAxesForbidIt) {
-  const auto model = Make("quad-track");
-  const Grid g = LoadGrid("quad-track-coarse", *model);
-  EXPECT_FALSE(InvariantStorageApplies(dynamic_cast<const ContinuousModel&>(*model), g));
+TEST(Successors, InvariantStorageIsRefusedWithoutDriftFreeAxes) {
+  const auto file = models::ReadModelFile(WriteScatteredModel("drift_free = []\n"));
+  const auto model = file->entry().make(file->entry().defaults());
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = UniformGrid(*model, {5, 6, 5}, Interpolation::kMultilinear);
+  EXPECT_FALSE(InvariantStorageApplies(c, g));
   SuccessorOptions o;
   o.storage = TableStorage::kInvariant;
   Progress quiet(false);
   try {
-    BuildSuccessors(dynamic_cast<const ContinuousModel&>(*model), g, o, quiet);
+    BuildSuccessors(c, g, o, quiet);
     FAIL();
   } catch (const UserError& e) {
     EXPECT_NE(std::string(e.what()).find("does not admit invariant storage"), std::string::npos);
   }
+  o.storage = TableStorage::kAuto;
+  EXPECT_FALSE(BuildSuccessors(c, g, o, quiet).invariant);
+}
+
+TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
+  // The estimate the CLI refuses grids with is the invariant one: one class byte per pair
+  // plus the sub-node stencils (and wrap steps), not 12 K bytes per pair.
+  const auto model = Make("quad-track");
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = LoadGrid("quad-track-coarse", *model);
+  SuccessorOptions o;
+  o.rewards = false;
+  bool invariant = false;
+  const double est = EstimateSolveBytes(c, g, o, &invariant);
+  EXPECT_TRUE(invariant);
+  const double pairs = double(g.size()) * c.num_actions();
+  const std::int64_t sub = 5 * 5 * 5 * 5;
+  EXPECT_DOUBLE_EQ(est, pairs + sub * c.num_actions() * g.stencil_size() * (12.0 + 4.0) +
+                            g.size() * 37.0);
+  o.storage = TableStorage::kExplicit;
+  EXPECT_GT(EstimateSolveBytes(c, g, o), 20 * est);
+  Progress quiet(false);
+  o.storage = TableStorage::kAuto;
+  const SuccessorTable t = BuildSuccessors(c, g, o, quiet);
+  EXPECT_TRUE(t.invariant);
+  EXPECT_EQ(t.sub_size, sub);
+  EXPECT_EQ(t.sub_div, 8);  // the phase axis (8 nodes) trails the sub-node axes
+  ASSERT_EQ(t.wrap_axes.size(), 1u);
+  EXPECT_EQ(t.wrap_axes[0].n, 8);
+  // ω·dt is 8/250 of a phase cell: a stencil wraps iff its node is on the last phase node.
+  std::int64_t wrapping = 0, wrong = 0;
+  for (std::int64_t i : t.free_nodes) {
+    for (int a = 0; a < t.num_actions; ++a) {
+      const std::uint8_t cls = t.pair_class[i * t.num_actions + a];
+      wrapping += cls == kPairWraps;
+      wrong += (cls == kPairWraps) != (i % 8 == 7 && cls != kPairGoal && cls != kPairViolation);
+    }
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(wrapping, 0);
+  EXPECT_EQ(t.pairs_wrapping, wrapping);
 }
 
 TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {

@@ -343,6 +343,7 @@ nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
   j["successors"] = {{"pairs", static_cast<std::int64_t>(t.free_nodes.size()) * t.num_actions},
                      {"storage", t.invariant ? "invariant" : "explicit"},
                      {"invariant_fallbacks", t.invariant_fallbacks},
+                     {"pairs_wrapping", t.pairs_wrapping},
                      {"to_goal", t.pairs_to_goal},
                      {"to_violation", t.pairs_to_violation},
                      {"stencil_size", t.K},

@@ -48,42 +48,68 @@ void SuccessorTable::PairStencil(std::int64_t node, int a, std::int32_t* idx_out
     return;
   }
   const std::uint8_t c = pair_class[node * num_actions + a];
-  if (c != 0) {
-    std::fill(idx_out, idx_out + K, c == 1 ? goal_sink() : violation_sink());
+  if (c == kPairGoal || c == kPairViolation) {
+    std::fill(idx_out, idx_out + K, c == kPairGoal ? goal_sink() : violation_sink());
     std::fill(w_out, w_out + K, 0.0);
     w_out[0] = 1.0;
     return;
   }
-  const std::int64_t e = SubEntry(node % sub_size, a);
+  const std::int64_t sub = SubNode(node);
+  const std::int64_t e = SubEntry(sub, a);
+  if (c == kPairWraps) {
+    WrappedIndices(node, sub, a, idx_out);
+  } else {
+    for (int k = 0; k < K; ++k) idx_out[k] = static_cast<std::int32_t>(node + idx[e + k]);
+  }
+  std::copy(&w[e], &w[e] + K, w_out);
+}
+
+std::int64_t SuccessorTable::SubNodeScattered(std::int64_t node) const {
+  std::int64_t s = 0;
+  for (const SubAxis& ax : sub_axes) s += (node / ax.stride) % ax.n * ax.sub_stride;
+  return s;
+}
+
+void SuccessorTable::WrappedIndices(std::int64_t node, std::int64_t sub, int a,
+                                    std::int32_t* idx_out) const {
+  const int P = static_cast<int>(wrap_axes.size());
+  std::array<std::int32_t, 16> m;
+  for (int p = 0; p < P; ++p)
+    m[p] = static_cast<std::int32_t>(node / wrap_axes[p].stride % wrap_axes[p].n);
+  const std::int64_t e = SubEntry(sub, a);
+  const std::int32_t* step = &wrap_step[e * P];
   for (int k = 0; k < K; ++k) {
-    idx_out[k] = static_cast<std::int32_t>(node + idx[e + k]);
-    w_out[k] = w[e + k];
+    std::int64_t j = node + idx[e + k];
+    for (int p = 0; p < P; ++p)
+      if (m[p] + step[k * P + p] >= wrap_axes[p].n) j -= wrap_axes[p].stride * wrap_axes[p].n;
+    idx_out[k] = static_cast<std::int32_t>(j);
   }
 }
 
 namespace {
 
-// Drift-free axes as a leading block {0, ..., m-1} of non-periodic axes: m, else 0.
-int LeadingDriftFree(const ContinuousModel& model, const Grid& grid) {
+// The model's drift-free axes on this grid, sorted.
+std::vector<int> DriftFreeAxes(const ContinuousModel& model, const Grid& grid) {
   std::vector<int> d = model.drift_free_axes();
   std::sort(d.begin(), d.end());
-  for (size_t k = 0; k < d.size(); ++k)
-    if (d[k] != static_cast<int>(k) || grid.axis(d[k]).periodic) return 0;
-  return static_cast<int>(d.size()) < grid.dim() ? static_cast<int>(d.size()) : 0;
+  d.erase(std::unique(d.begin(), d.end()), d.end());
+  for (int k : d) FRDP_ASSERT(k >= 0 && k < grid.dim());
+  return d;
 }
 
 }  // namespace
 
 bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid) {
-  return LeadingDriftFree(model, grid) > 0;
+  return !DriftFreeAxes(model, grid).empty();
 }
 
 double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant,
-                          std::int64_t sub_size, bool rewards) {
+                          std::int64_t sub_size, bool rewards, int wrap_axes) {
   const double n = static_cast<double>(grid.size());
   const double pairs = n * num_actions;
   const double entry = grid.stencil_size() * (4.0 + 8.0);  // int32 index, float64 weight
-  const double table = invariant ? pairs * 1.0 + double(sub_size) * num_actions * entry
+  const double wrap = grid.stencil_size() * 4.0 * wrap_axes;  // int32 step per wrap axis
+  const double table = invariant ? pairs * 1.0 + double(sub_size) * num_actions * (entry + wrap)
                                  : pairs * entry;
   const double reward = rewards ? pairs * 8.0 : 0.0;
   const double nodes = n * (1 + 8 + 3 * 8 + 4);  // kind, free list, F/F_new/scratch, policy
@@ -92,12 +118,18 @@ double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant,
 
 double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
                           const SuccessorOptions& options, bool* invariant) {
-  const int leading = LeadingDriftFree(model, grid);
-  const bool inv = options.storage != TableStorage::kExplicit && leading > 0;
+  const std::vector<int> df = DriftFreeAxes(model, grid);
+  const bool inv = options.storage != TableStorage::kExplicit && !df.empty();
   std::int64_t sub_size = 1;
-  for (int d = leading; d < grid.dim(); ++d) sub_size *= grid.axis(d).n;
+  int wrap_axes = 0;
+  for (int d = 0; d < grid.dim(); ++d) {
+    const bool is_df = std::binary_search(df.begin(), df.end(), d);
+    if (!is_df) sub_size *= grid.axis(d).n;
+    if (is_df && grid.axis(d).periodic) ++wrap_axes;
+  }
   if (invariant) *invariant = inv;
-  return EstimateSolveBytes(grid, model.num_actions(), inv, sub_size, options.rewards);
+  return EstimateSolveBytes(grid, model.num_actions(), inv, sub_size, options.rewards,
+                            wrap_axes);
 }
 
 namespace {
@@ -142,11 +174,12 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
     if (!drift_free[d]) other.push_back(d);
   std::int64_t sub_size = 1;
   for (int d : other) sub_size *= grid.axis(d).n;
-  const int leading = LeadingDriftFree(model, grid);
-  FRDP_THROW_UNLESS(options.storage != TableStorage::kInvariant || leading > 0,
+  const std::vector<int> df = DriftFreeAxes(model, grid);  // drift-free axes, sorted
+  const int ndf = static_cast<int>(df.size());
+  FRDP_THROW_UNLESS(options.storage != TableStorage::kInvariant || ndf > 0,
                     Str("model '", model.name(), "' on grid '", grid.name(),
-                        "' does not admit invariant storage (its drift-free axes must be the "
-                        "leading, non-periodic axes); use --table explicit or auto"));
+                        "' does not admit invariant storage (it has no drift-free axes); use "
+                        "--table explicit or auto"));
   bool invariant = false;
   const double estimate = EstimateSolveBytes(model, grid, options, &invariant);
   RequireMemory(Str("grid '", grid.name(), "' (", grid.size(), " nodes x ", A, " actions, ",
@@ -162,6 +195,26 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   t.out_of_box_face.assign(2 * n, 0);
   t.invariant = invariant;
   t.sub_size = invariant ? sub_size : 0;
+  std::vector<int> wrap_of(n, -1);  // axis → index among the periodic drift-free axes
+  if (invariant) {
+    bool contiguous = true;
+    for (size_t k = 1; k < other.size(); ++k) contiguous &= other[k] == other[k - 1] + 1;
+    t.sub_div = other.empty() ? 1 : contiguous ? grid.stride(other.back()) : 0;
+    if (t.sub_div == 0) {
+      std::int64_t ss = 1;
+      for (int k = static_cast<int>(other.size()) - 1; k >= 0; --k) {
+        t.sub_axes.insert(t.sub_axes.begin(),
+                          {grid.stride(other[k]), grid.axis(other[k]).n, ss});
+        ss *= grid.axis(other[k]).n;
+      }
+    }
+    for (int d : df) {
+      if (!grid.axis(d).periodic) continue;
+      wrap_of[d] = static_cast<int>(t.wrap_axes.size());
+      t.wrap_axes.push_back({grid.stride(d), grid.axis(d).n});
+    }
+  }
+  const int P = static_cast<int>(t.wrap_axes.size());
   const auto& actions = model.actions();
 
   // Node kinds, with violation winning over the goal: g := g (1 + c).
@@ -227,15 +280,17 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
 
   // Invariant storage: the stencil of (s, a) relative to its node. On a drift-free axis k
   // the successor coordinate is node + δ_k, i.e. node index i_k + o_k + f_k with
-  // o_k = floor(δ_k / h_k), f_k the remainder; on the other axes the cell of the exact
+  // o_k = floor(δ_k / h_k), f_k the remainder (on a periodic axis o_k is reduced mod n_k,
+  // a shift by whole periods being the identity); on the other axes the cell of the exact
   // successor coordinate, relative to the sub-node's own index.
-  std::vector<int> rel_lo_drift;       // per (s, a) and leading axis: o_k
-  std::vector<double> rel_frac_drift;  // per (s, a) and leading axis: f_k
+  std::vector<int> rel_lo_drift;       // per (s, a) and drift-free axis j (df[j]): o_k
+  std::vector<double> rel_frac_drift;  // per (s, a) and drift-free axis j: f_k
   if (invariant) {
     t.idx.assign(num_flows * t.K, 0);
     t.w.assign(num_flows * t.K, 0.0);
-    rel_lo_drift.assign(num_flows * leading, 0);
-    rel_frac_drift.assign(num_flows * leading, 0.0);
+    t.wrap_step.assign(num_flows * t.K * P, 0);
+    rel_lo_drift.assign(num_flows * ndf, 0);
+    rel_frac_drift.assign(num_flows * ndf, 0.0);
 #pragma omp parallel for schedule(static)
     for (std::int64_t f = 0; f < num_flows; ++f) {
       std::array<int, 16> multi, i0, i1;
@@ -243,9 +298,9 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
       std::array<std::int64_t, 1 << 10> off;
       std::array<double, 1 << 10> w;
       sub_multi(f / A, multi.data());
-      for (int d = 0; d < n; ++d) {
+      for (int d = 0, j = 0; d < n; ++d) {
         const Axis& ax = grid.axis(d);
-        if (d < leading) {
+        if (drift_free[d]) {
           const double t_rel = offset[f * n + d] / ax.spacing();
           double o = std::floor(t_rel);
           double fr = t_rel - o;
@@ -258,10 +313,12 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
             fr = 0;
           }
           i0[d] = static_cast<int>(o);
+          if (ax.periodic) i0[d] = ((i0[d] % ax.n) + ax.n) % ax.n;
           i1[d] = i0[d] + 1;
           frac[d] = fr;
-          rel_lo_drift[f * leading + d] = i0[d];
-          rel_frac_drift[f * leading + d] = frac[d];
+          rel_lo_drift[f * ndf + j] = i0[d];
+          rel_frac_drift[f * ndf + j] = frac[d];
+          ++j;
         } else {
           xn[d] = ax.node(multi[d]) + offset[f * n + d];
           double c[1] = {xn[d]};
@@ -288,6 +345,20 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
         t.idx[f * t.K + k] = static_cast<std::int32_t>(w[k] > 0 ? off[k] : off[heavy]);
         t.w[f * t.K + k] = w[k];
       }
+      // Each entry's node step along each periodic drift-free axis p: the same cell walk
+      // with every other axis held at 0 gives offsets stride_p · step.
+      for (int d = 0; d < n; ++d) {
+        if (wrap_of[d] < 0) continue;
+        std::array<int, 16> j0{}, j1{};
+        j0[d] = i0[d];
+        j1[d] = i1[d];
+        std::array<std::int64_t, 1 << 10> offp;
+        std::array<double, 1 << 10> wp;
+        grid.StencilFromCell(j0.data(), j1.data(), frac.data(), offp.data(), wp.data());
+        for (int k = 0; k < t.K; ++k)
+          t.wrap_step[(f * t.K + k) * P + wrap_of[d]] =
+              static_cast<std::int32_t>((w[k] > 0 ? offp[k] : offp[heavy]) / grid.stride(d));
+      }
     }
     t.pair_class.assign(t.num_nodes * A, 2);
   } else {
@@ -298,7 +369,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
 
   // Classify every pair at its exact successor x' = x + δ.
   const int nfaces = 2 * n;
-  std::int64_t to_goal = 0, to_violation = 0, oob = 0, fallbacks = 0;
+  std::int64_t to_goal = 0, to_violation = 0, oob = 0, fallbacks = 0, wrapping = 0;
   std::vector<std::int64_t> faces(nfaces, 0);
   progress.Begin("successor stencils", static_cast<long long>(t.free_nodes.size()));
 #pragma omp parallel
@@ -306,7 +377,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
     std::array<double, 16> x, xn;
     std::array<int, 16> multi;
     std::vector<std::int64_t> my_faces(nfaces, 0);
-    std::int64_t my_goal = 0, my_violation = 0, my_oob = 0, my_fallbacks = 0;
+    std::int64_t my_goal = 0, my_violation = 0, my_oob = 0, my_fallbacks = 0, my_wrapping = 0;
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < t.free_nodes.size(); ++k) {
       const std::int64_t i = t.free_nodes[k];
@@ -340,16 +411,25 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
           if (cls == 0) {
             // The relative stencil must stay on the grid along the drift-free axes: corner
             // lo = i_k + o_k, and lo + 1 where the fraction is positive. (An in-box
-            // successor satisfies this up to rounding at a box face.)
+            // successor satisfies this up to rounding at a box face.) Along a periodic one
+            // (o_k ≥ 0) a corner beyond the last node wraps: kPairWraps.
             const std::int64_t f = s * A + a;
-            for (int d = 0; d < leading && cls == 0; ++d) {
-              const int lo = multi[d] + rel_lo_drift[f * leading + d];
-              const int top = lo + (rel_frac_drift[f * leading + d] > 0 ? 1 : 0);
-              if (lo < 0 || top > grid.axis(d).n - 1) {
-                cls = 2;
+            bool wraps = false;
+            for (int j = 0; j < ndf && cls == 0; ++j) {
+              const int d = df[j];
+              const int lo = multi[d] + rel_lo_drift[f * ndf + j];
+              const int top = lo + (rel_frac_drift[f * ndf + j] > 0 ? 1 : 0);
+              if (grid.axis(d).periodic) {
+                wraps |= top > grid.axis(d).n - 1;
+              } else if (lo < 0 || top > grid.axis(d).n - 1) {
+                cls = kPairViolation;
                 ++my_fallbacks;
                 ++my_violation;
               }
+            }
+            if (cls == 0 && wraps) {
+              cls = kPairWraps;
+              ++my_wrapping;
             }
           }
           t.pair_class[i * A + a] = cls;
@@ -373,6 +453,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
       to_violation += my_violation;
       oob += my_oob;
       fallbacks += my_fallbacks;
+      wrapping += my_wrapping;
       for (int f = 0; f < nfaces; ++f) faces[f] += my_faces[f];
     }
   }
@@ -382,6 +463,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   t.out_of_box = oob;
   t.out_of_box_face = faces;
   t.invariant_fallbacks = fallbacks;
+  t.pairs_wrapping = wrapping;
   t.seconds = SecondsSince(start);
   return t;
 }

@@ -26,13 +26,26 @@ namespace frdp {
 enum class NodeKind : std::uint8_t { kFree = 0, kGoal = 1, kViolation = 2 };
 
 // Two storages. Explicit: idx/w hold the absolute stencil of every (node, action) pair at
-// Entry(i, a). Translation invariant (`invariant`, for models whose drift-free axes are the
-// leading grid axes and not periodic): the successor offset, and on a uniform grid the
-// stencil's node offsets and weights, depend only on the sub-node s = i mod sub_size (the
-// other coordinates) and the action, so idx holds offsets relative to i and w the weights
-// per (s, a) at SubEntry(s, a); pair_class gives each (node, action) its class: 0 use the
-// stencil, 1 goal sink, 2 violation sink (classified at the exact successor as always).
-// QValueRead and PairStencil read both.
+// Entry(i, a). Translation invariant (`invariant`, for models with drift-free axes, at any
+// grid position, periodic or not): the successor offset, and on a uniform grid the
+// stencil's node offsets and weights, depend only on the sub-node s = SubNode(i) (the index
+// of i's coordinates on the other axes, in C order over those axes) and the action, so idx
+// holds offsets relative to i and w the weights per (s, a) at SubEntry(s, a); pair_class
+// gives each (node, action) its class (classified at the exact successor as always):
+//   0 kPairStencil  node i + idx[SubEntry(s, a) + k], weights w;
+//   1 kPairGoal     goal sink;
+//   2 kPairViolation violation sink;
+//   3 kPairWraps    the stencil crosses the seam of a periodic drift-free axis, where the
+//                   relative offset is not the neighbour's index: the absolute indices are
+//                   computed on the fly (WrappedIndices) from i's coordinates on the wrap
+//                   axes and the stored node step of each entry along them (wrap_step).
+// Along a periodic drift-free axis p the step is reduced to o_p ∈ [0, n_p), so an entry's
+// step is o_p or o_p + 1 ∈ [0, n_p] and it crosses the seam iff m_p + step ≥ n_p (m_p the
+// node's coordinate index), then its index is i + offset - n_p·stride_p. On quad-track (the
+// phase advances ω·dt < one cell) only the pairs on the last phase node wrap: 1/n_phase.
+// QValueRead, MaxQRead and PairStencil read every storage.
+enum : std::uint8_t { kPairStencil = 0, kPairGoal = 1, kPairViolation = 2, kPairWraps = 3 };
+
 struct SuccessorTable {
   std::int64_t num_nodes = 0;
   int num_actions = 0;
@@ -43,7 +56,25 @@ struct SuccessorTable {
                                     // empty when built without rewards
   bool invariant = false;
   std::int64_t sub_size = 0;               // invariant: nodes per drift-free position
+  // invariant: how SubNode finds s. sub_div = 1: the drift-free axes lead, s = i % sub_size;
+  // sub_div > 1: the other axes are one contiguous block ending at an axis of stride
+  // sub_div, s = (i / sub_div) % sub_size; sub_div = 0: scattered, s from sub_axes.
+  std::int64_t sub_div = 1;
+  struct SubAxis {
+    std::int64_t stride;      // grid stride of the axis
+    std::int64_t n;           // nodes on it
+    std::int64_t sub_stride;  // stride in the sub-node index
+  };
+  std::vector<SubAxis> sub_axes;           // invariant, sub_div = 0: the non-drift-free axes
   std::vector<std::uint8_t> pair_class;    // invariant: per (node, action), see above
+  struct WrapAxis {
+    std::int64_t stride;  // grid stride of the periodic drift-free axis
+    std::int32_t n;       // nodes on it
+  };
+  std::vector<WrapAxis> wrap_axes;         // invariant: the periodic drift-free axes
+  std::vector<std::int32_t> wrap_step;     // invariant: per (s, a, k, wrap axis), the node
+                                           // step of entry k along it, in [0, n]
+  std::int64_t pairs_wrapping = 0;         // invariant: pairs of class kPairWraps
   std::int64_t invariant_fallbacks = 0;    // invariant: in-box pairs whose relative stencil
                                            // left the grid (rounding at a box face), treated
                                            // as violations (conservative)
@@ -66,11 +97,25 @@ struct SuccessorTable {
   std::int64_t SubEntry(std::int64_t sub, int a) const {
     return (sub * num_actions + a) * static_cast<std::int64_t>(K);
   }
+  /// Invariant storage: the sub-node of `node` (its coordinates on the non-drift-free axes).
+  std::int64_t SubNode(std::int64_t node) const {
+    if (sub_div == 1) return node % sub_size;
+    // Node indices fit in 31 bits (RequireIndexable): 32-bit division is cheaper.
+    if (sub_div > 1)
+      return static_cast<std::uint32_t>(node) / static_cast<std::uint32_t>(sub_div) %
+             static_cast<std::uint32_t>(sub_size);
+    return SubNodeScattered(node);
+  }
+  /// Invariant storage, a pair of class kPairWraps: its K absolute node indices.
+  void WrappedIndices(std::int64_t node, std::int64_t sub, int a, std::int32_t* idx_out) const;
   /// The absolute stencil of (node, a) in either storage: K node/sink indices and weights.
   void PairStencil(std::int64_t node, int a, std::int32_t* idx_out, double* w_out) const;
   /// A value array of num_nodes + 2 entries: 0 on free nodes, +1 on goal nodes and the goal
   /// sink, -1 on violation nodes and the violation sink.
   std::vector<double> InitialValues() const;
+
+ private:
+  std::int64_t SubNodeScattered(std::int64_t node) const;
 };
 
 enum class TableStorage { kAuto, kExplicit, kInvariant };
@@ -89,8 +134,10 @@ bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid);
 
 /// Bytes a successor table for this grid and action count needs (what BuildSuccessors and
 /// one solve allocate), for refusing grids before allocation.
+/// `wrap_axes`: periodic drift-free axes (invariant storage keeps a node step per stencil
+/// entry and wrap axis).
 double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant = false,
-                          std::int64_t sub_size = 0, bool rewards = true);
+                          std::int64_t sub_size = 0, bool rewards = true, int wrap_axes = 0);
 
 /// The estimate for exactly what BuildSuccessors will allocate for this model, grid and
 /// options (storage chosen as it will be); `*invariant` (optional) receives the choice.

@@ -30,6 +30,26 @@ inline double Dot(const std::int32_t* idx, const double* w, std::int64_t base, c
   return q;
 }
 
+// Q of a pair of class kPairWraps (invariant storage): its stencil crosses the seam of a
+// periodic drift-free axis, so the absolute indices are computed first.
+template <typename Reader>
+double WrappedQ(const SuccessorTable& t, const Reader& F, std::int64_t i, std::int64_t sub,
+                int a, Semantics sem) {
+  std::int32_t idx[1 << 10];
+  t.WrappedIndices(i, sub, a, idx);
+  const double* w = &t.w[t.SubEntry(sub, a)];
+  double q = sem == Semantics::kExpected ? 0.0 : 1.0;
+  for (int k = 0; k < t.K; ++k) {
+    const double f = F(idx[k]);
+    if (sem == Semantics::kExpected) {
+      q += w[k] * f;
+    } else if (w[k] > 0 && f < q) {
+      q = f;
+    }
+  }
+  return q;
+}
+
 // Q of (i, a) with the sub-node `sub` of i already computed (invariant storage).
 template <typename Reader>
 inline double QOf(const SuccessorTable& t, const Reader& F, std::int64_t i, std::int64_t sub,
@@ -39,7 +59,10 @@ inline double QOf(const SuccessorTable& t, const Reader& F, std::int64_t i, std:
   std::int64_t base = 0;
   if (t.invariant) {
     const std::uint8_t c = t.pair_class[i * t.num_actions + a];
-    if (c != 0) return F(c == 1 ? t.goal_sink() : t.violation_sink());
+    if (c != kPairStencil) {
+      if (c == kPairWraps) return WrappedQ(t, F, i, sub, a, sem);
+      return F(c == kPairGoal ? t.goal_sink() : t.violation_sink());
+    }
     const std::int64_t e = t.SubEntry(sub, a);
     idx = &t.idx[e];
     w = &t.w[e];
@@ -77,14 +100,14 @@ inline double QOf(const SuccessorTable& t, const Reader& F, std::int64_t i, std:
 template <typename Reader>
 inline double QValueRead(const SuccessorTable& t, const Reader& F, std::int64_t i, int a,
                          Semantics sem) {
-  return internal::QOf(t, F, i, t.invariant ? i % t.sub_size : 0, a, sem);
+  return internal::QOf(t, F, i, t.invariant ? t.SubNode(i) : 0, a, sem);
 }
 
 /// max_u Q(x, u) over actions, and the first maximising action.
 template <typename Reader>
 inline double MaxQRead(const SuccessorTable& t, const Reader& F, std::int64_t i, Semantics sem,
                        int* best) {
-  const std::int64_t sub = t.invariant ? i % t.sub_size : 0;
+  const std::int64_t sub = t.invariant ? t.SubNode(i) : 0;
   double q = internal::QOf(t, F, i, sub, 0, sem);
   int b = 0;
   for (int a = 1; a < t.num_actions; ++a) {
