@@ -235,7 +235,8 @@ TEST_F(Cli, ModelsAndGridsAreListed) {
   EXPECT_NE(m.output.find("frozen-lake"), std::string::npos);
   const CliResult g = Frdp("grids");
   EXPECT_EQ(g.code, 0);
-  for (const char* name : {"acc-coarse", "acc-fine", "quad-hover-coarse", "quad-track-coarse"})
+  for (const char* name : {"acc-coarse", "acc-fine", "quad-hover-coarse", "quad-hover-fine",
+                           "quad-track-coarse", "quad-track-fine", "unicycle-fine"})
     EXPECT_NE(g.output.find(name), std::string::npos) << name;
 }
 

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <queue>
 #include <random>
 
@@ -466,19 +465,30 @@ std::vector<StorageCase> StorageCases() {
   };
 }
 
-// The absolute stencil as node → weight (entries of one index summed).
-std::map<std::int32_t, double> StencilMap(const SuccessorTable& t, std::int64_t i, int a) {
+// The absolute stencil as (node, weight) sorted by node, entries of one node summed.
+std::vector<std::pair<std::int32_t, double>> StencilOf(const SuccessorTable& t, std::int64_t i,
+                                                       int a) {
   std::vector<std::int32_t> idx(t.K);
   std::vector<double> w(t.K);
   t.PairStencil(i, a, idx.data(), w.data());
-  std::map<std::int32_t, double> m;
-  for (int k = 0; k < t.K; ++k) m[idx[k]] += w[k];
-  return m;
+  std::vector<std::pair<std::int32_t, double>> e;
+  for (int k = 0; k < t.K; ++k) e.emplace_back(idx[k], w[k]);
+  std::sort(e.begin(), e.end());
+  std::vector<std::pair<std::int32_t, double>> merged;
+  for (const auto& [j, wj] : e) {
+    if (!merged.empty() && merged.back().first == j) {
+      merged.back().second += wj;
+    } else {
+      merged.emplace_back(j, wj);
+    }
+  }
+  return merged;
 }
 
 // The translation-invariant storage is an exact re-encoding of the explicit table: for every
 // pair the same class and the same absolute stencil (node by node, up to the snapping of
-// fractions < 1e-10), hence the same Q on a random F, and the same F*. Drift-free axes
+// fractions < 1e-10), hence the same Q on a random F, the same F* and the same F^π by the
+// direct solve. Drift-free axes
 // leading (ACC, hover), leading plus a trailing periodic phase (quad-track), and scattered
 // around a periodic one (a file model), where stencils wrap across the seam.
 class InvariantStorage : public ::testing::TestWithParam<StorageCase> {};
@@ -510,15 +520,18 @@ TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) 
   std::int64_t mismatched = 0;
   for (std::int64_t i : te.free_nodes) {
     for (int a = 0; a < te.num_actions; ++a) {
-      auto me = StencilMap(te, i, a), mi = StencilMap(ti, i, a);
-      for (const auto& [j, w] : mi) me.emplace(j, 0.0);
-      for (const auto& [j, w] : me) {
-        const auto it = mi.find(j);
-        const double d = std::abs(w - (it == mi.end() ? 0.0 : it->second));
+      const auto ex = StencilOf(te, i, a), in = StencilOf(ti, i, a);
+      // Walk both sorted stencils; a node missing from one has weight 0 there.
+      for (size_t p = 0, q = 0; p < ex.size() || q < in.size();) {
+        const bool take_e = q == in.size() || (p < ex.size() && ex[p].first <= in[q].first);
+        const bool take_i = p == ex.size() || (q < in.size() && in[q].first <= ex[p].first);
+        const std::int32_t j = take_e ? ex[p].first : in[q].first;
+        const double we = take_e ? ex[p++].second : 0.0, wi = take_i ? in[q++].second : 0.0;
+        const double d = std::abs(we - wi);
         worst_w = std::max(worst_w, d);
         if (d > tol && ++mismatched <= 5)
           ADD_FAILURE() << "node " << i << " action " << a << ": index " << j << " weight "
-                        << w << " explicit vs " << (it == mi.end() ? 0.0 : it->second);
+                        << we << " explicit vs " << wi;
       }
     }
   }
@@ -542,6 +555,12 @@ TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) 
   const FrSolution se = Solve(te, model->gamma()), si = Solve(ti, model->gamma());
   for (std::int64_t i = 0; i < te.num_nodes; ++i)
     ASSERT_NEAR(se.F[i], si.F[i], se.summary.bound + si.summary.bound + 1e-12);
+  // The direct sparse solve of F^π (built from PairStencil) agrees too: Q differs by at most
+  // the bound above per step, so F^π by that over 1 - γ.
+  const std::vector<double> de = EvaluatePolicyDirect(te, model->gamma(), se.policy);
+  const std::vector<double> di = EvaluatePolicyDirect(ti, model->gamma(), se.policy);
+  for (std::int64_t i = 0; i < te.num_nodes; ++i)
+    ASSERT_NEAR(de[i], di[i], (ti.K * 2e-10 + 1e-12) / (1 - model->gamma())) << i;
 }
 
 INSTANTIATE_TEST_SUITE_P(Successors, InvariantStorage, ::testing::ValuesIn(StorageCases()),
@@ -603,6 +622,22 @@ TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(wrapping, 0);
   EXPECT_EQ(t.pairs_wrapping, wrapping);
+}
+
+TEST(Successors, QuadTrackFineIsEstimatedWithinItsBudgetBeforeAllocation) {
+  // grids/quad-track-fine.toml is sized to an estimate of at most 14 GB for `frdp solve`
+  // (no rewards), invariant storage; the explicit table would need over 300 GB.
+  const auto model = Make("quad-track");
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = LoadGrid("quad-track-fine", *model);
+  EXPECT_EQ(g.size(), 33LL * 21 * 9 * 9 * 9 * 7 * 64);
+  SuccessorOptions o;
+  o.rewards = false;
+  bool invariant = false;
+  EXPECT_LE(EstimateSolveBytes(c, g, o, &invariant), 14e9);
+  EXPECT_TRUE(invariant);
+  o.storage = TableStorage::kExplicit;
+  EXPECT_GT(EstimateSolveBytes(c, g, o), 300e9);
 }
 
 TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {
