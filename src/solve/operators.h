@@ -31,9 +31,10 @@ inline double Dot(const std::int32_t* idx, const double* w, std::int64_t base, c
 }
 
 // Q of a pair of class kPairWraps (invariant storage): its stencil crosses the seam of a
-// periodic drift-free axis, so the absolute indices are computed first.
+// periodic drift-free axis, so the absolute indices are computed first. Not inlined, to
+// keep the common path of QOf (and its stack frame) as it was.
 template <typename Reader>
-double WrappedQ(const SuccessorTable& t, const Reader& F, std::int64_t i, std::int64_t sub,
+[[gnu::noinline]] double WrappedQ(const SuccessorTable& t, const Reader& F, std::int64_t i, std::int64_t sub,
                 int a, Semantics sem) {
   std::int32_t idx[1 << 10];
   t.WrappedIndices(i, sub, a, idx);
