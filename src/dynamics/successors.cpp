@@ -286,6 +286,9 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   std::vector<int> rel_lo_drift;       // per (s, a) and drift-free axis j (df[j]): o_k
   std::vector<double> rel_frac_drift;  // per (s, a) and drift-free axis j: f_k
   if (invariant) {
+    // The stencil buffers here and in WrappedQ (operators.h) hold up to 2^10 entries, as
+    // Grid::Stencil's do.
+    FRDP_ASSERT(t.K <= (1 << 10));
     t.idx.assign(num_flows * t.K, 0);
     t.w.assign(num_flows * t.K, 0.0);
     t.wrap_step.assign(num_flows * t.K * P, 0);
