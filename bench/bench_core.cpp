@@ -9,6 +9,7 @@
 #include "dynamics/successors.h"
 #include "model/registry.h"
 #include "models/file_model.h"
+#include "solve/column_sweep.h"
 #include "solve/operators.h"
 
 namespace frdp {
@@ -119,6 +120,51 @@ BENCHMARK(BM_AccRiskyBellmanSweep)
     ->Args({201, 0})
     ->Args({1001, 0})
     ->Args({1001, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The same Jacobi sweep by the column kernel (solve/column_sweep.h) on the invariant
+// table, values kept transposed as the solver keeps them for the whole solve. Arg 1: SIMD
+// level (0 best here, 1 generic SSE2, 2 AVX2, 3 AVX-512); arg 2: 1 to include transposing F
+// into columns and back in every sweep (what a one-off application in node order costs).
+void BM_AccColumnSweep(benchmark::State& state) {
+  const auto model = MakeModel("acc", FindModel("acc").defaults());
+  const auto& acc = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = AccGrid(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) / 2 + 1);
+  const SimdLevel level = static_cast<SimdLevel>(state.range(1));
+  if (!SimdLevelSupported(level)) {
+    state.SkipWithError("SIMD level not supported here");
+    return;
+  }
+  Progress quiet(false);
+  SuccessorOptions o;
+  o.rewards = false;
+  o.storage = TableStorage::kInvariant;
+  const SuccessorTable t = BuildSuccessors(acc, g, o, quiet);
+  const ColumnSweep cs(t, Semantics::kExpected, level);
+  std::vector<double> F = t.InitialValues(), Ft(cs.column_values()), Gt(cs.column_values());
+  cs.ToColumns(F.data(), Ft.data());
+  const bool transpose = state.range(2) != 0;
+  for (auto _ : state) {
+    if (transpose) cs.ToColumns(F.data(), Ft.data());
+    benchmark::DoNotOptimize(cs.Jacobi(0.99, Ft.data(), Gt.data()));
+    if (transpose) {
+      cs.FromColumns(Gt.data(), F.data());
+    } else {
+      Ft.swap(Gt);
+    }
+  }
+  state.SetLabel(ToString(cs.level()));
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * double(t.free_nodes.size()) * t.num_actions));
+}
+BENCHMARK(BM_AccColumnSweep)
+    ->Args({201, 0, 0})
+    ->Args({1001, 0, 0})
+    ->Args({1001, 0, 1})
+    ->Args({1001, 1, 0})
+    ->Args({1001, 2, 0})
+    ->Args({1001, 3, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -12,6 +12,8 @@ add_library(frdp_core STATIC
   dynamics/successors.cpp
   solve/operators.cpp
   solve/solver.cpp
+  solve/column_sweep.cpp
+  solve/column_kernel_generic.cpp
   regions/regions.cpp
   io/npy.cpp
   io/run_dir.cpp
@@ -20,6 +22,18 @@ add_library(frdp_core STATIC
   frpi/baselines.cpp
   learn/learners.cpp
 )
+# The column sweep's kernel once per instruction set, chosen at run time
+# (solve/column_sweep.h); the rest of frdp stays at the compiler's baseline (SSE2).
+option(FRDP_SIMD_KERNELS "Also build the AVX2 and AVX-512 column-sweep kernels (x86-64)" ON)
+if(FRDP_SIMD_KERNELS AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(frdp_core PRIVATE solve/column_kernel_avx2.cpp solve/column_kernel_avx512.cpp)
+  set_source_files_properties(solve/column_kernel_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-march=x86-64-v3")
+  set_source_files_properties(solve/column_kernel_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-march=x86-64-v4;-mprefer-vector-width=512")
+  set_source_files_properties(solve/column_sweep.cpp PROPERTIES
+    COMPILE_DEFINITIONS FRDP_X86_KERNELS)
+endif()
 target_include_directories(frdp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
   ${SUITESPARSE_INCLUDE_DIR})
 target_compile_definitions(frdp_core PRIVATE FRDP_GRID_DIR="${FRDP_GRID_DIR}")

@@ -16,6 +16,7 @@
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "regions/regions.h"
+#include "solve/column_sweep.h"
 #include "solve/solver.h"
 
 namespace frdp {
@@ -262,18 +263,160 @@ TEST(RiskyBellman, JacobiAndGaussSeidelAgreeWithinTheirBounds) {
   for (std::int64_t i = 0; i < t.num_nodes; ++i) ASSERT_NEAR(j.F[i], s.F[i], tol) << i;
 }
 
+// Both kernels (the scalar node-order path and the column sweep at every instruction set
+// this machine runs), both methods, both semantics (the scalar path: expected only).
 TEST(RiskyBellman, ResultsAreBitwiseIdenticalForOneAndTwoThreads) {
   const auto model = Make("acc");
   const Grid g = LoadGrid("acc-coarse", *model);
   const SuccessorTable t = TableOf(*model, &g);
-  for (Method m : {Method::kGaussSeidel, Method::kJacobi}) {
-    omp_set_num_threads(1);
-    const FrSolution one = Solve(t, model->gamma(), m);
-    omp_set_num_threads(2);
-    const FrSolution two = Solve(t, model->gamma(), m);
-    EXPECT_EQ(one.summary.sweeps, two.summary.sweeps);
-    EXPECT_EQ(one.F, two.F) << ToString(m);
-    EXPECT_EQ(one.policy, two.policy);
+  ASSERT_TRUE(ColumnSweep::Applies(t));
+  Progress quiet(false);
+  struct Kernel {
+    SweepKernel kernel;
+    SimdLevel simd;
+  };
+  std::vector<Kernel> kernels = {{SweepKernel::kScalar, SimdLevel::kAuto}};
+  for (SimdLevel l : {SimdLevel::kGeneric, SimdLevel::kAvx2, SimdLevel::kAvx512})
+    if (SimdLevelSupported(l)) kernels.push_back({SweepKernel::kColumns, l});
+  for (const Kernel& k : kernels) {
+    for (Method m : {Method::kGaussSeidel, Method::kJacobi}) {
+      for (Semantics sem : {Semantics::kExpected, Semantics::kSure}) {
+        if (k.kernel == SweepKernel::kScalar && sem == Semantics::kSure) continue;  // slow
+        SolverOptions o;
+        o.method = m;
+        o.semantics = sem;
+        o.kernel = k.kernel;
+        o.simd = k.simd;
+        omp_set_num_threads(1);
+        const FrSolution one = SolveRiskyBellman(t, model->gamma(), o, quiet);
+        omp_set_num_threads(2);
+        const FrSolution two = SolveRiskyBellman(t, model->gamma(), o, quiet);
+        const std::string what = one.summary.kernel + " " + ToString(m) + " " + ToString(sem);
+        EXPECT_EQ(one.summary.sweeps, two.summary.sweeps) << what;
+        EXPECT_EQ(one.F, two.F) << what;
+        EXPECT_EQ(one.policy, two.policy) << what;
+      }
+    }
+  }
+}
+
+// The column sweep (solve/column_sweep.h) against the scalar operator of operators.h: one
+// Jacobi application to a random F gives the same values up to rounding (the summation
+// order and FMA contraction differ), at every instruction set this machine runs, for both
+// semantics, on ACC and on a 6-D quadrotor-hover grid (two leading drift-free axes, simplex
+// stencils). The transposition round-trips exactly.
+std::vector<std::pair<std::string, Grid>> ColumnSweepCases() {
+  std::vector<std::pair<std::string, Grid>> cases;
+  const auto acc = Make("acc");
+  cases.emplace_back("acc", LoadGrid("acc-coarse", *acc));
+  cases.emplace_back("acc", LoadGrid("acc-medium", *acc));
+  const auto quad = Make("quad-hover");
+  std::vector<Axis> axes;
+  for (const StateAxis& a : dynamic_cast<const ContinuousModel&>(*quad).state())
+    axes.push_back({a.name, a.unit, a.lo, a.hi, 6, a.periodic});
+  cases.emplace_back("quad-hover", Grid(axes, Interpolation::kSimplex, "quad-hover-6"));
+  return cases;
+}
+
+TEST(ColumnSweep, OneJacobiApplicationMatchesTheScalarOperator) {
+  for (const auto& [name, g] : ColumnSweepCases()) {
+    const auto model = Make(name);
+    const SuccessorTable t = TableOf(*model, &g);
+    ASSERT_TRUE(ColumnSweep::Applies(t)) << g.name();
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<double> F = t.InitialValues();
+    for (std::int64_t i : t.free_nodes) F[i] = u(rng);
+    for (Semantics sem : {Semantics::kExpected, Semantics::kSure}) {
+      std::vector<double> scalar;
+      const double scalar_change = ApplyRiskyBellman(t, model->gamma(), F, scalar, sem);
+      for (SimdLevel l : {SimdLevel::kGeneric, SimdLevel::kAvx2, SimdLevel::kAvx512}) {
+        if (!SimdLevelSupported(l)) continue;
+        const ColumnSweep cs(t, sem, l);
+        EXPECT_EQ(cs.columns() * cs.rows(), t.num_nodes);
+        std::vector<double> Ft(cs.column_values()), Gt(cs.column_values());
+        std::vector<double> back(t.num_nodes + 2, 7.0), G(t.num_nodes + 2, 7.0);
+        cs.ToColumns(F.data(), Ft.data());
+        cs.FromColumns(Ft.data(), back.data());
+        for (std::int64_t i = 0; i < t.num_nodes; ++i) ASSERT_EQ(back[i], F[i]) << i;
+        const double change = cs.Jacobi(model->gamma(), Ft.data(), Gt.data());
+        cs.FromColumns(Gt.data(), G.data());
+        const std::string what = g.name() + " " + ToString(sem) + " " + ToString(l);
+        double worst = 0;
+        std::int64_t moved = 0;
+        for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+          worst = std::max(worst, std::abs(G[i] - scalar[i]));
+          moved += G[i] != F[i];
+          if (t.kind[i] != NodeKind::kFree) {
+            ASSERT_EQ(G[i], F[i]) << what << " node " << i;
+          }
+        }
+        EXPECT_LE(worst, 1e-14) << what;
+        EXPECT_NEAR(change, scalar_change, 1e-14) << what;
+        EXPECT_GT(moved, static_cast<std::int64_t>(t.free_nodes.size()) / 2) << what;
+      }
+    }
+  }
+}
+
+// The whole solve on the column path against the scalar path: the same fixed point within
+// the two certified bounds, for Jacobi and the column Gauss–Seidel, both semantics; and the
+// same greedy policy wherever the best action's Q leads the runner-up by more than the
+// values' uncertainty.
+TEST(ColumnSweep, SolveReachesTheScalarFixedPointAndPolicy) {
+  Progress quiet(false);
+  for (const auto& [name, g] : ColumnSweepCases()) {
+    const auto model = Make(name);
+    const SuccessorTable t = TableOf(*model, &g);
+    const double gamma = model->gamma();
+    for (Semantics sem : {Semantics::kExpected, Semantics::kSure}) {
+      SolverOptions o;
+      o.semantics = sem;
+      o.method = Method::kGaussSeidel;
+      o.kernel = SweepKernel::kScalar;
+      const FrSolution ref = SolveRiskyBellman(t, gamma, o, quiet);
+      ASSERT_EQ(ref.summary.kernel, "scalar");
+      for (Method m : {Method::kGaussSeidel, Method::kJacobi}) {
+        o.method = m;
+        o.kernel = SweepKernel::kColumns;
+        const FrSolution c = SolveRiskyBellman(t, gamma, o, quiet);
+        const std::string what = g.name() + " " + ToString(sem) + " " + ToString(m);
+        ASSERT_EQ(c.summary.kernel.rfind("columns/", 0), 0u) << what;
+        ASSERT_EQ(c.summary.termination, Termination::kConverged) << what;
+        EXPECT_LE(c.summary.residual, o.tol) << what;
+        const double tol = ref.summary.bound + c.summary.bound + 1e-12;
+        double worst = 0;
+        for (std::int64_t i = 0; i < t.num_nodes + 2; ++i)
+          worst = std::max(worst, std::abs(c.F[i] - ref.F[i]));
+        EXPECT_LE(worst, tol) << what;
+        // The column solution is a true near-fixed point of the scalar operator.
+        std::vector<double> D;
+        const double r = ApplyRiskyBellman(t, gamma, c.F, D, sem);
+        EXPECT_LE(r, gamma * c.summary.residual + 1e-13) << what;
+        std::int64_t clear = 0;
+        for (std::int64_t i : t.free_nodes) {
+          double best = -2, second = -2;
+          for (int a = 0; a < t.num_actions; ++a) {
+            const double q = QValue(t, ref.F.data(), i, a, sem);
+            if (q > best) {
+              second = best;
+              best = q;
+            } else if (q > second) {
+              second = q;
+            }
+          }
+          if (best - second > 2 * tol + 1e-12) {
+            ++clear;
+            ASSERT_EQ(c.policy[i], ref.policy[i]) << what << " node " << i;
+          }
+        }
+        // (Under sure semantics many actions tie exactly; only expected semantics has a
+        // clear best action on most nodes.)
+        if (sem == Semantics::kExpected) {
+          EXPECT_GT(clear, static_cast<std::int64_t>(t.free_nodes.size()) / 10) << what;
+        }
+      }
+    }
   }
 }
 

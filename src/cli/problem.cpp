@@ -361,6 +361,7 @@ nlohmann::json DescribeSolve(const SolverOptions& o, const SolveSummary& s) {
           {"max_sweeps", o.max_sweeps},
           {"termination", ToString(s.termination)},
           {"sweeps", s.sweeps},
+          {"kernel", s.kernel},
           {"residual", s.residual},
           {"bound", s.bound},
           {"bound_definition", "||F - F_fixed_point||_inf <= gamma/(1-gamma) * residual"},

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "common/error.h"
+#include "solve/column_sweep.h"
 
 namespace frdp {
 
@@ -17,6 +18,21 @@ Method ParseMethod(const std::string& s) {
   if (s == "gauss-seidel" || s == "gs") return Method::kGaussSeidel;
   if (s == "jacobi") return Method::kJacobi;
   throw UserError(Str("unknown method '", s, "' (expected 'gauss-seidel' or 'jacobi')"));
+}
+
+std::string ToString(SweepKernel k) {
+  switch (k) {
+    case SweepKernel::kScalar: return "scalar";
+    case SweepKernel::kColumns: return "columns";
+    default: return "auto";
+  }
+}
+
+SweepKernel ParseSweepKernel(const std::string& s) {
+  if (s == "auto") return SweepKernel::kAuto;
+  if (s == "scalar") return SweepKernel::kScalar;
+  if (s == "columns") return SweepKernel::kColumns;
+  throw UserError(Str("unknown solver kernel '", s, "' (expected auto, scalar or columns)"));
 }
 
 std::string ToString(Termination t) {
@@ -52,30 +68,15 @@ struct BlockReader {
   double operator()(std::int32_t j) const { return (j >= lo && j < hi) ? current[j] : previous[j]; }
 };
 
-// Shared iteration for D* and D^π. `value(read, i)` is γ·Q at node i for the operator,
-// reading values through `read(j)`; `jacobi(F, out)` applies the operator to all nodes and
-// returns the change.
-template <typename NodeValue, typename JacobiApply>
-FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& opt,
-                   Progress& progress, const std::string& what, NodeValue value,
-                   JacobiApply jacobi) {
-  std::string why;
-  FRDP_THROW_UNLESS(opt.IsValid(&why), "solver options: " + why);
-  FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
-  const auto start = std::chrono::steady_clock::now();
-  FrSolution s;
-  SolveSummary& sum = s.summary;
-  std::vector<double> F = t.InitialValues(), next, previous;
-  // Block boundaries: chunk k of the free-node list covers nodes [node_lo[k], node_lo[k+1]).
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-  const int blocks = nf >= kGsBlocks * kMinNodesPerBlock ? kGsBlocks : 1;
-  std::vector<std::int64_t> chunk(blocks + 1), node_lo(blocks + 1);
-  for (int b = 0; b <= blocks; ++b) {
-    chunk[b] = nf * b / blocks;
-    node_lo[b] = b == blocks ? t.num_nodes + 2 : (nf ? t.free_nodes[chunk[b]] : 0);
-  }
-  if (blocks == 1) node_lo[0] = 0;
-  progress.Begin(what);
+// The sweep loop shared by every solver path, on values F in whatever layout the path
+// keeps them: `gs(F)` is one Gauss–Seidel sweep in place returning its change, and
+// `jacobi(F, out)` one application of the operator returning ‖out - F‖∞. Stopping: Jacobi
+// stops at change ≤ tol; Gauss–Seidel certifies (by one Jacobi application, whose result
+// is kept) whenever its change falls below a threshold halved after each failed attempt.
+template <typename GsSweep, typename JacobiApply>
+void SweepLoop(const SolverOptions& opt, Progress& progress, SolveSummary& sum,
+               std::vector<double>& F, std::vector<double>& next, GsSweep gs,
+               JacobiApply jacobi) {
   double certify_below = opt.tol;  // GS: certify when the sweep change drops below this
   while (sum.sweeps < opt.max_sweeps) {
     double change;
@@ -91,18 +92,7 @@ FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& o
         break;
       }
     } else {
-      change = 0;
-      previous = F;
-#pragma omp parallel for schedule(dynamic, 1) reduction(max : change)
-      for (int b = 0; b < blocks; ++b) {
-        const BlockReader read{F.data(), previous.data(), node_lo[b], node_lo[b + 1]};
-        for (std::int64_t k = chunk[b]; k < chunk[b + 1]; ++k) {
-          const std::int64_t i = t.free_nodes[k];
-          const double v = value(read, i);
-          change = std::max(change, std::abs(v - previous[i]));
-          F[i] = v;
-        }
-      }
+      change = gs(F);
       ++sum.sweeps;
       sum.history.push_back(change);
       if (change <= certify_below) {
@@ -129,13 +119,94 @@ FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& o
     ++sum.sweeps;
     F.swap(next);
   }
+}
+
+void CheckArguments(const SolverOptions& opt, double gamma) {
+  std::string why;
+  FRDP_THROW_UNLESS(opt.IsValid(&why), "solver options: " + why);
+  FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
+}
+
+void Finish(double gamma, std::chrono::steady_clock::time_point start, Progress& progress,
+            SolveSummary& sum) {
   sum.bound = gamma / (1 - gamma) * sum.residual;
   sum.seconds = SecondsSince(start);
   char detail[96];
   std::snprintf(detail, sizeof detail, "%lld sweeps, residual %.3g", static_cast<long long>(sum.sweeps),
                 sum.residual);
   progress.End(detail);
+}
+
+// Shared iteration for D* and D^π in node order. `value(read, i)` is γ·Q at node i for the
+// operator, reading values through `read(j)`; `jacobi(F, out)` applies the operator to all
+// nodes and returns the change.
+template <typename NodeValue, typename JacobiApply>
+FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& opt,
+                   Progress& progress, const std::string& what, NodeValue value,
+                   JacobiApply jacobi) {
+  CheckArguments(opt, gamma);
+  const auto start = std::chrono::steady_clock::now();
+  FrSolution s;
+  SolveSummary& sum = s.summary;
+  sum.kernel = "scalar";
+  std::vector<double> F = t.InitialValues(), next, previous;
+  // Block boundaries: chunk k of the free-node list covers nodes [node_lo[k], node_lo[k+1]).
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const int blocks = nf >= kGsBlocks * kMinNodesPerBlock ? kGsBlocks : 1;
+  std::vector<std::int64_t> chunk(blocks + 1), node_lo(blocks + 1);
+  for (int b = 0; b <= blocks; ++b) {
+    chunk[b] = nf * b / blocks;
+    node_lo[b] = b == blocks ? t.num_nodes + 2 : (nf ? t.free_nodes[chunk[b]] : 0);
+  }
+  if (blocks == 1) node_lo[0] = 0;
+  progress.Begin(what);
+  auto gs = [&](std::vector<double>& F) {
+    double change = 0;
+    previous = F;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : change)
+    for (int b = 0; b < blocks; ++b) {
+      const BlockReader read{F.data(), previous.data(), node_lo[b], node_lo[b + 1]};
+      for (std::int64_t k = chunk[b]; k < chunk[b + 1]; ++k) {
+        const std::int64_t i = t.free_nodes[k];
+        const double v = value(read, i);
+        change = std::max(change, std::abs(v - previous[i]));
+        F[i] = v;
+      }
+    }
+    return change;
+  };
+  SweepLoop(opt, progress, sum, F, next, gs, jacobi);
+  Finish(gamma, start, progress, sum);
   s.F = std::move(F);
+  return s;
+}
+
+// D* by the column sweep (solve/column_sweep.h): values kept transposed for the whole
+// solve; the same loop and stopping rule as Iterate.
+FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOptions& opt,
+                          Progress& progress, const std::string& what) {
+  CheckArguments(opt, gamma);
+  const auto start = std::chrono::steady_clock::now();
+  FrSolution s;
+  SolveSummary& sum = s.summary;
+  const ColumnSweep cs(t, opt.semantics, opt.simd);
+  sum.kernel = "columns/" + ToString(cs.level());
+  s.F = t.InitialValues();
+  std::vector<double> F(cs.column_values()), next(cs.column_values()), previous;
+  cs.ToColumns(s.F.data(), F.data());
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const int blocks =
+      nf >= kGsBlocks * kMinNodesPerBlock && cs.columns() >= kGsBlocks ? kGsBlocks : 1;
+  if (blocks > 1) previous.resize(cs.column_values());
+  progress.Begin(what);
+  SweepLoop(
+      opt, progress, sum, F, next,
+      [&](std::vector<double>& X) { return cs.GaussSeidel(gamma, X.data(), previous.data(), blocks); },
+      [&](const std::vector<double>& X, std::vector<double>& out) {
+        return cs.Jacobi(gamma, X.data(), out.data());
+      });
+  Finish(gamma, start, progress, sum);
+  cs.FromColumns(F.data(), s.F.data());
   return s;
 }
 
@@ -144,12 +215,21 @@ FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& o
 FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const SolverOptions& opt,
                              Progress& progress) {
   const Semantics sem = opt.semantics;
-  FrSolution s = Iterate(
-      t, gamma, opt, progress, "risky Bellman " + ToString(opt.method),
-      [&](const auto& read, std::int64_t i) { return gamma * MaxQRead(t, read, i, sem, nullptr); },
-      [&](const std::vector<double>& F, std::vector<double>& out) {
-        return ApplyRiskyBellman(t, gamma, F, out, sem);
-      });
+  const bool columns = opt.kernel == SweepKernel::kColumns ||
+                       (opt.kernel == SweepKernel::kAuto && ColumnSweep::Applies(t));
+  FRDP_THROW_UNLESS(!columns || ColumnSweep::Applies(t),
+                    "solver kernel 'columns' needs a translation-invariant successor table");
+  const std::string what = "risky Bellman " + ToString(opt.method);
+  FrSolution s =
+      columns ? IterateColumns(t, gamma, opt, progress, what)
+              : Iterate(
+                    t, gamma, opt, progress, what,
+                    [&](const auto& read, std::int64_t i) {
+                      return gamma * MaxQRead(t, read, i, sem, nullptr);
+                    },
+                    [&](const std::vector<double>& F, std::vector<double>& out) {
+                      return ApplyRiskyBellman(t, gamma, F, out, sem);
+                    });
   std::vector<double> scratch;
   ApplyRiskyBellman(t, gamma, s.F, scratch, sem, &s.policy);
   return s;

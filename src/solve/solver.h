@@ -21,6 +21,7 @@
 
 #include "common/progress.h"
 #include "dynamics/successors.h"
+#include "solve/column_sweep.h"
 #include "solve/operators.h"
 
 namespace frdp {
@@ -29,8 +30,18 @@ enum class Method { kGaussSeidel, kJacobi };
 std::string ToString(Method);
 Method ParseMethod(const std::string&);
 
+// How D* sweeps are computed. Scalar: node by node in node order (operators.h). Columns:
+// the vectorised column sweep on translation-invariant tables (column_sweep.h), whose
+// Gauss–Seidel orders the updates by sub-node column. Auto: columns where it applies.
+// Policy evaluation (D^π) always uses the scalar path.
+enum class SweepKernel { kAuto, kScalar, kColumns };
+std::string ToString(SweepKernel);
+SweepKernel ParseSweepKernel(const std::string&);
+
 struct SolverOptions {
   Method method = Method::kGaussSeidel;
+  SweepKernel kernel = SweepKernel::kAuto;
+  SimdLevel simd = SimdLevel::kAuto;  // columns kernel: instruction set (auto = best here)
   double tol = 1e-9;                 // stop when ‖F - D F‖∞ ≤ tol
   std::int64_t max_sweeps = 1000000;
   Semantics semantics = Semantics::kExpected;
@@ -47,6 +58,7 @@ struct SolveSummary {
   double residual = 0;           // r = ‖F - D F‖∞ of the last sweep before the returned array
   double bound = 0;              // γ/(1-γ) r: ‖returned F - fixed point‖∞ ≤ bound
   double seconds = 0;
+  std::string kernel;            // "scalar" or "columns/<simd level>"
   std::vector<double> history;   // per-sweep change ‖F_{k+1} - F_k‖∞
 };
 

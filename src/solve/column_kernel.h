@@ -1,0 +1,50 @@
+// The per-column kernel behind solve/column_sweep.h, compiled once per instruction set
+// (column_kernel.inc); ColumnSweep picks one at run time. Internal interface.
+#pragma once
+
+#include <cstdint>
+
+namespace frdp::internal {
+
+// Raw views of a ColumnSweep plan. Values live transposed: column s (a sub-node) holds the
+// `rows` nodes i = r · sub_size + s, r = 0 … rows-1, at Ft[s · stride + r].
+struct ColumnKernelArgs {
+  std::int64_t rows = 0, stride = 0;
+  int num_actions = 0, K = 0;
+  bool sure = false;
+  // Per (s, a) and stencil entry k, at (s · num_actions + a) · K + k: source column and row
+  // offset (node i + idx_k = (r + row) · sub_size + col) and weight. sure_col/sure_row list
+  // the positive-weight entries first, the first one repeated into the remaining slots.
+  const std::int32_t* col = nullptr;
+  const std::int32_t* row = nullptr;
+  const double* w = nullptr;
+  const std::int32_t* sure_col = nullptr;
+  const std::int32_t* sure_row = nullptr;
+  // Per (s, a): rows whose pair goes to a sink, as runs [run_begin, run_end) of class
+  // run_cls (1 goal, 2 violation), CSR by run_ptr (S · num_actions + 1 entries).
+  const std::int32_t* run_ptr = nullptr;
+  const std::int32_t* run_begin = nullptr;
+  const std::int32_t* run_end = nullptr;
+  const std::uint8_t* run_cls = nullptr;
+  double sink_value[3] = {0, 1, -1};
+  // Per column s: the runs of terminal (goal or violation) nodes, which keep their values.
+  const std::int32_t* term_ptr = nullptr;
+  const std::int32_t* term_begin = nullptr;
+  const std::int32_t* term_end = nullptr;
+};
+
+// Computes column s of γ max_a Q into out_col (rows entries; terminal rows keep their value
+// from cur) and returns max_r |new - old| with old = cur's column s. Stencil entry k reads
+// column col_k from `cur` when blk_lo <= col_k < blk_hi, else from `prev`. `acc` is
+// scratch of `rows` doubles. out_col may be cur's column s itself (in place).
+using ColumnKernelFn = double (*)(const ColumnKernelArgs&, double gamma, std::int64_t s,
+                                  const double* cur, const double* prev, std::int64_t blk_lo,
+                                  std::int64_t blk_hi, double* out_col, double* acc);
+double ColumnKernelGeneric(const ColumnKernelArgs&, double, std::int64_t, const double*,
+                           const double*, std::int64_t, std::int64_t, double*, double*);
+double ColumnKernelAvx2(const ColumnKernelArgs&, double, std::int64_t, const double*,
+                        const double*, std::int64_t, std::int64_t, double*, double*);
+double ColumnKernelAvx512(const ColumnKernelArgs&, double, std::int64_t, const double*,
+                          const double*, std::int64_t, std::int64_t, double*, double*);
+
+}  // namespace frdp::internal

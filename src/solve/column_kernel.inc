@@ -1,0 +1,175 @@
+// The column kernel of the risky-Bellman sweep (solve/column_sweep.h), included by one
+// translation unit per instruction set (column_kernel_{generic,avx2,avx512}.cpp), each
+// compiled with its own -m flags and defining FRDP_COLUMN_KERNEL_NAME. Everything here has
+// internal linkage and uses raw pointers only: no inline function of a shared header may be
+// emitted from a TU built with wider instructions than the machine has (the linker would
+// keep one copy of it for every caller).
+#include <cstdint>
+
+#include "solve/column_kernel.h"
+
+namespace {
+
+using frdp::internal::ColumnKernelArgs;
+using std::int32_t;
+using std::int64_t;
+
+inline double Max(double a, double b) { return a > b ? a : b; }
+inline double Min(double a, double b) { return a < b ? a : b; }
+
+// acc[r] = max(acc[r], Σ_k w_k c_k[r]) for r in [lo, hi): the expected Q of one action on a
+// run of rows whose pairs all use the stencil.
+template <int K>
+inline void SegmentExpected(double* __restrict acc, const double* const* c, const double* w,
+                            int64_t lo, int64_t hi) {
+  const double* __restrict p[K];
+  double ww[K];
+  for (int k = 0; k < K; ++k) {
+    p[k] = c[k];
+    ww[k] = w[k];
+  }
+#pragma GCC ivdep
+  for (int64_t r = lo; r < hi; ++r) {
+    double q = ww[0] * p[0][r];
+    for (int k = 1; k < K; ++k) q += ww[k] * p[k][r];
+    acc[r] = Max(acc[r], q);
+  }
+}
+
+inline void SegmentExpectedAnyK(double* __restrict acc, const double* const* c, const double* w,
+                                int K, int64_t lo, int64_t hi) {
+  for (int64_t r = lo; r < hi; ++r) {
+    double q = w[0] * c[0][r];
+    for (int k = 1; k < K; ++k) q += w[k] * c[k][r];
+    acc[r] = Max(acc[r], q);
+  }
+}
+
+// Sure semantics: Q = min(1, min over the stencil's positive-weight entries); the plan lists
+// those entries first and repeats the first one into the remaining slots (min is idempotent).
+template <int K>
+inline void SegmentSure(double* __restrict acc, const double* const* c, int64_t lo, int64_t hi) {
+  const double* __restrict p[K];
+  for (int k = 0; k < K; ++k) p[k] = c[k];
+#pragma GCC ivdep
+  for (int64_t r = lo; r < hi; ++r) {
+    double q = 1.0;
+    for (int k = 0; k < K; ++k) q = Min(q, p[k][r]);
+    acc[r] = Max(acc[r], q);
+  }
+}
+
+inline void SegmentSureAnyK(double* __restrict acc, const double* const* c, int K, int64_t lo,
+                            int64_t hi) {
+  for (int64_t r = lo; r < hi; ++r) {
+    double q = 1.0;
+    for (int k = 0; k < K; ++k) q = Min(q, c[k][r]);
+    acc[r] = Max(acc[r], q);
+  }
+}
+
+inline void SegmentConstant(double* __restrict acc, double v, int64_t lo, int64_t hi) {
+#pragma GCC ivdep
+  for (int64_t r = lo; r < hi; ++r) acc[r] = Max(acc[r], v);
+}
+
+template <int K, bool kSure>
+inline void Segment(double* acc, const double* const* c, const double* w, int Kr, int64_t lo,
+                    int64_t hi) {
+  if (lo >= hi) return;
+  if constexpr (K == 0) {
+    if (kSure) {
+      SegmentSureAnyK(acc, c, Kr, lo, hi);
+    } else {
+      SegmentExpectedAnyK(acc, c, w, Kr, lo, hi);
+    }
+  } else if constexpr (kSure) {
+    SegmentSure<K>(acc, c, lo, hi);
+  } else {
+    SegmentExpected<K>(acc, c, w, lo, hi);
+  }
+}
+
+constexpr int kMaxK = 1024;  // Grid's largest stencil (2^10 corners)
+
+// Rows per chunk: all actions of one column are applied to a chunk of rows before the next
+// chunk, so that the chunk's source columns (about 2 KB each, a dozen of them) stay in L1
+// across the actions instead of streaming from L2 once per action.
+constexpr int64_t kRowChunk = 256;
+
+template <int K, bool kSure>
+double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* cur,
+              const double* prev, int64_t blk_lo, int64_t blk_hi, double* out_col, double* acc) {
+  const int64_t R = p.rows;
+  const int Kr = p.K;
+  const double* c[kMaxK];
+  for (int64_t r0 = 0; r0 < R; r0 += kRowChunk) {
+    const int64_t r1 = R < r0 + kRowChunk ? R : r0 + kRowChunk;
+    for (int64_t r = r0; r < r1; ++r) acc[r] = -1.0 / 0.0;
+    for (int a = 0; a < p.num_actions; ++a) {
+      const int64_t e = s * p.num_actions + a;
+      const int32_t* col = (kSure ? p.sure_col : p.col) + e * Kr;
+      const int32_t* row = (kSure ? p.sure_row : p.row) + e * Kr;
+      for (int k = 0; k < Kr; ++k) {
+        const double* base = (col[k] >= blk_lo && col[k] < blk_hi) ? cur : prev;
+        c[k] = base + static_cast<int64_t>(col[k]) * p.stride + row[k];
+      }
+      const double* w = p.w + e * Kr;
+      int64_t pos = r0;
+      for (int32_t j = p.run_ptr[e]; j < p.run_ptr[e + 1]; ++j) {
+        if (p.run_begin[j] >= r1) break;
+        const int64_t b = p.run_begin[j] > r0 ? p.run_begin[j] : r0;
+        const int64_t en = p.run_end[j] < r1 ? p.run_end[j] : r1;
+        if (en <= b) continue;
+        Segment<K, kSure>(acc, c, w, Kr, pos, b);
+        SegmentConstant(acc, p.sink_value[p.run_cls[j]], b, en);
+        pos = en;
+      }
+      Segment<K, kSure>(acc, c, w, Kr, pos, r1);
+    }
+  }
+  // Terminal nodes keep their values; the others take γ max_a Q.
+  const double* old = cur + s * p.stride;
+  for (int64_t r = 0; r < R; ++r) acc[r] *= gamma;
+  for (int32_t j = p.term_ptr[s]; j < p.term_ptr[s + 1]; ++j)
+    for (int64_t r = p.term_begin[j]; r < p.term_end[j]; ++r) acc[r] = old[r];
+  // max |new - old| in 8 lanes (a form the vectoriser takes without -ffast-math).
+  double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int64_t r = 0;
+  for (; r + 8 <= R; r += 8)
+    for (int l = 0; l < 8; ++l) lane[l] = Max(lane[l], __builtin_fabs(acc[r + l] - old[r + l]));
+  for (; r < R; ++r) lane[0] = Max(lane[0], __builtin_fabs(acc[r] - old[r]));
+  double change = 0;
+  for (int l = 0; l < 8; ++l) change = Max(change, lane[l]);
+  for (int64_t q = 0; q < R; ++q) out_col[q] = acc[q];
+  return change;
+}
+
+template <bool kSure>
+double ColumnAnySize(const ColumnKernelArgs& p, double gamma, int64_t s, const double* cur,
+                     const double* prev, int64_t blk_lo, int64_t blk_hi, double* out_col,
+                     double* acc) {
+  switch (p.K) {
+    case 1: return Column<1, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 2: return Column<2, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 3: return Column<3, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 4: return Column<4, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 5: return Column<5, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 7: return Column<7, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 8: return Column<8, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    default: return Column<0, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+  }
+}
+
+}  // namespace
+
+namespace frdp::internal {
+
+double FRDP_COLUMN_KERNEL_NAME(const ColumnKernelArgs& p, double gamma, std::int64_t s,
+                               const double* cur, const double* prev, std::int64_t blk_lo,
+                               std::int64_t blk_hi, double* out_col, double* acc) {
+  return p.sure ? ColumnAnySize<true>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc)
+                : ColumnAnySize<false>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+}
+
+}  // namespace frdp::internal

@@ -1,0 +1,3 @@
+// The column kernel for one instruction set (flags in src/CMakeLists.txt).
+#define FRDP_COLUMN_KERNEL_NAME ColumnKernelAvx512
+#include "solve/column_kernel.inc"

@@ -1,0 +1,276 @@
+#include "solve/column_sweep.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+#include "common/error.h"
+
+namespace frdp {
+
+std::string ToString(SimdLevel l) {
+  switch (l) {
+    case SimdLevel::kGeneric: return "generic";
+    case SimdLevel::kAvx2: return "avx2";
+    case SimdLevel::kAvx512: return "avx512";
+    default: return "auto";
+  }
+}
+
+SimdLevel ParseSimdLevel(const std::string& s) {
+  if (s == "auto") return SimdLevel::kAuto;
+  if (s == "generic") return SimdLevel::kGeneric;
+  if (s == "avx2") return SimdLevel::kAvx2;
+  if (s == "avx512") return SimdLevel::kAvx512;
+  throw UserError(Str("unknown SIMD level '", s, "' (expected auto, generic, avx2 or avx512)"));
+}
+
+bool SimdLevelSupported(SimdLevel l) {
+  switch (l) {
+    case SimdLevel::kAuto:
+    case SimdLevel::kGeneric: return true;
+#if defined(FRDP_X86_KERNELS)
+    case SimdLevel::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case SimdLevel::kAvx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx2") &&
+             __builtin_cpu_supports("fma");
+#endif
+    default: return false;
+  }
+}
+
+SimdLevel BestSimdLevel() {
+  SimdLevel cap = SimdLevel::kAvx512;
+  if (const char* env = std::getenv("FRDP_SIMD"); env && *env) {
+    cap = ParseSimdLevel(env);
+    if (cap == SimdLevel::kAuto) cap = SimdLevel::kAvx512;
+  }
+  for (SimdLevel l : {SimdLevel::kAvx512, SimdLevel::kAvx2})
+    if (static_cast<int>(l) <= static_cast<int>(cap) && SimdLevelSupported(l)) return l;
+  return SimdLevel::kGeneric;
+}
+
+bool ColumnSweep::Applies(const SuccessorTable& t) {
+  return t.invariant && t.sub_size > 0 && t.num_nodes % t.sub_size == 0 && t.K >= 1 &&
+         t.K <= 1024 && t.num_nodes < std::numeric_limits<std::int32_t>::max() &&
+         static_cast<std::int64_t>(t.pair_class.size()) == t.num_nodes * t.num_actions;
+}
+
+namespace {
+
+// The open run of non-zero values of one sequence scanned value by value.
+struct RunScanner {
+  std::uint8_t open = 0;
+  std::int32_t start = 0;
+};
+
+}  // namespace
+
+ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level) {
+  FRDP_THROW_UNLESS(Applies(t), "the column sweep needs a translation-invariant table");
+  if (level == SimdLevel::kAuto) level = BestSimdLevel();
+  FRDP_THROW_UNLESS(SimdLevelSupported(level),
+                    Str("SIMD level ", ToString(level), " is not supported by this build or CPU"));
+  level_ = level;
+  kernel_ = internal::ColumnKernelGeneric;
+#if defined(FRDP_X86_KERNELS)
+  if (level == SimdLevel::kAvx2) kernel_ = internal::ColumnKernelAvx2;
+  if (level == SimdLevel::kAvx512) kernel_ = internal::ColumnKernelAvx512;
+#endif
+  const std::int64_t S = t.sub_size, R = t.num_nodes / S;
+  const int A = t.num_actions, K = t.K;
+  columns_ = S;
+  args_.rows = R;
+  args_.stride = R;
+  args_.num_actions = A;
+  args_.K = K;
+  args_.sure = sem == Semantics::kSure;
+
+  // Stencils: node i = r S + s, entry offset o: i + o = (r + floor((s + o) / S)) S + (s + o) mod S.
+  const std::int64_t entries = S * A * K;
+  col_.resize(entries);
+  row_.resize(entries);
+  if (args_.sure) {
+    sure_col_.resize(entries);
+    sure_row_.resize(entries);
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t s = 0; s < S; ++s) {
+    for (int a = 0; a < A; ++a) {
+      const std::int64_t e = t.SubEntry(s, a);
+      for (int k = 0; k < K; ++k) {
+        const std::int64_t j = s + t.idx[e + k];
+        std::int64_t rk = j >= 0 ? j / S : -((-j + S - 1) / S);
+        col_[e + k] = static_cast<std::int32_t>(j - rk * S);
+        row_[e + k] = static_cast<std::int32_t>(rk);
+      }
+      if (args_.sure) {
+        int m = 0;
+        for (int k = 0; k < K; ++k)
+          if (t.w[e + k] > 0) {
+            sure_col_[e + m] = col_[e + k];
+            sure_row_[e + m] = row_[e + k];
+            ++m;
+          }
+        FRDP_ASSERT(m > 0);
+        for (int k = m; k < K; ++k) {
+          sure_col_[e + k] = sure_col_[e];
+          sure_row_[e + k] = sure_row_[e];
+        }
+      }
+    }
+  }
+
+  // Sink runs per (s, a) over r, and terminal-node runs per column: two passes (count,
+  // fill) over pair_class in node order, each thread owning a contiguous range of columns.
+  const std::int64_t SA = S * A;
+  run_ptr_.assign(SA + 1, 0);
+  term_ptr_.assign(S + 1, 0);
+  std::vector<RunScanner> scan(SA), tscan(S);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::int32_t> fill_at, tfill_at;
+    if (pass == 1) {
+      for (std::int64_t e = 0; e < SA; ++e) run_ptr_[e + 1] += run_ptr_[e];
+      for (std::int64_t s = 0; s < S; ++s) term_ptr_[s + 1] += term_ptr_[s];
+      FRDP_THROW_UNLESS(run_ptr_[SA] >= 0 && run_ptr_[SA] < std::numeric_limits<std::int32_t>::max(),
+                        "column sweep: too many sink runs");
+      run_begin_.resize(run_ptr_[SA]);
+      run_end_.resize(run_ptr_[SA]);
+      run_cls_.resize(run_ptr_[SA]);
+      term_begin_.resize(term_ptr_[S]);
+      term_end_.resize(term_ptr_[S]);
+      fill_at.assign(run_ptr_.begin(), run_ptr_.end() - 1);
+      tfill_at.assign(term_ptr_.begin(), term_ptr_.end() - 1);
+      std::fill(scan.begin(), scan.end(), RunScanner{});
+      std::fill(tscan.begin(), tscan.end(), RunScanner{});
+    }
+    auto close = [&](std::int64_t e, const RunScanner& sc, std::int32_t end) {
+      if (pass == 0) {
+        ++run_ptr_[e + 1];
+      } else {
+        const std::int32_t j = fill_at[e]++;
+        run_begin_[j] = sc.start;
+        run_end_[j] = end;
+        run_cls_[j] = sc.open;
+      }
+    };
+    auto tclose = [&](std::int64_t s, const RunScanner& sc, std::int32_t end) {
+      if (pass == 0) {
+        ++term_ptr_[s + 1];
+      } else {
+        const std::int32_t j = tfill_at[s]++;
+        term_begin_[j] = sc.start;
+        term_end_[j] = end;
+      }
+    };
+#pragma omp parallel
+    {
+      const int nt = omp_get_num_threads(), me = omp_get_thread_num();
+      const std::int64_t s_lo = S * me / nt, s_hi = S * (me + 1) / nt;
+      for (std::int64_t r = 0; r <= R; ++r) {
+        for (std::int64_t s = s_lo; s < s_hi; ++s) {
+          const std::int64_t i = r * S + s;
+          const std::uint8_t tk =
+              r < R && t.kind[i] != NodeKind::kFree ? 1 : 0;
+          RunScanner& ts = tscan[s];
+          if (tk != ts.open) {
+            if (ts.open) tclose(s, ts, static_cast<std::int32_t>(r));
+            ts.open = tk;
+            ts.start = static_cast<std::int32_t>(r);
+          }
+          for (int a = 0; a < A; ++a) {
+            const std::uint8_t c = r < R ? t.pair_class[i * A + a] : 0;
+            RunScanner& sc = scan[s * A + a];
+            if (c != sc.open) {
+              if (sc.open) close(s * A + a, sc, static_cast<std::int32_t>(r));
+              sc.open = c;
+              sc.start = static_cast<std::int32_t>(r);
+            }
+          }
+        }
+      }
+    }
+  }
+  args_.col = col_.data();
+  args_.row = row_.data();
+  args_.w = t.w.data();
+  args_.sure_col = sure_col_.data();
+  args_.sure_row = sure_row_.data();
+  args_.run_ptr = run_ptr_.data();
+  args_.run_begin = run_begin_.data();
+  args_.run_end = run_end_.data();
+  args_.run_cls = run_cls_.data();
+  args_.sink_value[1] = 1.0;   // the goal sink
+  args_.sink_value[2] = -1.0;  // the violation sink
+  args_.term_ptr = term_ptr_.data();
+  args_.term_begin = term_begin_.data();
+  args_.term_end = term_end_.data();
+}
+
+namespace {
+constexpr std::int64_t kTile = 64;
+}
+
+void ColumnSweep::ToColumns(const double* F, double* Ft) const {
+  const std::int64_t S = columns_, R = args_.rows, st = args_.stride;
+#pragma omp parallel for schedule(static) collapse(2)
+  for (std::int64_t r0 = 0; r0 < R; r0 += kTile)
+    for (std::int64_t s0 = 0; s0 < S; s0 += kTile)
+      for (std::int64_t s = s0; s < std::min(S, s0 + kTile); ++s)
+        for (std::int64_t r = r0; r < std::min(R, r0 + kTile); ++r) Ft[s * st + r] = F[r * S + s];
+}
+
+void ColumnSweep::FromColumns(const double* Ft, double* F) const {
+  const std::int64_t S = columns_, R = args_.rows, st = args_.stride;
+#pragma omp parallel for schedule(static) collapse(2)
+  for (std::int64_t r0 = 0; r0 < R; r0 += kTile)
+    for (std::int64_t s0 = 0; s0 < S; s0 += kTile)
+      for (std::int64_t r = r0; r < std::min(R, r0 + kTile); ++r)
+        for (std::int64_t s = s0; s < std::min(S, s0 + kTile); ++s) F[r * S + s] = Ft[s * st + r];
+}
+
+double ColumnSweep::Jacobi(double gamma, const double* Ft, double* Gt) const {
+  const std::int64_t S = columns_;
+  double change = 0;
+#pragma omp parallel reduction(max : change)
+  {
+    std::vector<double> acc(args_.rows);
+#pragma omp for schedule(static)
+    for (std::int64_t s = 0; s < S; ++s)
+      change = std::max(change, kernel_(args_, gamma, s, Ft, Ft, 0, S, Gt + s * args_.stride,
+                                        acc.data()));
+  }
+  return change;
+}
+
+double ColumnSweep::GaussSeidel(double gamma, double* Ft, double* prev, int blocks) const {
+  FRDP_ASSERT(blocks >= 1);
+  const std::int64_t S = columns_;
+  const std::int64_t n = column_values();
+  if (blocks > 1) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) prev[i] = Ft[i];
+  }
+  double change = 0;
+#pragma omp parallel reduction(max : change)
+  {
+    std::vector<double> acc(args_.rows);
+#pragma omp for schedule(dynamic, 1)
+    for (int b = 0; b < blocks; ++b) {
+      const std::int64_t lo = S * b / blocks, hi = S * (b + 1) / blocks;
+      const double* other = blocks > 1 ? prev : Ft;
+      for (std::int64_t s = lo; s < hi; ++s)
+        change = std::max(change, kernel_(args_, gamma, s, Ft, other, lo, hi,
+                                          Ft + s * args_.stride, acc.data()));
+    }
+  }
+  return change;
+}
+
+}  // namespace frdp

@@ -1,0 +1,86 @@
+// The risky-Bellman sweep D* on a translation-invariant successor table, vectorised along
+// the drift-free axes (SPEC §1; the operator is the one of solve/operators.h).
+//
+// With invariant storage the stencil (offsets relative to the node, weights) of a pair
+// depends only on the sub-node s = i mod sub_size and the action a; the nodes sharing s are
+// i = r · sub_size + s, r running over the leading drift-free axes. ColumnSweep keeps the
+// values transposed ("columns": Ft[s · rows + r]), so that for one (s, a) the Q of all r is
+// a few shifted contiguous arrays combined with fixed weights — straight-line SIMD. Pairs
+// whose successor is a sink (pair_class 1 or 2) are run-length encoded per (s, a) over r,
+// and terminal nodes per column. The result is the same operator up to floating-point
+// rounding (summation order, FMA contraction), so the same fixed point and certificate.
+//
+// The kernel is compiled for SSE2 (generic), AVX2+FMA (x86-64-v3) and AVX-512
+// (x86-64-v4); the best one the CPU supports is chosen at run time (SimdLevel::kAuto), or
+// the environment variable FRDP_SIMD=generic|avx2|avx512 caps the choice.
+//
+// Gauss–Seidel ("column GS"): the columns are cut into a fixed number of contiguous blocks
+// that run in parallel; within a block, columns are updated in order in place (column s
+// reads the new values of the block's earlier columns), and each column as a Jacobi block
+// (its own old values); other blocks are read from the sweep's snapshot. Every update is a
+// γ-contraction towards F*, and the partition does not depend on the thread count, so
+// results are bitwise identical for any number of threads.
+//
+//   ColumnSweep cs(table, Semantics::kExpected);
+//   std::vector<double> Ft(cs.column_values()), Gt(cs.column_values());
+//   cs.ToColumns(F.data(), Ft.data());
+//   double change = cs.Jacobi(gamma, Ft.data(), Gt.data());   // Gt = D* Ft
+//   cs.FromColumns(Gt.data(), F.data());
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dynamics/successors.h"
+#include "solve/column_kernel.h"
+#include "solve/operators.h"
+
+namespace frdp {
+
+enum class SimdLevel { kAuto, kGeneric, kAvx2, kAvx512 };
+std::string ToString(SimdLevel);
+SimdLevel ParseSimdLevel(const std::string&);
+/// The widest kernel this build has and this CPU runs, capped by FRDP_SIMD if set.
+SimdLevel BestSimdLevel();
+/// Whether this build and CPU can run `level` (kAuto and kGeneric always).
+bool SimdLevelSupported(SimdLevel level);
+
+class ColumnSweep {
+ public:
+  /// Whether the table admits the column sweep: invariant storage.
+  static bool Applies(const SuccessorTable& t);
+  /// Plans the sweep (stencils per column, sink runs); `t` must outlive the object.
+  /// Throws Error if !Applies(t) or `level` is not supported here.
+  ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level = SimdLevel::kAuto);
+
+  SimdLevel level() const { return level_; }
+  std::int64_t rows() const { return args_.rows; }
+  std::int64_t columns() const { return columns_; }
+  /// Size of a transposed value array.
+  std::int64_t column_values() const { return columns_ * args_.stride; }
+  /// Runs of sink pairs in the plan (its size: 9 bytes each).
+  std::int64_t sink_runs() const { return static_cast<std::int64_t>(run_begin_.size()); }
+
+  /// Node-order values (num_nodes entries, sinks not read) to columns, and back (writes
+  /// num_nodes entries).
+  void ToColumns(const double* F, double* Ft) const;
+  void FromColumns(const double* Ft, double* F) const;
+  /// Gt = D* Ft (terminal nodes copied); returns ‖Gt - Ft‖∞.
+  double Jacobi(double gamma, const double* Ft, double* Gt) const;
+  /// One column Gauss–Seidel sweep in place on Ft with `blocks` blocks (≥ 1; `prev`,
+  /// column_values() entries, receives the snapshot when blocks > 1); returns the change.
+  double GaussSeidel(double gamma, double* Ft, double* prev, int blocks) const;
+
+ private:
+  internal::ColumnKernelArgs args_;
+  internal::ColumnKernelFn kernel_ = nullptr;
+  SimdLevel level_ = SimdLevel::kGeneric;
+  std::int64_t columns_ = 0;
+  std::vector<std::int32_t> col_, row_, sure_col_, sure_row_;
+  std::vector<std::int32_t> run_ptr_, run_begin_, run_end_;
+  std::vector<std::uint8_t> run_cls_;
+  std::vector<std::int32_t> term_ptr_, term_begin_, term_end_;
+};
+
+}  // namespace frdp
