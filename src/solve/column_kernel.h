@@ -12,6 +12,7 @@ struct ColumnKernelArgs {
   std::int64_t rows = 0, stride = 0;
   int num_actions = 0, K = 0;
   bool sure = false;
+  bool reverse = false;  // visit a column's row chunks last to first
   // Per (s, a) and stencil entry k, at (s · num_actions + a) · K + k: source column and row
   // offset (node i + idx_k = (r + row) · sub_size + col) and weight. sure_col/sure_row list
   // the positive-weight entries first, the first one repeated into the remaining slots.

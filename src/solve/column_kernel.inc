@@ -94,7 +94,8 @@ constexpr int kMaxK = 1024;  // Grid's largest stencil (2^10 corners)
 
 // Rows per chunk: all actions of one column are applied to a chunk of rows before the next
 // chunk, so that the chunk's source columns (about 2 KB each, a dozen of them) stay in L1
-// across the actions instead of streaming from L2 once per action.
+// across the actions instead of streaming from L2 once per action. Each chunk is written
+// when done: in Gauss–Seidel (out_col in place) later chunks of the column read it.
 constexpr int64_t kRowChunk = 256;
 
 template <int K, bool kSure>
@@ -103,7 +104,11 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
   const int64_t R = p.rows;
   const int Kr = p.K;
   const double* c[kMaxK];
-  for (int64_t r0 = 0; r0 < R; r0 += kRowChunk) {
+  const double* old = cur + s * p.stride;
+  double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  const int64_t chunks = (R + kRowChunk - 1) / kRowChunk;
+  for (int64_t ci = 0; ci < chunks; ++ci) {
+    const int64_t r0 = (p.reverse ? chunks - 1 - ci : ci) * kRowChunk;
     const int64_t r1 = R < r0 + kRowChunk ? R : r0 + kRowChunk;
     for (int64_t r = r0; r < r1; ++r) acc[r] = -1.0 / 0.0;
     for (int a = 0; a < p.num_actions; ++a) {
@@ -127,21 +132,23 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
       }
       Segment<K, kSure>(acc, c, w, Kr, pos, r1);
     }
+    // The chunk's new values: terminal rows keep theirs, the others take γ max_a Q; written
+    // at once (in place for Gauss–Seidel, so later chunks of this column read them).
+    for (int64_t r = r0; r < r1; ++r) acc[r] *= gamma;
+    for (int32_t j = p.term_ptr[s]; j < p.term_ptr[s + 1]; ++j) {
+      const int64_t b = p.term_begin[j] > r0 ? p.term_begin[j] : r0;
+      const int64_t en = p.term_end[j] < r1 ? p.term_end[j] : r1;
+      for (int64_t r = b; r < en; ++r) acc[r] = old[r];
+    }
+    // max |new - old| in 8 lanes (a form the vectoriser takes without -ffast-math).
+    int64_t r = r0;
+    for (; r + 8 <= r1; r += 8)
+      for (int l = 0; l < 8; ++l) lane[l] = Max(lane[l], __builtin_fabs(acc[r + l] - old[r + l]));
+    for (; r < r1; ++r) lane[0] = Max(lane[0], __builtin_fabs(acc[r] - old[r]));
+    for (int64_t q = r0; q < r1; ++q) out_col[q] = acc[q];
   }
-  // Terminal nodes keep their values; the others take γ max_a Q.
-  const double* old = cur + s * p.stride;
-  for (int64_t r = 0; r < R; ++r) acc[r] *= gamma;
-  for (int32_t j = p.term_ptr[s]; j < p.term_ptr[s + 1]; ++j)
-    for (int64_t r = p.term_begin[j]; r < p.term_end[j]; ++r) acc[r] = old[r];
-  // max |new - old| in 8 lanes (a form the vectoriser takes without -ffast-math).
-  double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  int64_t r = 0;
-  for (; r + 8 <= R; r += 8)
-    for (int l = 0; l < 8; ++l) lane[l] = Max(lane[l], __builtin_fabs(acc[r + l] - old[r + l]));
-  for (; r < R; ++r) lane[0] = Max(lane[0], __builtin_fabs(acc[r] - old[r]));
   double change = 0;
   for (int l = 0; l < 8; ++l) change = Max(change, lane[l]);
-  for (int64_t q = 0; q < R; ++q) out_col[q] = acc[q];
   return change;
 }
 

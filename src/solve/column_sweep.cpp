@@ -249,7 +249,8 @@ double ColumnSweep::Jacobi(double gamma, const double* Ft, double* Gt) const {
   return change;
 }
 
-double ColumnSweep::GaussSeidel(double gamma, double* Ft, double* prev, int blocks) const {
+double ColumnSweep::GaussSeidel(double gamma, double* Ft, double* prev, int blocks,
+                                bool reverse) const {
   FRDP_ASSERT(blocks >= 1);
   const std::int64_t S = columns_;
   const std::int64_t n = column_values();
@@ -257,17 +258,21 @@ double ColumnSweep::GaussSeidel(double gamma, double* Ft, double* prev, int bloc
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) prev[i] = Ft[i];
   }
+  internal::ColumnKernelArgs args = args_;
+  args.reverse = reverse;
   double change = 0;
 #pragma omp parallel reduction(max : change)
   {
-    std::vector<double> acc(args_.rows);
+    std::vector<double> acc(args.rows);
 #pragma omp for schedule(dynamic, 1)
     for (int b = 0; b < blocks; ++b) {
       const std::int64_t lo = S * b / blocks, hi = S * (b + 1) / blocks;
       const double* other = blocks > 1 ? prev : Ft;
-      for (std::int64_t s = lo; s < hi; ++s)
-        change = std::max(change, kernel_(args_, gamma, s, Ft, other, lo, hi,
-                                          Ft + s * args_.stride, acc.data()));
+      for (std::int64_t k = lo; k < hi; ++k) {
+        const std::int64_t s = reverse ? lo + hi - 1 - k : k;
+        change = std::max(change, kernel_(args, gamma, s, Ft, other, lo, hi,
+                                          Ft + s * args.stride, acc.data()));
+      }
     }
   }
   return change;

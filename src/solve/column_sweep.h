@@ -70,7 +70,9 @@ class ColumnSweep {
   double Jacobi(double gamma, const double* Ft, double* Gt) const;
   /// One column Gauss–Seidel sweep in place on Ft with `blocks` blocks (≥ 1; `prev`,
   /// column_values() entries, receives the snapshot when blocks > 1); returns the change.
-  double GaussSeidel(double gamma, double* Ft, double* prev, int blocks) const;
+  /// `reverse`: each block's columns, and each column's row chunks, last to first.
+  double GaussSeidel(double gamma, double* Ft, double* prev, int blocks,
+                     bool reverse = false) const;
 
  private:
   internal::ColumnKernelArgs args_;

@@ -198,10 +198,16 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
   const int blocks =
       nf >= kGsBlocks * kMinNodesPerBlock && cs.columns() >= kGsBlocks ? kGsBlocks : 1;
   if (blocks > 1) previous.resize(cs.column_values());
+  std::int64_t gs_sweeps = 0;
   progress.Begin(what);
   SweepLoop(
       opt, progress, sum, F, next,
-      [&](std::vector<double>& X) { return cs.GaussSeidel(gamma, X.data(), previous.data(), blocks); },
+      [&](std::vector<double>& X) {
+        // Symmetric Gauss–Seidel: the order alternates, so that values propagate forwards
+        // and backwards along both the columns and the rows.
+        const bool reverse = (gs_sweeps++ % 2) == 1;
+        return cs.GaussSeidel(gamma, X.data(), previous.data(), blocks, reverse);
+      },
       [&](const std::vector<double>& X, std::vector<double>& out) {
         return cs.Jacobi(gamma, X.data(), out.data());
       });
