@@ -62,7 +62,8 @@ def main():
     ap.add_argument("--sweeps", type=int, default=10, help="timed sweeps (median reported)")
     ap.add_argument("--solve", action="store_true", help="also solve to 1e-9 and compare F")
     ap.add_argument("--storage", type=int, default=1,
-                    help="frdp's table: 0 explicit, 1 translation invariant (default)")
+                    help="frdp's node-order sweep for reference: 0 explicit table, "
+                         "1 translation invariant (default)")
     args = ap.parse_args()
     n0, n1, gamma = args.n0, args.n0 // 2 + 1, 0.99
 
@@ -78,15 +79,27 @@ def main():
         times.append(time.perf_counter() - t)
     numpy_ms = 1e3 * float(np.median(times))
 
+    # frdp's sweeps in the same run: the column sweep the solver uses (values kept
+    # transposed for the whole solve; best SIMD level here), the same with F transposed
+    # into columns and back in every sweep, and the node-order sweep for reference.
     bench = os.path.join(args.build, "bench", "frdp_bench")
-    out = subprocess.run([bench, f"--benchmark_filter=BM_AccRiskyBellmanSweep/{n0}/{args.storage}/",
+    names = {f"BM_AccColumnSweep/{n0}/0/0/": "column sweep (solver's layout)",
+             f"BM_AccColumnSweep/{n0}/0/1/": "column sweep + transposing F both ways",
+             f"BM_AccRiskyBellmanSweep/{n0}/{args.storage}/": "node-order sweep"}
+    out = subprocess.run([bench, "--benchmark_filter=" + "|".join(names),
                           "--benchmark_repetitions=5", "--benchmark_format=json"],
                          capture_output=True, text=True, check=True)
-    runs = [r for r in json.loads(out.stdout)["benchmarks"] if r.get("aggregate_name") == "median"]
-    frdp_ms = runs[0]["real_time"]
+    median = {}
+    for r in json.loads(out.stdout)["benchmarks"]:
+        if r.get("aggregate_name") == "median":
+            median[r["run_name"].replace("/real_time", "") + "/"] = (r["real_time"],
+                                                                      r.get("label", ""))
     print(f"ACC {n0} x {n1}: successor tables numpy {build_s:.2f} s")
-    print(f"one risky-Bellman Jacobi sweep (median): numpy/scipy.sparse {numpy_ms:.1f} ms, "
-          f"frdp {frdp_ms:.1f} ms, ratio {numpy_ms / frdp_ms:.1f}x")
+    print(f"one risky-Bellman Jacobi sweep (median): numpy/scipy.sparse {numpy_ms:.1f} ms")
+    for key, what in names.items():
+        ms, label = median[key]
+        print(f"  frdp {what}{' (' + label + ')' if label else ''}: {ms:.1f} ms, "
+              f"ratio {numpy_ms / ms:.1f}x")
 
     if args.solve:
         F = np.where(goal, 1.0, 0.0)

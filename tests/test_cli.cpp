@@ -69,6 +69,33 @@ TEST_F(Cli, SolveWritesResultJsonAndFWhoseShapeMatchesTheAxes) {
   EXPECT_TRUE(fs::exists(Out("acc/region.npy")));
 }
 
+// --kernel picks the risky-Bellman sweep; result.json names the one used, and both reach
+// the same F within their bounds.
+TEST_F(Cli, KernelOptionChoosesTheSweepAndBothAgree) {
+  ExpectRefused("solve acc --grid acc-coarse --kernel fast", "unknown solver kernel 'fast'");
+  std::vector<double> F[2];
+  double bound[2];
+  const char* kernels[2] = {"scalar", "auto"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = Out(kernels[k]);
+    const CliResult r = Frdp(std::string("solve acc --grid acc-coarse -q --no-figures --kernel ") +
+                             kernels[k] + " --out " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::ifstream in(out + "/result.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const std::string used = j["solver"]["kernel"].get<std::string>();
+    if (k == 0) {
+      EXPECT_EQ(used, "scalar");
+    } else {
+      EXPECT_EQ(used.rfind("columns/", 0), 0u) << used;
+    }
+    F[k] = frdp::ReadNpy(out + "/F.npy").data;
+    bound[k] = j["solver"]["bound"].get<double>();
+  }
+  ASSERT_EQ(F[0].size(), F[1].size());
+  for (size_t i = 0; i < F[0].size(); ++i) ASSERT_NEAR(F[0][i], F[1][i], bound[0] + bound[1]) << i;
+}
+
 TEST_F(Cli, NumpyLoadsTheArraysWithNoHelp) {
   if (!fs::exists("/usr/bin/python3") ||
       std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") != 0)

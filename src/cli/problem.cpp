@@ -35,6 +35,9 @@ void AddProblemOptions(CLI::App* cmd, ProblemArgs* a) {
       ->take_all();
   cmd->add_option("--out,-o", a->out, "output run directory (default runs/<model>-<grid>)");
   cmd->add_option("--method", a->method, "fixed-point sweep: gauss-seidel (default) or jacobi");
+  cmd->add_option("--kernel", a->kernel,
+                  "risky-Bellman sweep: auto (default: the vectorised column sweep on "
+                  "translation-invariant tables), columns, scalar");
   cmd->add_option("--tol", a->tol, "stop when the residual ||F - D F||_inf <= tol (default 1e-9)");
   cmd->add_option("--max-sweeps", a->max_sweeps, "sweep limit (default 1000000)");
   cmd->add_option("--semantics", a->semantics,
@@ -182,7 +185,7 @@ Problem ResolveProblem(const ProblemArgs& args) {
   toml::table solver_t, integ_t;
   if (const toml::table* t = config["solver"].as_table()) solver_t = *t;
   if (const toml::table* t = config["integrator"].as_table()) integ_t = *t;
-  CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics"});
+  CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics", "kernel"});
   CheckKeys(integ_t, iw, {"rtol", "atol"});
   p.solver.method = ParseMethod(args.method.empty()
                                     ? Get<std::string>(solver_t, "method", "gauss-seidel", sw)
@@ -190,6 +193,8 @@ Problem ResolveProblem(const ProblemArgs& args) {
   p.solver.semantics = ParseSemantics(
       args.semantics.empty() ? Get<std::string>(solver_t, "semantics", "expected", sw)
                              : args.semantics);
+  p.solver.kernel = ParseSweepKernel(
+      args.kernel.empty() ? Get<std::string>(solver_t, "kernel", "auto", sw) : args.kernel);
   p.solver.tol = args.tol != 0 ? args.tol : Get<double>(solver_t, "tol", 1e-9, sw);
   p.solver.max_sweeps = args.max_sweeps != 0
                             ? args.max_sweeps

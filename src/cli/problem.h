@@ -13,6 +13,7 @@
 //   tol = 1e-9
 //   max_sweeps = 1000000
 //   semantics = "expected"         # or "sure"
+//   kernel = "auto"                # or "columns", "scalar" (solve/solver.h SweepKernel)
 //   [integrator]
 //   rtol = 1e-10
 //   atol = 1e-12
@@ -46,6 +47,7 @@ struct ProblemArgs {
   std::vector<std::string> sets;    // "name=value"
   std::string out;
   std::string method, semantics;    // "" = config's or default
+  std::string kernel;               // "" = config's or auto; scalar | columns
   double tol = 0;                   // 0 = config's or default
   long long max_sweeps = 0;
   double rtol = 0, atol = 0;
