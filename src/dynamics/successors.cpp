@@ -86,8 +86,11 @@ double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant,
   const double table = invariant ? pairs * 1.0 + double(sub_size) * num_actions * entry
                                  : pairs * entry;
   const double reward = rewards ? pairs * 8.0 : 0.0;
+  // The column sweep's plan (solve/column_sweep.h): source column and row per sub-node
+  // stencil entry (its sink runs, a few per sub-node and action, are not counted).
+  const double column_plan = invariant ? double(sub_size) * num_actions * grid.stencil_size() * 8.0 : 0.0;
   const double nodes = n * (1 + 8 + 3 * 8 + 4);  // kind, free list, F/F_new/scratch, policy
-  return table + reward + nodes;
+  return table + reward + nodes + column_plan;
 }
 
 double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,

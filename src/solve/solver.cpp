@@ -191,9 +191,11 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
   SolveSummary& sum = s.summary;
   const ColumnSweep cs(t, opt.semantics, opt.simd);
   sum.kernel = "columns/" + ToString(cs.level());
-  s.F = t.InitialValues();
   std::vector<double> F(cs.column_values()), next(cs.column_values()), previous;
-  cs.ToColumns(s.F.data(), F.data());
+  {
+    const std::vector<double> F0 = t.InitialValues();  // not kept: one array less at peak
+    cs.ToColumns(F0.data(), F.data());
+  }
   const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
   const int blocks =
       nf >= kGsBlocks * kMinNodesPerBlock && cs.columns() >= kGsBlocks ? kGsBlocks : 1;
@@ -212,7 +214,12 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
         return cs.Jacobi(gamma, X.data(), out.data());
       });
   Finish(gamma, start, progress, sum);
+  next = {};
+  previous = {};
+  s.F.resize(t.num_nodes + 2);
   cs.FromColumns(F.data(), s.F.data());
+  s.F[t.goal_sink()] = 1.0;  // the sinks, as InitialValues has them
+  s.F[t.violation_sink()] = -1.0;
   return s;
 }
 
