@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <queue>
 #include <random>
@@ -356,6 +357,27 @@ TEST(ColumnSweep, OneJacobiApplicationMatchesTheScalarOperator) {
         EXPECT_GT(moved, static_cast<std::int64_t>(t.free_nodes.size()) / 2) << what;
       }
     }
+  }
+}
+
+TEST(ColumnSweep, FrdpSimdCapsTheKernelChoice) {
+  const char* saved = std::getenv("FRDP_SIMD");
+  const std::string keep = saved ? saved : "";
+  unsetenv("FRDP_SIMD");
+  const SimdLevel best = BestSimdLevel();
+  EXPECT_TRUE(SimdLevelSupported(best));
+  EXPECT_NE(best, SimdLevel::kAuto);
+  setenv("FRDP_SIMD", "generic", 1);
+  EXPECT_EQ(BestSimdLevel(), SimdLevel::kGeneric);
+  setenv("FRDP_SIMD", "avx2", 1);
+  EXPECT_EQ(BestSimdLevel(), SimdLevelSupported(SimdLevel::kAvx2) ? SimdLevel::kAvx2
+                                                                  : SimdLevel::kGeneric);
+  setenv("FRDP_SIMD", "sse9", 1);
+  EXPECT_THROW(BestSimdLevel(), UserError);
+  if (saved) {
+    setenv("FRDP_SIMD", keep.c_str(), 1);
+  } else {
+    unsetenv("FRDP_SIMD");
   }
 }
 

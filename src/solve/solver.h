@@ -5,6 +5,9 @@
 // contiguous blocks of the free nodes that run in parallel (within a block in place, across
 // blocks from the previous sweep; the block count does not depend on the thread count, so
 // results are bitwise identical for any number of threads; small problems use one block).
+// On translation-invariant tables SolveRiskyBellman uses the vectorised column sweep by
+// default (solve/column_sweep.h; SolverOptions::kernel), whose Gauss–Seidel orders the
+// updates by sub-node columns, symmetric; same stopping rule and certificate.
 // Stopping: the sweep stops once the certified residual r = ‖F - D F‖∞ ≤ tol. The solver
 // returns D F (one last Jacobi application of the operator to the final sweep) so that the
 // a-posteriori bound ‖D F - F*‖∞ ≤ γ/(1-γ) · r holds for exactly the array it returns
