@@ -104,7 +104,8 @@ bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid) {
 }
 
 double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant,
-                          std::int64_t sub_size, bool rewards, int wrap_axes) {
+                          std::int64_t sub_size, bool rewards, int wrap_axes,
+                          bool column_plan) {
   const double n = static_cast<double>(grid.size());
   const double pairs = n * num_actions;
   const double entry = grid.stencil_size() * (4.0 + 8.0);  // int32 index, float64 weight
@@ -112,8 +113,14 @@ double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant,
   const double table = invariant ? pairs * 1.0 + double(sub_size) * num_actions * (entry + wrap)
                                  : pairs * entry;
   const double reward = rewards ? pairs * 8.0 : 0.0;
+  // The column sweep's plan (solve/column_sweep.h), where it applies: source column and row
+  // per sub-node stencil entry (its sink runs, a few per sub-node and action, are not
+  // counted).
+  const double plan =
+      invariant && column_plan ? double(sub_size) * num_actions * grid.stencil_size() * 8.0
+                               : 0.0;
   const double nodes = n * (1 + 8 + 3 * 8 + 4);  // kind, free list, F/F_new/scratch, policy
-  return table + reward + nodes;
+  return table + reward + nodes + plan;
 }
 
 double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
@@ -122,14 +129,17 @@ double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
   const bool inv = options.storage != TableStorage::kExplicit && !df.empty();
   std::int64_t sub_size = 1;
   int wrap_axes = 0;
+  bool leading = true;  // the drift-free axes are axes 0 .. k-1 (sub_div = 1)
   for (int d = 0; d < grid.dim(); ++d) {
     const bool is_df = std::binary_search(df.begin(), df.end(), d);
     if (!is_df) sub_size *= grid.axis(d).n;
     if (is_df && grid.axis(d).periodic) ++wrap_axes;
+    if (is_df && d >= static_cast<int>(df.size())) leading = false;
   }
   if (invariant) *invariant = inv;
+  // The solver's default kernel plans a column sweep on such tables (ColumnSweep::Applies).
   return EstimateSolveBytes(grid, model.num_actions(), inv, sub_size, options.rewards,
-                            wrap_axes);
+                            wrap_axes, leading && wrap_axes == 0);
 }
 
 namespace {

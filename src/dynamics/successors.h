@@ -135,9 +135,11 @@ bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid);
 /// Bytes a successor table for this grid and action count needs (what BuildSuccessors and
 /// one solve allocate), for refusing grids before allocation.
 /// `wrap_axes`: periodic drift-free axes (invariant storage keeps a node step per stencil
-/// entry and wrap axis).
+/// entry and wrap axis). `column_plan`: the solver will plan a column sweep on the
+/// invariant table (drift-free axes leading, none periodic).
 double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant = false,
-                          std::int64_t sub_size = 0, bool rewards = true, int wrap_axes = 0);
+                          std::int64_t sub_size = 0, bool rewards = true, int wrap_axes = 0,
+                          bool column_plan = false);
 
 /// The estimate for exactly what BuildSuccessors will allocate for this model, grid and
 /// options (storage chosen as it will be); `*invariant` (optional) receives the choice.

@@ -5,6 +5,9 @@
 // contiguous blocks of the free nodes that run in parallel (within a block in place, across
 // blocks from the previous sweep; the block count does not depend on the thread count, so
 // results are bitwise identical for any number of threads; small problems use one block).
+// On translation-invariant tables SolveRiskyBellman uses the vectorised column sweep by
+// default (solve/column_sweep.h; SolverOptions::kernel), whose Gauss–Seidel orders the
+// updates by sub-node columns, symmetric; same stopping rule and certificate.
 // Stopping: the sweep stops once the certified residual r = ‖F - D F‖∞ ≤ tol. The solver
 // returns D F (one last Jacobi application of the operator to the final sweep) so that the
 // a-posteriori bound ‖D F - F*‖∞ ≤ γ/(1-γ) · r holds for exactly the array it returns
@@ -21,6 +24,7 @@
 
 #include "common/progress.h"
 #include "dynamics/successors.h"
+#include "solve/column_sweep.h"
 #include "solve/operators.h"
 
 namespace frdp {
@@ -29,8 +33,18 @@ enum class Method { kGaussSeidel, kJacobi };
 std::string ToString(Method);
 Method ParseMethod(const std::string&);
 
+// How D* sweeps are computed. Scalar: node by node in node order (operators.h). Columns:
+// the vectorised column sweep on translation-invariant tables (column_sweep.h), whose
+// Gauss–Seidel orders the updates by sub-node column. Auto: columns where it applies.
+// Policy evaluation (D^π) always uses the scalar path.
+enum class SweepKernel { kAuto, kScalar, kColumns };
+std::string ToString(SweepKernel);
+SweepKernel ParseSweepKernel(const std::string&);
+
 struct SolverOptions {
   Method method = Method::kGaussSeidel;
+  SweepKernel kernel = SweepKernel::kAuto;
+  SimdLevel simd = SimdLevel::kAuto;  // columns kernel: instruction set (auto = best here)
   double tol = 1e-9;                 // stop when ‖F - D F‖∞ ≤ tol
   std::int64_t max_sweeps = 1000000;
   Semantics semantics = Semantics::kExpected;
@@ -47,6 +61,7 @@ struct SolveSummary {
   double residual = 0;           // r = ‖F - D F‖∞ of the last sweep before the returned array
   double bound = 0;              // γ/(1-γ) r: ‖returned F - fixed point‖∞ ≤ bound
   double seconds = 0;
+  std::string kernel;            // "scalar" or "columns/<simd level>"
   std::vector<double> history;   // per-sweep change ‖F_{k+1} - F_k‖∞
 };
 
