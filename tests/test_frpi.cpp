@@ -2,12 +2,16 @@
 // the risky Bellman F* (eq. 9) and against the paper's properties (Theorem 5.5).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <ostream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/problem.h"
 #include "frpi/baselines.h"
@@ -149,6 +153,10 @@ struct Case {
   std::string map;
   bool slippery;
 };
+// So that ctest lists the parameter by name, not as its bytes.
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.map << (c.slippery ? " slippery" : " not slippery");
+}
 
 class FrozenLakeFrpi : public ::testing::TestWithParam<Case> {};
 
@@ -312,87 +320,99 @@ TEST(FrpiCommand, RefusesTruncatedEvaluationWithADirectSolveOrNegativeSweeps) {
   fs::remove_all(dir);
 }
 
-}  // namespace
-}  // namespace frdp
 
-namespace frdp {
-namespace {
+// ACC on acc-coarse, built and solved for F* once for the tests below.
+class AccFrpi : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    cli::ProblemArgs args;
+    args.model_or_config = "acc";
+    args.grid = "acc-coarse";
+    problem_ = std::make_unique<cli::Problem>(cli::ResolveProblem(args));
+    Progress quiet(false);
+    table_ = std::make_unique<SuccessorTable>(cli::BuildTable(*problem_, quiet));
+    star_ = std::make_unique<FrSolution>(
+        SolveRiskyBellman(*table_, problem_->model->gamma(), problem_->solver, quiet));
+  }
+  static void TearDownTestSuite() {
+    star_.reset();
+    table_.reset();
+    problem_.reset();
+  }
+  const SuccessorTable& t() const { return *table_; }
+  const FrSolution& star() const { return *star_; }
+  double gamma() const { return problem_->model->gamma(); }
+  double GoalReward() const { return problem_->model->params().Double("goal_reward"); }
+  /// V* of eq. 8 on F*'s region for this goal value; `*vs` receives its sweep summary.
+  std::vector<double> VStar(double goal_value, SweepSummary* vs) const {
+    return SolveFeasibleReachableBellman(t(), gamma(), star().F, star().summary.bound,
+                                         goal_value, 0, problem_->solver, vs);
+  }
+  /// How far FRPI's V may be from V* given both bounds (V* = V^π up to the evaluation
+  /// errors propagated through the in-region improvement).
+  double VTolerance(const SweepSummary& vs, const FrpiResult& r) const {
+    double vmax = 1;
+    for (double v : r.V) vmax = std::max(vmax, std::abs(v));
+    return vs.bound + r.V_bound + (4 * gamma() * r.V_bound + 2e-12 * vmax) / (1 - gamma());
+  }
 
-// ACC on acc-coarse: FRPI's final region equals F*'s and V = V* of eq. 8 on it, with the goal
-// value large enough that every goal-reaching return beats staying put (10 goal_reward/(1-γ)).
-// With the CLI's default v_goal = goal_reward/(1-γ) the final region misses 26 of 15831
-// boundary nodes; the next test shows why (eq. 8's own optimal policy misses them too).
-TEST(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
-  cli::ProblemArgs args;
-  args.model_or_config = "acc";
-  args.grid = "acc-coarse";
-  const cli::Problem p = cli::ResolveProblem(args);
+ private:
+  static std::unique_ptr<cli::Problem> problem_;
+  static std::unique_ptr<SuccessorTable> table_;
+  static std::unique_ptr<FrSolution> star_;
+};
+std::unique_ptr<cli::Problem> AccFrpi::problem_;
+std::unique_ptr<SuccessorTable> AccFrpi::table_;
+std::unique_ptr<FrSolution> AccFrpi::star_;
+
+// FRPI's final region equals F*'s and V = V* of eq. 8 on it, with the goal value large
+// enough that every goal-reaching return beats staying put (10 goal_reward/(1-γ)). With the
+// CLI's default v_goal = goal_reward/(1-γ) the final region misses 26 of 15831 boundary
+// nodes; the next test shows why (eq. 8's own optimal policy misses them too).
+TEST_F(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
   Progress quiet(false);
-  const SuccessorTable t = cli::BuildTable(p, quiet);
-  const double gamma = p.model->gamma();
-  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
   FrpiOptions o;
   o.evaluation = Evaluation::kDirect;
-  o.goal_value = 10 * p.model->params().Double("goal_reward") / (1 - gamma);
-  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  o.goal_value = 10 * GoalReward() / (1 - gamma());
+  const FrpiResult r = RunFrpi(t(), gamma(), o, quiet);
   ASSERT_EQ(r.termination, Termination::kConverged);
   SweepSummary vs;
-  const auto v_star = SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound,
-                                                    o.goal_value, 0, p.solver, &vs);
-  double vmax = 1;
-  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
-  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  const auto v_star = VStar(o.goal_value, &vs);
   std::int64_t mismatches = 0;
   double dV = 0;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    const RegionLabel want = Classify(star.F[i], star.summary.bound);
+  for (std::int64_t i = 0; i < t().num_nodes; ++i) {
+    const RegionLabel want = Classify(star().F[i], star().summary.bound);
     mismatches += Classify(r.F[i], r.F_bound) != want;
     if (want == RegionLabel::kFr) dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
   }
   EXPECT_EQ(mismatches, 0);
-  EXPECT_LE(dV, tolV);
+  EXPECT_LE(dV, VTolerance(vs, r));
 }
 
-}  // namespace
-}  // namespace frdp
-
-namespace frdp {
-namespace {
-
-// ACC on acc-coarse at the CLI's default goal value goal_reward/(1-γ): FRPI converges to the
-// optimum of eq. 8 — the same policy, V = V* within the bounds, the same FR region — and the
-// boundary nodes of {F* > 0} that FRPI's region misses are nodes where eq. 8's own optimal
-// policy π_8 is infeasible (F^{π_8} < 0). So on this stochastic (interpolated) grid no policy
-// attaining V* has the maximum FR region: "F^π = F* and V = V*" (issue 3) cannot both hold,
-// and FRPI gets the V* half exactly. (With a dominant goal value, the test above, both hold.)
-TEST(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNodes) {
-  cli::ProblemArgs args;
-  args.model_or_config = "acc";
-  args.grid = "acc-coarse";
-  const cli::Problem p = cli::ResolveProblem(args);
+// At the CLI's default goal value goal_reward/(1-γ), FRPI converges to the optimum of eq. 8
+// — the same policy, V = V* within the bounds, the same FR region — and the boundary nodes
+// of {F* > 0} that FRPI's region misses are nodes where eq. 8's own optimal policy π_8 is
+// infeasible (F^{π_8} < 0). So on this stochastic (interpolated) grid no policy attaining V*
+// has the maximum FR region: "F^π = F* and V = V*" (issue 3) cannot both hold, and FRPI
+// gets the V* half exactly. (With a dominant goal value, the test above, both hold.)
+TEST_F(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNodes) {
   Progress quiet(false);
-  const SuccessorTable t = cli::BuildTable(p, quiet);
-  const double gamma = p.model->gamma();
-  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
   FrpiOptions o;
   o.evaluation = Evaluation::kDirect;
-  o.goal_value = p.model->params().Double("goal_reward") / (1 - gamma);
-  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  o.goal_value = GoalReward() / (1 - gamma());
+  const FrpiResult r = RunFrpi(t(), gamma(), o, quiet);
   ASSERT_EQ(r.termination, Termination::kConverged);
   SweepSummary vs;
-  const auto v_star = SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound,
-                                                    o.goal_value, 0, p.solver, &vs);
-  const auto pol8 = FeasibleReachableBellmanPolicy(t, gamma, star.F, v_star, star.summary.bound);
+  const auto v_star = VStar(o.goal_value, &vs);
+  const auto pol8 =
+      FeasibleReachableBellmanPolicy(t(), gamma(), star().F, v_star, star().summary.bound);
   std::vector<std::int32_t> pol8_actions = pol8;
   for (auto& a : pol8_actions) a = std::max(a, 0);
-  const PolicyEvaluation e8 = EvaluatePolicyFrAndValue(t, gamma, pol8_actions, o);
-  double vmax = 1;
-  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
-  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  const PolicyEvaluation e8 = EvaluatePolicyFrAndValue(t(), gamma(), pol8_actions, o);
   std::int64_t missing = 0, outside_star = 0, region_diff = 0, missing_not_infeasible = 0;
   double dV = 0;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    const bool in_star = Classify(star.F[i], star.summary.bound) == RegionLabel::kFr;
+  for (std::int64_t i = 0; i < t().num_nodes; ++i) {
+    const bool in_star = Classify(star().F[i], star().summary.bound) == RegionLabel::kFr;
     const bool in_frpi = Classify(r.F[i], r.F_bound) == RegionLabel::kFr;
     const bool in_8 = Classify(e8.F[i], e8.f_eval.bound) == RegionLabel::kFr;
     region_diff += in_frpi != in_8;
@@ -405,7 +425,7 @@ TEST(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNode
   }
   EXPECT_EQ(region_diff, 0) << "FRPI's region differs from eq. 8's optimal policy's";
   EXPECT_EQ(outside_star, 0) << "FRPI's region leaves the maximum FR region";
-  EXPECT_LE(dV, tolV) << "V differs from V* of eq. 8 on FRPI's region";
+  EXPECT_LE(dV, VTolerance(vs, r)) << "V differs from V* of eq. 8 on FRPI's region";
   EXPECT_EQ(missing_not_infeasible, 0)
       << "a node of {F* > 0} missed by FRPI where eq. 8's own policy is not infeasible";
   // The shortfall is real on this grid (26 of 15 831 nodes when this was written); if it
@@ -414,40 +434,30 @@ TEST(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNode
   EXPECT_LT(missing, 100);
 }
 
-// Truncated evaluation on ACC acc-coarse (5 sweeps of V and F per iteration) stops at the
-// same policy as full evaluation: eq. 8's optimum, with the same region and V = V*.
-TEST(AccFrpi, TruncatedEvaluationEndsAtTheSameOptimum) {
-  cli::ProblemArgs args;
-  args.model_or_config = "acc";
-  args.grid = "acc-coarse";
-  const cli::Problem p = cli::ResolveProblem(args);
+// Truncated evaluation (5 sweeps of V and F per iteration) stops at the same policy as full
+// evaluation: eq. 8's optimum, with the same region and V = V*.
+TEST_F(AccFrpi, TruncatedEvaluationEndsAtTheSameOptimum) {
   Progress quiet(false);
-  const SuccessorTable t = cli::BuildTable(p, quiet);
-  const double gamma = p.model->gamma();
-  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
   FrpiOptions o;
   o.evaluation = Evaluation::kIterative;
   o.evaluation_sweeps = 5;
-  o.goal_value = p.model->params().Double("goal_reward") / (1 - gamma);
-  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  o.goal_value = GoalReward() / (1 - gamma());
+  const FrpiResult r = RunFrpi(t(), gamma(), o, quiet);
   ASSERT_EQ(r.termination, Termination::kConverged);
   ASSERT_TRUE(r.trace.back().evaluation_converged());
   SweepSummary vs;
-  const auto v_star = SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound,
-                                                    o.goal_value, 0, p.solver, &vs);
-  const auto pol8 = FeasibleReachableBellmanPolicy(t, gamma, star.F, v_star, star.summary.bound);
-  double vmax = 1;
-  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
-  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+  const auto v_star = VStar(o.goal_value, &vs);
+  const auto pol8 =
+      FeasibleReachableBellmanPolicy(t(), gamma(), star().F, v_star, star().summary.bound);
   std::int64_t policy_diff = 0;
   double dV = 0;
-  for (std::int64_t i : t.free_nodes) {
+  for (std::int64_t i : t().free_nodes) {
     policy_diff += r.policy[i] != pol8[i];
     if (Classify(r.F[i], r.F_bound) == RegionLabel::kFr)
       dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
   }
   EXPECT_EQ(policy_diff, 0);
-  EXPECT_LE(dV, tolV);
+  EXPECT_LE(dV, VTolerance(vs, r));
 }
 
 }  // namespace

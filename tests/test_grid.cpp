@@ -1,12 +1,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <random>
 
 #include "common/error.h"
 #include "grid/grid.h"
 
 namespace frdp {
+
+// gtest prints the parameter by name (ADL finds this in Interpolation's namespace).
+void PrintTo(Interpolation i, std::ostream* os) { *os << ToString(i); }
+
 namespace {
 
 Grid Make3d(Interpolation interp) {
@@ -77,7 +82,8 @@ TEST_P(InterpolationExactness, ReproducesAffineFunctionsWithConvexWeights) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Grid, InterpolationExactness,
-                         ::testing::Values(Interpolation::kMultilinear, Interpolation::kSimplex));
+                         ::testing::Values(Interpolation::kMultilinear, Interpolation::kSimplex),
+                         [](const auto& info) { return ToString(info.param); });
 
 TEST(Grid, StencilSizeIsTwoToTheNOrNPlusOne) {
   EXPECT_EQ(Make3d(Interpolation::kMultilinear).stencil_size(), 8);
