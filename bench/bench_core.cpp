@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "common/error.h"
 #include "dynamics/integrator.h"
 #include "dynamics/successors.h"
 #include "model/registry.h"
@@ -186,7 +187,7 @@ void BM_Stencil(benchmark::State& state) {
   const int dim = static_cast<int>(state.range(0));
   const bool simplex = state.range(1) != 0;
   std::vector<Axis> axes;
-  for (int d = 0; d < dim; ++d) axes.push_back({"x" + std::to_string(d), "", -1, 1, 11, false});
+  for (int d = 0; d < dim; ++d) axes.push_back({Str("x", d), "", -1, 1, 11, false});
   const Grid g(axes, simplex ? Interpolation::kSimplex : Interpolation::kMultilinear);
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-1, 1);

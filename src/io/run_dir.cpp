@@ -35,7 +35,7 @@ RunDir::RunDir(const std::string& final_path) : final_(final_path) {
   fs::create_directories(parent, ec);
   FRDP_THROW_UNLESS(!ec, Str("cannot create directory '", parent.string(), "': ", ec.message()));
   final_ = p.string();
-  tmp_ = (parent / ("." + p.filename().string() + ".tmp-" + std::to_string(getpid()))).string();
+  tmp_ = (parent / Str(".", p.filename().string(), ".tmp-", getpid())).string();
   fs::remove_all(tmp_, ec);
   fs::create_directory(tmp_, ec);
   FRDP_THROW_UNLESS(!ec, Str("cannot create directory '", tmp_, "': ", ec.message()));
