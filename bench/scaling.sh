@@ -2,9 +2,12 @@
 # End-to-end runs over grid sizes: wall time, sweeps, peak memory (GNU time's max RSS) and the
 # FR-region volume, for ACC (2-D, multilinear) and the quadrotor hover (6-D, simplex).
 # Writes bench/results/scaling.csv and bench/results/scaling.svg, and prints the table.
-#   bench/scaling.sh [BUILD_DIR]
+#   bench/scaling.sh [--with-fine] [BUILD_DIR]
+# --with-fine adds quad-hover on grids/quad-hover-fine (85.8 M nodes; ~3 min, ~5 GB).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+fine=0
+if [ "${1:-}" = "--with-fine" ]; then fine=1; shift; fi
 build=${1:-$here/../build}
 frdp=$build/frdp
 out=$here/results
@@ -39,6 +42,7 @@ for n in 5 7 9 11; do
   } >"$tmp/g.toml"
   run quad-hover "$tmp/g.toml" "quad-hover-${n}^6"
 done
+if ((fine)); then run quad-hover quad-hover-fine "quad-hover-fine"; fi
 column -s, -t "$csv"
 "$build/bench/frdp_scaling_plot" "$csv" "$out/scaling.svg"
 echo "wrote $csv and $out/scaling.svg"

@@ -2,6 +2,7 @@
 // memory against node count, both on log scales, one series per model, with a slope-1
 // reference line so linear growth is visible.
 //   frdp_scaling_plot scaling.csv scaling.svg
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -44,18 +45,29 @@ int main(int argc, char** argv) {
   std::vector<frdp::plots::Series> series;
   for (auto& [k, s] : time) series.push_back(s);
   for (auto& [k, s] : mem) series.push_back(s);
-  if (!series.empty() && !series[0].x.empty()) {
-    // Reference: growth ∝ nodes through the first point of the first series.
+  if (!series.empty()) {
+    // Reference: growth ∝ nodes through the largest run's time (small runs are dominated by
+    // fixed costs), across the whole node range.
+    const frdp::plots::Series* far = nullptr;
+    double x_lo = 1e300;
+    for (const auto& s : series) {
+      if (s.x.empty()) continue;
+      x_lo = std::min(x_lo, s.x.front());
+      if (far == nullptr || s.x.back() > far->x.back()) far = &s;
+    }
     frdp::plots::Series ref;
     ref.label = "slope 1 (linear in nodes)";
     ref.color = "#999999";
     ref.dashed = true;
-    const double x0 = series[0].x.front(), y0 = series[0].y.front();
-    for (double x = x0; x <= series[0].x.back() + 1e-9; x += 0.25) {
-      ref.x.push_back(x);
-      ref.y.push_back(y0 * std::pow(10.0, x - x0));
+    if (far != nullptr) {
+      const double x1 = far->x.back(), y1 = far->y.back();
+      for (double x = x_lo; x < x1 + 0.125; x += 0.25) {
+        const double xx = std::min(x, x1);
+        ref.x.push_back(xx);
+        ref.y.push_back(y1 * std::pow(10.0, xx - x1));
+      }
+      series.push_back(ref);
     }
-    series.push_back(ref);
   }
   frdp::plots::LineChartOptions opt;
   opt.title = "frdp scaling: time and memory against grid size";
