@@ -21,6 +21,7 @@
 #include "regions/regions.h"
 #include "solve/column_sweep.h"
 #include "solve/solver.h"
+#include "solve/sweep_loop.h"
 
 namespace frdp {
 namespace {
@@ -138,6 +139,65 @@ TEST_P(FrozenLakeMaps, SureSemanticsNeverExceedsExpectedAndEqualsItWithoutSlip) 
 
 INSTANTIATE_TEST_SUITE_P(Solver, FrozenLakeMaps,
                          ::testing::Values("gym-4x4", "gym-8x8", "frpi-11x11"));
+
+// The certified loop on X ← γX + b (fixed point b/(1-γ)): the returned X is within the
+// bound γ/(1-γ)·residual of the fixed point, the residual is the last application's change,
+// every operator application is counted and observed, and a sweep budget ends in a final
+// certification.
+TEST(SweepLoop, CertifiesItsBoundAndCountsEveryApplication) {
+  const double gamma = 0.9;
+  const std::vector<double> b = {1.0, -0.5, 0.25};
+  for (Method m : {Method::kJacobi, Method::kGaussSeidel}) {
+    for (std::int64_t budget : {std::int64_t{1000}, std::int64_t{3}}) {
+      SolverOptions o;
+      o.method = m;
+      o.tol = 1e-9;
+      o.max_sweeps = budget;
+      std::int64_t applications = 0, observed = 0, steps = 0;
+      auto gs = [&](std::vector<double>& X) {
+        ++applications;
+        double change = 0;
+        for (std::size_t i = 0; i < X.size(); ++i) {
+          const double v = gamma * X[i] + b[i];
+          change = std::max(change, std::abs(v - X[i]));
+          X[i] = v;
+        }
+        return change;
+      };
+      auto jacobi = [&](const std::vector<double>& X, std::vector<double>& out) {
+        ++applications;
+        out = X;
+        double change = 0;
+        for (std::size_t i = 0; i < X.size(); ++i) {
+          out[i] = gamma * X[i] + b[i];
+          change = std::max(change, std::abs(out[i] - X[i]));
+        }
+        return change;
+      };
+      SweepLoopHooks hooks;
+      hooks.on_values = [&](const std::vector<double>&) { ++observed; };
+      hooks.on_sweep = [&](double, std::int64_t) { ++steps; };
+      SolveSummary sum;
+      std::vector<double> X(3, 0.0), next;
+      CertifiedSweepLoop(o, sum, X, next, gs, jacobi, hooks);
+      const std::string what = ToString(m) + " budget " + std::to_string(budget);
+      EXPECT_EQ(sum.sweeps, applications) << what;
+      EXPECT_EQ(observed, applications) << what;
+      EXPECT_GE(steps, 1) << what;
+      const double bound = gamma / (1 - gamma) * sum.residual;
+      for (std::size_t i = 0; i < X.size(); ++i)
+        EXPECT_LE(std::abs(X[i] - b[i] / (1 - gamma)), bound * (1 + 1e-12) + 1e-15) << what;
+      if (budget == 1000) {
+        EXPECT_EQ(sum.termination, Termination::kConverged) << what;
+        EXPECT_LE(sum.residual, o.tol) << what;
+      } else {
+        EXPECT_EQ(sum.termination, Termination::kMaxSweeps) << what;
+        EXPECT_GT(sum.residual, o.tol) << what;
+        EXPECT_LE(sum.sweeps, budget + 2) << what;  // the last step may certify, then once more
+      }
+    }
+  }
+}
 
 // A second, deliberately simple implementation of D* for ACC: the closed-form flow
 // Δs' = Δs + Δv dt - u dt²/2, Δv' = Δv - u dt; the box, constraint and goal tests

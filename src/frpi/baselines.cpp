@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "solve/operators.h"
+#include "solve/sweep_loop.h"
 
 namespace frdp {
 namespace {
@@ -22,46 +23,11 @@ BaselineSolution Iterate(const SuccessorTable& t, double gamma, std::vector<doub
   FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
   const auto start = std::chrono::steady_clock::now();
   BaselineSolution s;
-  std::vector<double> next;
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-  auto jacobi = [&]() {
-    next = X;
-    double change = 0;
-#pragma omp parallel for schedule(static) reduction(max : change)
-    for (std::int64_t k = 0; k < nf; ++k) {
-      const std::int64_t i = t.free_nodes[k];
-      const double v = value(X.data(), i, nullptr);
-      next[i] = v;
-      change = std::max(change, std::abs(v - X[i]));
-    }
-    X.swap(next);
-    ++s.summary.sweeps;
-    if (observer) observer(X);
-    s.summary.residual = change;
-    return change <= opt.tol;
-  };
-  double certify_below = opt.tol;
-  bool done = false;
-  while (!done && s.summary.sweeps < opt.max_sweeps) {
-    if (opt.method == Method::kJacobi) {
-      done = jacobi();
-      continue;
-    }
-    double change = 0;
-    for (std::int64_t i : t.free_nodes) {
-      const double v = value(X.data(), i, nullptr);
-      change = std::max(change, std::abs(v - X[i]));
-      X[i] = v;
-    }
-    ++s.summary.sweeps;
-    if (observer) observer(X);
-    if (change <= certify_below) {
-      done = jacobi();
-      certify_below = std::min(change, certify_below) / 2;
-    }
-  }
-  if (!done) jacobi();
-  s.summary.termination = done ? Termination::kConverged : Termination::kMaxSweeps;
+  SweepLoopHooks hooks;
+  hooks.on_values = observer;
+  CertifiedNodeSweeps(
+      t, opt, s.summary, X,
+      [&](const double* Y, std::int64_t i) { return value(Y, i, nullptr); }, hooks);
   s.summary.bound = gamma / (1 - gamma) * s.summary.residual;
   s.policy.assign(t.num_nodes, -1);
   for (std::int64_t i : t.free_nodes) {

@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "solve/operators.h"
+#include "solve/sweep_loop.h"
 
 namespace frdp {
 
@@ -52,73 +53,24 @@ void CheckSystem(const PolicySystem& sys) {
                           t.num_actions, ")"));
 }
 
-// out = T X on every free node (Jacobi), `update(X, i)` the value at free node i; other
-// entries copied. Returns ‖T X - X‖∞ over the free nodes.
-template <typename Update>
-double ParallelApply(const SuccessorTable& t, const std::vector<double>& X,
-                     std::vector<double>& out, const Update& update) {
-  out = X;
-  double change = 0;
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-#pragma omp parallel for schedule(static) reduction(max : change)
-  for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes[k];
-    const double v = update(X.data(), i);
-    out[i] = v;
-    change = std::max(change, std::abs(v - X[i]));
-  }
-  return change;
-}
-
 double JacobiApply(const PolicySystem& sys, const std::vector<double>& X,
                    std::vector<double>& out) {
-  return ParallelApply(*sys.table, X, out,
-                       [&](const double* Y, std::int64_t i) { return sys.Apply(Y, i); });
+  return ApplyOnFreeNodes(*sys.table, X, out,
+                          [&](const double* Y, std::int64_t i) { return sys.Apply(Y, i); });
 }
 
-// Fixed-point sweeps X ← T X (Jacobi, or Gauss–Seidel in place), stopping on the certified
-// residual: once a Gauss–Seidel sweep changes X by at most the running threshold, one
-// Jacobi application measures ‖X - T X‖∞ and its output is kept, so the bound
-// γ/(1-γ)·residual holds for the returned X. `observer` (may be empty) sees every sweep.
+// The certified loop (solve/sweep_loop.h) on a per-node update, Jacobi or serial
+// Gauss–Seidel; `observer` (may be empty) sees every sweep.
 template <typename Update>
 SweepSummary CertifiedSweeps(const SuccessorTable& t, double gamma, const SolverOptions& opt,
                              bool jacobi, std::vector<double>& X, const Update& update,
                              const SweepObserver& observer) {
   SweepSummary s;
-  std::vector<double> next;
-  double certify_below = opt.tol;
-  auto certify = [&]() {
-    s.residual = ParallelApply(t, X, next, update);
-    ++s.sweeps;
-    X.swap(next);
-    if (observer) observer(X);
-    return s.residual <= opt.tol;
-  };
-  while (s.sweeps < opt.max_sweeps) {
-    if (jacobi) {
-      if (certify()) {
-        s.termination = Termination::kConverged;
-        break;
-      }
-      continue;
-    }
-    double change = 0;
-    for (std::int64_t i : t.free_nodes) {
-      const double v = update(X.data(), i);
-      change = std::max(change, std::abs(v - X[i]));
-      X[i] = v;
-    }
-    ++s.sweeps;
-    if (observer) observer(X);
-    if (change <= certify_below) {
-      if (certify()) {
-        s.termination = Termination::kConverged;
-        break;
-      }
-      certify_below = std::min(change, certify_below) / 2;
-    }
-  }
-  if (s.termination != Termination::kConverged) certify();
+  SolverOptions o = opt;
+  o.method = jacobi ? Method::kJacobi : Method::kGaussSeidel;
+  SweepLoopHooks hooks;
+  hooks.on_values = observer;
+  CertifiedNodeSweeps(t, o, s, X, update, hooks);
   s.bound = gamma / (1 - gamma) * s.residual;
   return s;
 }

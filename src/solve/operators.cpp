@@ -37,17 +37,9 @@ double ApplyRiskyBellman(const SuccessorTable& t, double gamma, const std::vecto
 double ApplyFrOperator(const SuccessorTable& t, double gamma, const std::vector<std::int32_t>& policy,
                        const std::vector<double>& F, std::vector<double>& out, Semantics sem) {
   FRDP_ASSERT(static_cast<std::int64_t>(policy.size()) == t.num_nodes);
-  out = F;
-  double change = 0;
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-#pragma omp parallel for schedule(static) reduction(max : change)
-  for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes[k];
-    const double v = gamma * QValue(t, F.data(), i, policy[i], sem);
-    out[i] = v;
-    change = std::max(change, std::abs(v - F[i]));
-  }
-  return change;
+  return ApplyOnFreeNodes(t, F, out, [&](const double* X, std::int64_t i) {
+    return gamma * QValue(t, X, i, policy[i], sem);
+  });
 }
 
 }  // namespace frdp

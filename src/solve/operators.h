@@ -10,6 +10,8 @@
 // γ-contractions in the sup norm.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -142,5 +144,23 @@ double ApplyRiskyBellman(const SuccessorTable& t, double gamma, const std::vecto
 /// out = D^π F; returns ‖out - F‖∞. `policy` has num_nodes entries (ignored on terminal nodes).
 double ApplyFrOperator(const SuccessorTable& t, double gamma, const std::vector<std::int32_t>& policy,
                        const std::vector<double>& F, std::vector<double>& out, Semantics sem);
+
+/// out = X with every free node i replaced by update(X.data(), i), in parallel (a Jacobi
+/// application); returns max |out[i] - X[i]| over the free nodes.
+template <typename Update>
+double ApplyOnFreeNodes(const SuccessorTable& t, const std::vector<double>& X,
+                        std::vector<double>& out, const Update& update) {
+  out = X;
+  double change = 0;
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+#pragma omp parallel for schedule(static) reduction(max : change)
+  for (std::int64_t k = 0; k < nf; ++k) {
+    const std::int64_t i = t.free_nodes[k];
+    const double v = update(X.data(), i);
+    out[i] = v;
+    change = std::max(change, std::abs(v - X[i]));
+  }
+  return change;
+}
 
 }  // namespace frdp

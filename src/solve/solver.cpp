@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "solve/column_sweep.h"
+#include "solve/sweep_loop.h"
 
 namespace frdp {
 
@@ -68,57 +69,22 @@ struct BlockReader {
   double operator()(std::int32_t j) const { return (j >= lo && j < hi) ? current[j] : previous[j]; }
 };
 
-// The sweep loop shared by every solver path, on values F in whatever layout the path
-// keeps them: `gs(F)` is one Gauss–Seidel sweep in place returning its change, and
-// `jacobi(F, out)` one application of the operator returning ‖out - F‖∞. Stopping: Jacobi
-// stops at change ≤ tol; Gauss–Seidel certifies (by one Jacobi application, whose result
-// is kept) whenever its change falls below a threshold halved after each failed attempt.
+// The loop of solve/sweep_loop.h on values F in whatever layout the path keeps them, with
+// the per-sweep change history and progress.
 template <typename GsSweep, typename JacobiApply>
 void SweepLoop(const SolverOptions& opt, Progress& progress, SolveSummary& sum,
                std::vector<double>& F, std::vector<double>& next, GsSweep gs,
                JacobiApply jacobi) {
-  double certify_below = opt.tol;  // GS: certify when the sweep change drops below this
-  while (sum.sweeps < opt.max_sweeps) {
-    double change;
-    if (opt.method == Method::kJacobi) {
-      change = jacobi(F, next);
-      ++sum.sweeps;
-      sum.history.push_back(change);
-      // next = D F and change = ‖F - D F‖: certified directly.
-      F.swap(next);
-      sum.residual = change;
-      if (change <= opt.tol) {
-        sum.termination = Termination::kConverged;
-        break;
-      }
-    } else {
-      change = gs(F);
-      ++sum.sweeps;
-      sum.history.push_back(change);
-      if (change <= certify_below) {
-        const double r = jacobi(F, next);
-        ++sum.sweeps;
-        F.swap(next);
-        sum.residual = r;
-        if (r <= opt.tol) {
-          sum.termination = Termination::kConverged;
-          break;
-        }
-        certify_below = std::min(change, certify_below) / 2;
-      }
-    }
+  SweepLoopHooks hooks;
+  hooks.on_sweep = [&](double change, std::int64_t sweeps) {
+    sum.history.push_back(change);
     if (progress.enabled()) {
       char detail[64];
       std::snprintf(detail, sizeof detail, "sweeps, change %.3g", change);
-      progress.Update(sum.sweeps, detail);
+      progress.Update(sweeps, detail);
     }
-  }
-  if (sum.termination != Termination::kConverged) {
-    // Certify whatever we have.
-    sum.residual = jacobi(F, next);
-    ++sum.sweeps;
-    F.swap(next);
-  }
+  };
+  CertifiedSweepLoop(opt, sum, F, next, gs, jacobi, hooks);
 }
 
 void CheckArguments(const SolverOptions& opt, double gamma) {
