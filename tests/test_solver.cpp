@@ -368,24 +368,125 @@ TEST(RiskyBellman, ResultsAreBitwiseIdenticalForOneAndTwoThreads) {
 // order and FMA contraction differ), at every instruction set this machine runs, for both
 // semantics, on ACC and on a 6-D quadrotor-hover grid (two leading drift-free axes, simplex
 // stencils). The transposition round-trips exactly.
-std::vector<std::pair<std::string, Grid>> ColumnSweepCases() {
-  std::vector<std::pair<std::string, Grid>> cases;
-  const auto acc = Make("acc");
-  cases.emplace_back("acc", LoadGrid("acc-coarse", *acc));
-  cases.emplace_back("acc", LoadGrid("acc-medium", *acc));
-  const auto quad = Make("quad-hover");
+// A 3-D file model whose one drift-free axis (phi, periodic) sits between the two others,
+// so the sub-node is scattered over axes 0 and 2, and whose phase moves both ways by up to
+// several cells per step (phi' = 40 (q + r)): stencils wrap across the seam from either
+// side, partly and wholly.
+const char kScatteredModel[] = R"toml(name = "scattered"
+dt = 0.05
+gamma = 0.95
+[[state]]
+name = "q"
+unit = "1"
+lo = -1.0
+hi = 1.0
+[[state]]
+name = "phi"
+unit = "rad"
+lo = 0.0
+hi = "2*pi"
+periodic = true
+[[state]]
+name = "r"
+unit = "1"
+lo = -1.0
+hi = 1.0
+[[action]]
+name = "u"
+values = [-1, 0, 1]
+[dynamics]
+q = "u - q"
+phi = "40*(q + r)"
+r = "0.5*u - r*q"
+[[constraint]]
+h = "abs(r) - 0.9"
+[[goal]]
+where = "abs(phi - 3) + abs(q) <= 0.4"
+)toml";
+
+std::string WriteScatteredModel(const std::string& extra = "") {
+  const std::string path = ::testing::TempDir() + "/scattered-model.toml";
+  std::ofstream(path) << extra << kScatteredModel;
+  return path;
+}
+
+struct StorageCase {
+  std::string label;
+  std::function<std::unique_ptr<Model>()> model;
+  std::function<Grid(const Model&)> grid;
+  bool wraps;  // pairs of class kPairWraps expected
+};
+
+std::ostream& operator<<(std::ostream& os, const StorageCase& c) { return os << c.label; }
+
+Grid UniformGrid(const Model& m, std::vector<int> n, Interpolation interp) {
   std::vector<Axis> axes;
-  for (const StateAxis& a : dynamic_cast<const ContinuousModel&>(*quad).state())
-    axes.push_back({a.name, a.unit, a.lo, a.hi, 6, a.periodic});
-  cases.emplace_back("quad-hover", Grid(axes, Interpolation::kSimplex, "quad-hover-6"));
+  const auto state = dynamic_cast<const ContinuousModel&>(m).state();
+  for (size_t d = 0; d < state.size(); ++d)
+    axes.push_back({state[d].name, state[d].unit, state[d].lo, state[d].hi, n[d],
+                    state[d].periodic});
+  return Grid(axes, interp);
+}
+
+std::vector<StorageCase> StorageCases() {
+  // ω·dt in phase cells of an 8-node phase axis: 1.5 (o = 1: partial and whole wraps) and
+  // -1.5 (o = -2 ≡ 6), on a circle small enough (radius 0.05) that the reference's jump of
+  // 1.5 cells (0.06 m) keeps some successors within the tracking constraint.
+  const double cell = 2 * M_PI / 8 / 0.02;
+  return {
+      {"acc_leading", [] { return Make("acc"); },
+       [](const Model& m) { return LoadGrid("acc-coarse", m); }, false},
+      {"quad_hover_leading", [] { return Make("quad-hover"); },
+       [](const Model& m) { return UniformGrid(m, {7, 7, 7, 7, 7, 7}, Interpolation::kSimplex); },
+       false},
+      {"quad_track_coarse", [] { return Make("quad-track"); },
+       [](const Model& m) { return LoadGrid("quad-track-coarse", m); }, true},
+      {"quad_track_fast_phase",
+       [cell] { return Make("quad-track", {Str("omega=", 1.5 * cell), "radius=0.05"}); },
+       [](const Model& m) {
+         return UniformGrid(m, {5, 5, 3, 3, 3, 3, 8}, Interpolation::kSimplex);
+       },
+       true},
+      {"quad_track_backward_phase",
+       [cell] { return Make("quad-track", {Str("omega=", -1.5 * cell), "radius=0.05"}); },
+       [](const Model& m) {
+         return UniformGrid(m, {5, 5, 3, 3, 3, 3, 8}, Interpolation::kMultilinear);
+       },
+       true},
+      {"scattered_periodic",
+       [] {
+         const auto file = models::ReadModelFile(WriteScatteredModel());
+         return file->entry().make(file->entry().defaults());
+       },
+       [](const Model& m) { return UniformGrid(m, {9, 12, 7}, Interpolation::kMultilinear); },
+       true},
+  };
+}
+
+// The tables the column sweep plans: drift-free axes leading (ACC, hover) and quad-track's
+// trailing periodic phase (slow phase: only the last phase node wraps; fast forward and
+// backward phases: partial and whole wraps at most phases).
+std::vector<StorageCase> ColumnSweepCases() {
+  std::vector<StorageCase> cases = {
+      {"acc_coarse", [] { return Make("acc"); },
+       [](const Model& m) { return LoadGrid("acc-coarse", m); }, false},
+      {"acc_medium", [] { return Make("acc"); },
+       [](const Model& m) { return LoadGrid("acc-medium", m); }, false},
+      {"quad_hover_6", [] { return Make("quad-hover"); },
+       [](const Model& m) { return UniformGrid(m, {6, 6, 6, 6, 6, 6}, Interpolation::kSimplex); },
+       false}};
+  for (const StorageCase& c : StorageCases())
+    if (c.label.rfind("quad_track", 0) == 0) cases.push_back(c);
   return cases;
 }
 
 TEST(ColumnSweep, OneJacobiApplicationMatchesTheScalarOperator) {
-  for (const auto& [name, g] : ColumnSweepCases()) {
-    const auto model = Make(name);
+  for (const StorageCase& c : ColumnSweepCases()) {
+    const auto model = c.model();
+    const Grid g = c.grid(*model);
     const SuccessorTable t = TableOf(*model, &g);
-    ASSERT_TRUE(ColumnSweep::Applies(t)) << g.name();
+    ASSERT_TRUE(ColumnSweep::Applies(t)) << c.label;
+    EXPECT_EQ(t.pairs_wrapping > 0, c.wraps) << c.label;
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(-1, 1);
     std::vector<double> F = t.InitialValues();
@@ -404,7 +505,7 @@ TEST(ColumnSweep, OneJacobiApplicationMatchesTheScalarOperator) {
         for (std::int64_t i = 0; i < t.num_nodes; ++i) ASSERT_EQ(back[i], F[i]) << i;
         const double change = cs.Jacobi(model->gamma(), Ft.data(), Gt.data());
         cs.FromColumns(Gt.data(), G.data());
-        const std::string what = g.name() + " " + ToString(sem) + " " + ToString(l);
+        const std::string what = c.label + " " + ToString(sem) + " " + ToString(l);
         double worst = 0;
         std::int64_t moved = 0;
         for (std::int64_t i = 0; i < t.num_nodes; ++i) {
@@ -449,8 +550,9 @@ TEST(ColumnSweep, FrdpSimdCapsTheKernelChoice) {
 // values' uncertainty.
 TEST(ColumnSweep, SolveReachesTheScalarFixedPointAndPolicy) {
   Progress quiet(false);
-  for (const auto& [name, g] : ColumnSweepCases()) {
-    const auto model = Make(name);
+  for (const StorageCase& kase : ColumnSweepCases()) {
+    const auto model = kase.model();
+    const Grid g = kase.grid(*model);
     const SuccessorTable t = TableOf(*model, &g);
     const double gamma = model->gamma();
     for (Semantics sem : {Semantics::kExpected, Semantics::kSure}) {
@@ -464,7 +566,7 @@ TEST(ColumnSweep, SolveReachesTheScalarFixedPointAndPolicy) {
         o.method = m;
         o.kernel = SweepKernel::kColumns;
         const FrSolution c = SolveRiskyBellman(t, gamma, o, quiet);
-        const std::string what = g.name() + " " + ToString(sem) + " " + ToString(m);
+        const std::string what = kase.label + " " + ToString(sem) + " " + ToString(m);
         ASSERT_EQ(c.summary.kernel.rfind("columns/", 0), 0u) << what;
         ASSERT_EQ(c.summary.termination, Termination::kConverged) << what;
         EXPECT_LE(c.summary.residual, o.tol) << what;
@@ -595,101 +697,6 @@ TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
   EXPECT_LE(worst, 1e-9);
 }
 
-// A 3-D file model whose one drift-free axis (phi, periodic) sits between the two others,
-// so the sub-node is scattered over axes 0 and 2, and whose phase moves both ways by up to
-// several cells per step (phi' = 40 (q + r)): stencils wrap across the seam from either
-// side, partly and wholly.
-const char kScatteredModel[] = R"toml(name = "scattered"
-dt = 0.05
-gamma = 0.95
-[[state]]
-name = "q"
-unit = "1"
-lo = -1.0
-hi = 1.0
-[[state]]
-name = "phi"
-unit = "rad"
-lo = 0.0
-hi = "2*pi"
-periodic = true
-[[state]]
-name = "r"
-unit = "1"
-lo = -1.0
-hi = 1.0
-[[action]]
-name = "u"
-values = [-1, 0, 1]
-[dynamics]
-q = "u - q"
-phi = "40*(q + r)"
-r = "0.5*u - r*q"
-[[constraint]]
-h = "abs(r) - 0.9"
-[[goal]]
-where = "abs(phi - 3) + abs(q) <= 0.4"
-)toml";
-
-std::string WriteScatteredModel(const std::string& extra = "") {
-  const std::string path = ::testing::TempDir() + "/scattered-model.toml";
-  std::ofstream(path) << extra << kScatteredModel;
-  return path;
-}
-
-struct StorageCase {
-  std::string label;
-  std::function<std::unique_ptr<Model>()> model;
-  std::function<Grid(const Model&)> grid;
-  bool wraps;  // pairs of class kPairWraps expected
-};
-
-std::ostream& operator<<(std::ostream& os, const StorageCase& c) { return os << c.label; }
-
-Grid UniformGrid(const Model& m, std::vector<int> n, Interpolation interp) {
-  std::vector<Axis> axes;
-  const auto state = dynamic_cast<const ContinuousModel&>(m).state();
-  for (size_t d = 0; d < state.size(); ++d)
-    axes.push_back({state[d].name, state[d].unit, state[d].lo, state[d].hi, n[d],
-                    state[d].periodic});
-  return Grid(axes, interp);
-}
-
-std::vector<StorageCase> StorageCases() {
-  // ω·dt in phase cells of an 8-node phase axis: 1.5 (o = 1: partial and whole wraps) and
-  // -1.5 (o = -2 ≡ 6), on a circle small enough (radius 0.05) that the reference's jump of
-  // 1.5 cells (0.06 m) keeps some successors within the tracking constraint.
-  const double cell = 2 * M_PI / 8 / 0.02;
-  return {
-      {"acc_leading", [] { return Make("acc"); },
-       [](const Model& m) { return LoadGrid("acc-coarse", m); }, false},
-      {"quad_hover_leading", [] { return Make("quad-hover"); },
-       [](const Model& m) { return UniformGrid(m, {7, 7, 7, 7, 7, 7}, Interpolation::kSimplex); },
-       false},
-      {"quad_track_coarse", [] { return Make("quad-track"); },
-       [](const Model& m) { return LoadGrid("quad-track-coarse", m); }, true},
-      {"quad_track_fast_phase",
-       [cell] { return Make("quad-track", {Str("omega=", 1.5 * cell), "radius=0.05"}); },
-       [](const Model& m) {
-         return UniformGrid(m, {5, 5, 3, 3, 3, 3, 8}, Interpolation::kSimplex);
-       },
-       true},
-      {"quad_track_backward_phase",
-       [cell] { return Make("quad-track", {Str("omega=", -1.5 * cell), "radius=0.05"}); },
-       [](const Model& m) {
-         return UniformGrid(m, {5, 5, 3, 3, 3, 3, 8}, Interpolation::kMultilinear);
-       },
-       true},
-      {"scattered_periodic",
-       [] {
-         const auto file = models::ReadModelFile(WriteScatteredModel());
-         return file->entry().make(file->entry().defaults());
-       },
-       [](const Model& m) { return UniformGrid(m, {9, 12, 7}, Interpolation::kMultilinear); },
-       true},
-  };
-}
-
 // The absolute stencil as (node, weight) sorted by node, entries of one node summed.
 std::vector<std::pair<std::int32_t, double>> StencilOf(const SuccessorTable& t, std::int64_t i,
                                                        int a) {
@@ -812,7 +819,9 @@ TEST(Successors, InvariantStorageIsRefusedWithoutDriftFreeAxes) {
 
 TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   // The estimate the CLI refuses grids with is the invariant one: one class byte per pair
-  // plus the sub-node stencils (and wrap steps), not 12 K bytes per pair.
+  // plus the sub-node stencils (and wrap steps), not 12 K bytes per pair; and the column
+  // sweep's plan (column, row and step per sub-node stencil entry; at most one run of
+  // wrapped pairs per 8 phase rows of a sub-node and action, 9 bytes each).
   const auto model = Make("quad-track");
   const auto& c = dynamic_cast<const ContinuousModel&>(*model);
   const Grid g = LoadGrid("quad-track-coarse", *model);
@@ -824,9 +833,11 @@ TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   const double pairs = double(g.size()) * c.num_actions();
   const std::int64_t sub = 5 * 5 * 5 * 5;
   EXPECT_DOUBLE_EQ(est, pairs + sub * c.num_actions() * g.stencil_size() * (12.0 + 4.0) +
-                            g.size() * 37.0);
+                            g.size() * 37.0 +
+                            sub * c.num_actions() * g.stencil_size() * (8.0 + 4.0) +
+                            pairs / 8 * 9.0);
   o.storage = TableStorage::kExplicit;
-  EXPECT_GT(EstimateSolveBytes(c, g, o), 20 * est);
+  EXPECT_GT(EstimateSolveBytes(c, g, o), 15 * est);  // 19.5x on this grid
   Progress quiet(false);
   o.storage = TableStorage::kAuto;
   const SuccessorTable t = BuildSuccessors(c, g, o, quiet);
@@ -849,35 +860,44 @@ TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   EXPECT_EQ(t.pairs_wrapping, wrapping);
 }
 
-// quad-track's invariant table has its drift-free axes trailing nothing but a periodic phase
-// axis (sub_div > 1, wrapped pairs): the column plan (s = i mod sub_size, no class-3 pairs)
-// does not describe it, so the default kernel must fall back to the scalar sweep, and
-// asking for columns is refused.
-TEST(ColumnSweep, DoesNotApplyToQuadTracksTrailingPeriodicTable) {
-  const auto model = Make("quad-track");
-  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
-  const Grid g = LoadGrid("quad-track-coarse", *model);
-  SuccessorOptions so;
-  so.rewards = false;
+// The column plan describes quad-track's table (trailing periodic phase), but the default
+// kernel keeps the scalar sweep there (it measured faster on quad-track-fine) and takes
+// columns only when asked; on a scattered sub-node the plan does not apply: auto falls back
+// to the scalar sweep and asking for columns is refused.
+TEST(ColumnSweep, CoversQuadTracksPhaseOnRequestAndFallsBackOnAScatteredLayout) {
   Progress quiet(false);
-  const SuccessorTable t = BuildSuccessors(c, g, so, quiet);
+  {
+    const auto model = Make("quad-track");
+    const Grid g = LoadGrid("quad-track-coarse", *model);
+    const SuccessorTable t = TableOf(*model, &g);
+    ASSERT_GT(t.sub_div, 1);
+    ASSERT_GT(t.pairs_wrapping, 0);
+    EXPECT_TRUE(ColumnSweep::Applies(t));
+    EXPECT_FALSE(ColumnSweep::PreferredByDefault(t));
+    SolverOptions o;
+    EXPECT_EQ(SolveRiskyBellman(t, model->gamma(), o, quiet).summary.kernel, "scalar");
+    o.kernel = SweepKernel::kColumns;
+    EXPECT_EQ(SolveRiskyBellman(t, model->gamma(), o, quiet).summary.kernel.rfind("columns/", 0),
+              0u);
+  }
+  const auto file = models::ReadModelFile(WriteScatteredModel());
+  const auto model = file->entry().make(file->entry().defaults());
+  const Grid g = UniformGrid(*model, {9, 12, 7}, Interpolation::kMultilinear);
+  const SuccessorTable t = TableOf(*model, &g);
   ASSERT_TRUE(t.invariant);
-  ASSERT_NE(t.sub_div, 1);
-  ASSERT_GT(t.pairs_wrapping, 0);
+  ASSERT_EQ(t.sub_div, 0);
   EXPECT_FALSE(ColumnSweep::Applies(t));
   SolverOptions o;
-  o.kernel = SweepKernel::kAuto;
   const FrSolution a = SolveRiskyBellman(t, model->gamma(), o, quiet);
   EXPECT_EQ(a.summary.kernel, "scalar");
   ASSERT_EQ(a.summary.termination, Termination::kConverged);
-  // The fallback's answer is a near-fixed point of the operator applied node by node.
   std::vector<double> D;
   EXPECT_LE(ApplyRiskyBellman(t, model->gamma(), a.F, D, o.semantics),
             model->gamma() * a.summary.residual + 1e-13);
   o.kernel = SweepKernel::kColumns;
   try {
     SolveRiskyBellman(t, model->gamma(), o, quiet);
-    FAIL() << "columns accepted on a wrapped table";
+    FAIL() << "columns accepted on a scattered table";
   } catch (const UserError& e) {
     EXPECT_NE(std::string(e.what()).find("drift-free axes leading"), std::string::npos);
   }

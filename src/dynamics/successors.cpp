@@ -114,11 +114,14 @@ double EstimateSolveBytes(const Grid& grid, int num_actions, bool invariant,
                                  : pairs * entry;
   const double reward = rewards ? pairs * 8.0 : 0.0;
   // The column sweep's plan (solve/column_sweep.h), where it applies: source column and row
-  // per sub-node stencil entry (its sink runs, a few per sub-node and action, are not
-  // counted).
-  const double plan =
-      invariant && column_plan ? double(sub_size) * num_actions * grid.stencil_size() * 8.0
-                               : 0.0;
+  // per sub-node stencil entry, plus the step along a trailing periodic axis (P nodes) and
+  // the runs of wrapped pairs, at most one per P rows of a (sub-node, action), 9 bytes each
+  // (the sink runs, a few per sub-node and action, are not counted).
+  double plan = 0.0;
+  if (invariant && column_plan) {
+    plan = double(sub_size) * num_actions * grid.stencil_size() * (8.0 + 4.0 * wrap_axes);
+    if (wrap_axes > 0) plan += pairs / grid.axis(grid.dim() - 1).n * 9.0;
+  }
   const double nodes = n * (1 + 8 + 3 * 8 + 4);  // kind, free list, F/F_new/scratch, policy
   return table + reward + nodes + plan;
 }
@@ -129,17 +132,23 @@ double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
   const bool inv = options.storage != TableStorage::kExplicit && !df.empty();
   std::int64_t sub_size = 1;
   int wrap_axes = 0;
-  bool leading = true;  // the drift-free axes are axes 0 .. k-1 (sub_div = 1)
+  // The layouts the solver's default kernel plans a column sweep on (ColumnSweep::Applies):
+  // drift-free axes 0 .. k-1, none periodic; or those plus the last axis, periodic.
+  const int last = grid.dim() - 1;
+  const bool trailing = !df.empty() && df.back() == last && grid.axis(last).periodic;
+  const int k_lead = static_cast<int>(df.size()) - (trailing ? 1 : 0);
+  bool leading = true;  // the drift-free axes other than a trailing periodic one lead
   for (int d = 0; d < grid.dim(); ++d) {
     const bool is_df = std::binary_search(df.begin(), df.end(), d);
     if (!is_df) sub_size *= grid.axis(d).n;
     if (is_df && grid.axis(d).periodic) ++wrap_axes;
-    if (is_df && d >= static_cast<int>(df.size())) leading = false;
+    if (is_df && d >= k_lead && !(trailing && d == last)) leading = false;
   }
   if (invariant) *invariant = inv;
-  // The solver's default kernel plans a column sweep on such tables (ColumnSweep::Applies).
+  const bool columns =
+      leading && (wrap_axes == 0 || (trailing && wrap_axes == 1));
   return EstimateSolveBytes(grid, model.num_actions(), inv, sub_size, options.rewards,
-                            wrap_axes, leading && wrap_axes == 0);
+                            wrap_axes, columns);
 }
 
 namespace {

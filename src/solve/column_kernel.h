@@ -7,7 +7,9 @@
 namespace frdp::internal {
 
 // Raw views of a ColumnSweep plan. Values live transposed: column s (a sub-node) holds the
-// `rows` nodes i = r · sub_size + s, r = 0 … rows-1, at Ft[s · stride + r].
+// `rows` nodes of that sub-node at Ft[s · stride + r], r = 0 … rows-1: i = r · sub_size + s
+// when the drift-free axes lead (period = 0), and i = (r / P · sub_size + s) · P + r % P
+// when a periodic drift-free axis of P = period nodes trails the sub-node axes.
 struct ColumnKernelArgs {
   std::int64_t rows = 0, stride = 0;
   int num_actions = 0, K = 0;
@@ -21,8 +23,15 @@ struct ColumnKernelArgs {
   const double* w = nullptr;
   const std::int32_t* sure_col = nullptr;
   const std::int32_t* sure_row = nullptr;
-  // Per (s, a): rows whose pair goes to a sink, as runs [run_begin, run_end) of class
-  // run_cls (1 goal, 2 violation), CSR by run_ptr (S · num_actions + 1 entries).
+  // Trailing periodic axis (period P > 0): per entry, its step along that axis in [0, P]
+  // (sure_step in sure_col's order). A row r of class 3 (kPairWraps) reads entry k at row
+  // r + row_k - P when r % P + step_k >= P (it crosses the seam), else at r + row_k.
+  std::int64_t period = 0;
+  const std::int32_t* step = nullptr;
+  const std::int32_t* sure_step = nullptr;
+  // Per (s, a): rows whose pair does not use the plain stencil, as runs [run_begin, run_end)
+  // of class run_cls (1 goal sink, 2 violation sink, 3 wrapped stencil), CSR by run_ptr
+  // (S · num_actions + 1 entries).
   const std::int32_t* run_ptr = nullptr;
   const std::int32_t* run_begin = nullptr;
   const std::int32_t* run_end = nullptr;

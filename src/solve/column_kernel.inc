@@ -68,6 +68,22 @@ inline void SegmentSureAnyK(double* __restrict acc, const double* const* c, int 
   }
 }
 
+// Rows [lo, hi) whose stencil crosses the seam of the trailing periodic axis (P nodes):
+// entry k of row r reads c_k[r] or, where r % P + step_k >= P, c_k[r - P].
+inline void SegmentWrapped(double* __restrict acc, const double* const* c, const double* w,
+                           const int32_t* step, int K, bool sure, int64_t P, int64_t lo,
+                           int64_t hi) {
+  for (int64_t r = lo; r < hi; ++r) {
+    const int64_t m = r % P;
+    double q = sure ? 1.0 : 0.0;
+    for (int k = 0; k < K; ++k) {
+      const double v = c[k][m + step[k] >= P ? r - P : r];
+      q = sure ? Min(q, v) : q + w[k] * v;
+    }
+    acc[r] = Max(acc[r], q);
+  }
+}
+
 inline void SegmentConstant(double* __restrict acc, double v, int64_t lo, int64_t hi) {
 #pragma GCC ivdep
   for (int64_t r = lo; r < hi; ++r) acc[r] = Max(acc[r], v);
@@ -107,9 +123,28 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
   const double* old = cur + s * p.stride;
   double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   const int64_t chunks = (R + kRowChunk - 1) / kRowChunk;
+  const int32_t t_lo = p.term_ptr[s], t_hi = p.term_ptr[s + 1];
   for (int64_t ci = 0; ci < chunks; ++ci) {
     const int64_t r0 = (p.reverse ? chunks - 1 - ci : ci) * kRowChunk;
     const int64_t r1 = R < r0 + kRowChunk ? R : r0 + kRowChunk;
+    // A chunk of terminal rows only keeps its values: nothing to compute (on grids where
+    // most nodes violate a constraint, as quad-track's, most chunks).
+    // The runs are disjoint and sorted: only the last one beginning at or before r0 can
+    // cover the chunk (binary search; no <algorithm> in this per-ISA file).
+    int32_t lo = t_lo, hi = t_hi;  // first run with begin > r0 is in [lo, hi]
+    while (lo < hi) {
+      const int32_t mid = lo + (hi - lo) / 2;
+      if (p.term_begin[mid] <= r0) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    if (lo > t_lo && p.term_end[lo - 1] >= r1) {
+      if (out_col != old)
+        for (int64_t q = r0; q < r1; ++q) out_col[q] = old[q];
+      continue;
+    }
     for (int64_t r = r0; r < r1; ++r) acc[r] = -1.0 / 0.0;
     for (int a = 0; a < p.num_actions; ++a) {
       const int64_t e = s * p.num_actions + a;
@@ -127,7 +162,12 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
         const int64_t en = p.run_end[j] < r1 ? p.run_end[j] : r1;
         if (en <= b) continue;
         Segment<K, kSure>(acc, c, w, Kr, pos, b);
-        SegmentConstant(acc, p.sink_value[p.run_cls[j]], b, en);
+        if (p.run_cls[j] == 3) {
+          const int32_t* step = (kSure ? p.sure_step : p.step) + e * Kr;
+          SegmentWrapped(acc, c, w, step, Kr, kSure, p.period, b, en);
+        } else {
+          SegmentConstant(acc, p.sink_value[p.run_cls[j]], b, en);
+        }
         pos = en;
       }
       Segment<K, kSure>(acc, c, w, Kr, pos, r1);

@@ -56,14 +56,31 @@ SimdLevel BestSimdLevel() {
   return SimdLevel::kGeneric;
 }
 
+namespace {
+
+// The trailing periodic axis the column layout can carry (its nodes, 0 if none): the
+// sub-node block is followed by exactly one drift-free axis, periodic, of stride 1.
+std::int64_t TrailingPeriod(const SuccessorTable& t) {
+  if (t.sub_div <= 1 || t.wrap_axes.size() != 1) return 0;
+  const SuccessorTable::WrapAxis& w = t.wrap_axes[0];
+  return w.stride == 1 && w.n == t.sub_div ? w.n : 0;
+}
+
+}  // namespace
+
 bool ColumnSweep::Applies(const SuccessorTable& t) {
-  // The plan takes s = i mod sub_size (drift-free axes leading, sub_div = 1) and reads
-  // each pair as a stencil (class 0) or a sink run (1, 2); wrapped pairs (class 3, absolute
-  // node lists) have no column form.
-  return t.invariant && t.sub_div == 1 && t.pairs_wrapping == 0 && t.wrap_axes.empty() &&
-         t.sub_size > 0 && t.num_nodes % t.sub_size == 0 && t.K >= 1 &&
+  // The layouts the plan describes: drift-free axes leading with none periodic (s = i mod
+  // sub_size, pairs of class 0-2), or in addition one trailing periodic axis (sub_div = its
+  // nodes; wrapped pairs, class 3, read their seam-crossing entries one period back).
+  const bool leading = t.sub_div == 1 && t.wrap_axes.empty() && t.pairs_wrapping == 0;
+  return t.invariant && (leading || TrailingPeriod(t) > 0) && t.sub_size > 0 &&
+         t.num_nodes % (t.sub_size * std::max<std::int64_t>(t.sub_div, 1)) == 0 && t.K >= 1 &&
          t.K <= 1024 && t.num_nodes < std::numeric_limits<std::int32_t>::max() &&
          static_cast<std::int64_t>(t.pair_class.size()) == t.num_nodes * t.num_actions;
+}
+
+bool ColumnSweep::PreferredByDefault(const SuccessorTable& t) {
+  return Applies(t) && TrailingPeriod(t) == 0;
 }
 
 namespace {
@@ -89,30 +106,42 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
 #endif
   const std::int64_t S = t.sub_size, R = t.num_nodes / S;
   const int A = t.num_actions, K = t.K;
+  period_ = TrailingPeriod(t);
+  const std::int64_t P = std::max<std::int64_t>(period_, 1);
   columns_ = S;
   args_.rows = R;
   args_.stride = R;
   args_.num_actions = A;
   args_.K = K;
   args_.sure = sem == Semantics::kSure;
+  args_.period = period_;
 
-  // Stencils: node i = r S + s, entry offset o: i + o = (r + floor((s + o) / S)) S + (s + o) mod S.
+  // Stencils. Node i of column s, row r: i = (r / P · S + s) · P + r % P (P = 1: r S + s).
+  // An entry's offset o is (Δq · S + Δs) · P + σ with σ its step along the periodic axis
+  // (wrap_step, in [0, P]; σ = 0 without one), so its source is column (s + Δs) mod S at
+  // row offset floor((s + Δs) / S) · P + σ (one period less where r % P + σ ≥ P).
   const std::int64_t entries = S * A * K;
   col_.resize(entries);
   row_.resize(entries);
+  if (period_ > 0) step_.resize(entries);
   if (args_.sure) {
     sure_col_.resize(entries);
     sure_row_.resize(entries);
+    if (period_ > 0) sure_step_.resize(entries);
   }
 #pragma omp parallel for schedule(static)
   for (std::int64_t s = 0; s < S; ++s) {
     for (int a = 0; a < A; ++a) {
       const std::int64_t e = t.SubEntry(s, a);
       for (int k = 0; k < K; ++k) {
-        const std::int64_t j = s + t.idx[e + k];
-        std::int64_t rk = j >= 0 ? j / S : -((-j + S - 1) / S);
+        const std::int64_t sigma = period_ > 0 ? t.wrap_step[e + k] : 0;
+        const std::int64_t q = t.idx[e + k] - sigma;
+        FRDP_ASSERT(q % P == 0);
+        const std::int64_t j = s + q / P;
+        const std::int64_t rk = j >= 0 ? j / S : -((-j + S - 1) / S);
         col_[e + k] = static_cast<std::int32_t>(j - rk * S);
-        row_[e + k] = static_cast<std::int32_t>(rk);
+        row_[e + k] = static_cast<std::int32_t>(rk * P + sigma);
+        if (period_ > 0) step_[e + k] = static_cast<std::int32_t>(sigma);
       }
       if (args_.sure) {
         int m = 0;
@@ -120,12 +149,14 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
           if (t.w[e + k] > 0) {
             sure_col_[e + m] = col_[e + k];
             sure_row_[e + m] = row_[e + k];
+            if (period_ > 0) sure_step_[e + m] = step_[e + k];
             ++m;
           }
         FRDP_ASSERT(m > 0);
         for (int k = m; k < K; ++k) {
           sure_col_[e + k] = sure_col_[e];
           sure_row_[e + k] = sure_row_[e];
+          if (period_ > 0) sure_step_[e + k] = sure_step_[e];
         }
       }
     }
@@ -179,7 +210,7 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
       const std::int64_t s_lo = S * me / nt, s_hi = S * (me + 1) / nt;
       for (std::int64_t r = 0; r <= R; ++r) {
         for (std::int64_t s = s_lo; s < s_hi; ++s) {
-          const std::int64_t i = r * S + s;
+          const std::int64_t i = r < R ? NodeOf(s, r) : 0;
           const std::uint8_t tk =
               r < R && t.kind[i] != NodeKind::kFree ? 1 : 0;
           RunScanner& ts = tscan[s];
@@ -206,6 +237,8 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
   args_.w = t.w.data();
   args_.sure_col = sure_col_.data();
   args_.sure_row = sure_row_.data();
+  args_.step = step_.data();
+  args_.sure_step = sure_step_.data();
   args_.run_ptr = run_ptr_.data();
   args_.run_begin = run_begin_.data();
   args_.run_end = run_end_.data();
@@ -227,7 +260,7 @@ void ColumnSweep::ToColumns(const double* F, double* Ft) const {
   for (std::int64_t r0 = 0; r0 < R; r0 += kTile)
     for (std::int64_t s0 = 0; s0 < S; s0 += kTile)
       for (std::int64_t s = s0; s < std::min(S, s0 + kTile); ++s)
-        for (std::int64_t r = r0; r < std::min(R, r0 + kTile); ++r) Ft[s * st + r] = F[r * S + s];
+        for (std::int64_t r = r0; r < std::min(R, r0 + kTile); ++r) Ft[s * st + r] = F[NodeOf(s, r)];
 }
 
 void ColumnSweep::FromColumns(const double* Ft, double* F) const {
@@ -236,7 +269,7 @@ void ColumnSweep::FromColumns(const double* Ft, double* F) const {
   for (std::int64_t r0 = 0; r0 < R; r0 += kTile)
     for (std::int64_t s0 = 0; s0 < S; s0 += kTile)
       for (std::int64_t r = r0; r < std::min(R, r0 + kTile); ++r)
-        for (std::int64_t s = s0; s < std::min(S, s0 + kTile); ++s) F[r * S + s] = Ft[s * st + r];
+        for (std::int64_t s = s0; s < std::min(S, s0 + kTile); ++s) F[NodeOf(s, r)] = Ft[s * st + r];
 }
 
 double ColumnSweep::Jacobi(double gamma, const double* Ft, double* Gt) const {

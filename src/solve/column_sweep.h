@@ -2,11 +2,14 @@
 // the drift-free axes (SPEC §1; the operator is the one of solve/operators.h).
 //
 // With invariant storage the stencil (offsets relative to the node, weights) of a pair
-// depends only on the sub-node s = i mod sub_size and the action a; the nodes sharing s are
-// i = r · sub_size + s, r running over the leading drift-free axes. ColumnSweep keeps the
-// values transposed ("columns": Ft[s · rows + r]), so that for one (s, a) the Q of all r is
-// a few shifted contiguous arrays combined with fixed weights — straight-line SIMD. Pairs
-// whose successor is a sink (pair_class 1 or 2) are run-length encoded per (s, a) over r,
+// depends only on the sub-node s and the action a; the nodes sharing s are its rows r over
+// the drift-free axes: i = r · sub_size + s when those axes lead, and
+// i = (r / P · sub_size + s) · P + r % P when a periodic drift-free axis of P nodes trails
+// (quad-track's phase). ColumnSweep keeps the values transposed ("columns":
+// Ft[s · rows + r]), so that for one (s, a) the Q of all r is a few shifted contiguous
+// arrays combined with fixed weights — straight-line SIMD. Pairs whose successor is a sink
+// (pair_class 1 or 2), and those whose stencil crosses the periodic seam (class 3, read
+// with the crossing entries one period back), are run-length encoded per (s, a) over r,
 // and terminal nodes per column. The result is the same operator up to floating-point
 // rounding (summation order, FMA contraction), so the same fixed point and certificate.
 //
@@ -49,8 +52,14 @@ bool SimdLevelSupported(SimdLevel level);
 class ColumnSweep {
  public:
   /// Whether the table admits the column sweep: invariant storage with the drift-free axes
-  /// leading (sub_div = 1) and no periodic drift-free axis.
+  /// leading (sub_div = 1) and none periodic, or leading plus one trailing periodic axis
+  /// (quad-track's phase). Scattered layouts (sub_div = 0) do not.
   static bool Applies(const SuccessorTable& t);
+  /// Whether the default kernel (auto) should take it: where it Applies with the drift-free
+  /// axes leading only. On quad-track-fine (trailing periodic phase, 92 % of the nodes
+  /// terminal) it measured slower than the scalar sweep, which visits free nodes only
+  /// (bench/README.md), so there it runs only when asked for (--kernel columns).
+  static bool PreferredByDefault(const SuccessorTable& t);
   /// Plans the sweep (stencils per column, sink runs); `t` must outlive the object.
   /// Throws Error if !Applies(t) or `level` is not supported here.
   ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level = SimdLevel::kAuto);
@@ -63,6 +72,11 @@ class ColumnSweep {
   /// Runs of sink pairs in the plan (its size: 9 bytes each).
   std::int64_t sink_runs() const { return static_cast<std::int64_t>(run_begin_.size()); }
 
+  /// The node at row r of column s.
+  std::int64_t NodeOf(std::int64_t s, std::int64_t r) const {
+    if (period_ == 0) return r * columns_ + s;
+    return (r / period_ * columns_ + s) * period_ + r % period_;
+  }
   /// Node-order values (num_nodes entries, sinks not read) to columns, and back (writes
   /// num_nodes entries).
   void ToColumns(const double* F, double* Ft) const;
@@ -80,7 +94,8 @@ class ColumnSweep {
   internal::ColumnKernelFn kernel_ = nullptr;
   SimdLevel level_ = SimdLevel::kGeneric;
   std::int64_t columns_ = 0;
-  std::vector<std::int32_t> col_, row_, sure_col_, sure_row_;
+  std::int64_t period_ = 0;  // nodes of the trailing periodic axis, 0 if none
+  std::vector<std::int32_t> col_, row_, sure_col_, sure_row_, step_, sure_step_;
   std::vector<std::int32_t> run_ptr_, run_begin_, run_end_;
   std::vector<std::uint8_t> run_cls_;
   std::vector<std::int32_t> term_ptr_, term_begin_, term_end_;

@@ -195,10 +195,11 @@ FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const Solver
                              Progress& progress) {
   const Semantics sem = opt.semantics;
   const bool columns = opt.kernel == SweepKernel::kColumns ||
-                       (opt.kernel == SweepKernel::kAuto && ColumnSweep::Applies(t));
+                       (opt.kernel == SweepKernel::kAuto && ColumnSweep::PreferredByDefault(t));
   FRDP_THROW_UNLESS(!columns || ColumnSweep::Applies(t),
                     "solver kernel 'columns' needs a translation-invariant successor table with the "
-                    "drift-free axes leading and none periodic (use --kernel auto or scalar)");
+                    "drift-free axes leading (and at most one periodic one trailing); use "
+                    "--kernel auto or scalar");
   const std::string what = "risky Bellman " + ToString(opt.method);
   FrSolution s =
       columns ? IterateColumns(t, gamma, opt, progress, what)
