@@ -158,40 +158,66 @@ void PrintTo(const Case& c, std::ostream* os) {
   *os << c.map << (c.slippery ? " slippery" : " not slippery");
 }
 
-class FrozenLakeFrpi : public ::testing::TestWithParam<Case> {};
+// How far FRPI's V may be from V* of eq. 8 given both bounds: a policy greedy within
+// v_tie = 2γ b_V (+ rounding) of an evaluation within b_V is within (v_tie + 2γ b_V)/(1-γ)
+// of optimal, and V* itself is within its bound.
+double VTolerance(double gamma, const SweepSummary& vs, const FrpiResult& r) {
+  double vmax = 1;
+  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
+  return vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
+}
+
+// One FrozenLake map: its table and F*.
+class FrozenLakeFrpi : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    cli::ProblemArgs args;
+    args.model_or_config = "frozen-lake";
+    args.sets = {"map=" + GetParam().map,
+                 std::string("slippery=") + (GetParam().slippery ? "true" : "false")};
+    problem_ = std::make_unique<cli::Problem>(cli::ResolveProblem(args));
+    Progress quiet(false);
+    table_ = std::make_unique<SuccessorTable>(cli::BuildTable(*problem_, quiet));
+    star_ = std::make_unique<FrSolution>(SolveRiskyBellman(t(), gamma(), problem_->solver, quiet));
+  }
+  const SuccessorTable& t() const { return *table_; }
+  const FrSolution& star() const { return *star_; }
+  double gamma() const { return problem_->model->gamma(); }
+  FrpiResult Run(const FrpiOptions& o) const {
+    Progress quiet(false);
+    return RunFrpi(t(), gamma(), o, quiet);
+  }
+  /// r's region is F*'s, and its V is V* of eq. 8 on it within the bounds.
+  void ExpectStarsRegionAndVStar(const FrpiResult& r) const {
+    SweepSummary vs;
+    const auto v_star = SolveFeasibleReachableBellman(t(), gamma(), star().F,
+                                                      star().summary.bound, 0, 0,
+                                                      problem_->solver, &vs);
+    const double tolV = VTolerance(gamma(), vs, r);
+    for (std::int64_t i = 0; i < t().num_nodes; ++i) {
+      EXPECT_EQ(Classify(r.F[i], r.F_bound), Classify(star().F[i], star().summary.bound))
+          << "state " << i;
+      if (Classify(star().F[i], star().summary.bound) == RegionLabel::kFr) {
+        EXPECT_NEAR(r.V[i], v_star[i], tolV) << "state " << i;
+      }
+    }
+  }
+
+ private:
+  std::unique_ptr<cli::Problem> problem_;
+  std::unique_ptr<SuccessorTable> table_;
+  std::unique_ptr<FrSolution> star_;
+};
 
 // FRPI's final region equals the maximum FR region of F*, and its V equals V* of eq. 8 on it.
 TEST_P(FrozenLakeFrpi, FinalRegionIsTheRiskyBellmanRegionAndVIsVStar) {
-  cli::ProblemArgs args;
-  args.model_or_config = "frozen-lake";
-  args.sets = {"map=" + GetParam().map,
-               std::string("slippery=") + (GetParam().slippery ? "true" : "false")};
-  const cli::Problem p = cli::ResolveProblem(args);
-  Progress quiet(false);
-  const SuccessorTable t = cli::BuildTable(p, quiet);
-  const double gamma = p.model->gamma();
-  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
-  FrpiOptions o;
-  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  const FrpiResult r = Run(FrpiOptions());
   ASSERT_EQ(r.termination, Termination::kConverged);
-  SweepSummary vs;
-  const auto v_star =
-      SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound, 0, 0, p.solver, &vs);
-  // A policy greedy within v_tie = 2γ b_V (+ rounding) of an evaluation within b_V is within
-  // (v_tie + 2γ b_V)/(1-γ) of optimal; V* itself is within its bound.
-  double vmax = 1;
-  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
-  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    EXPECT_EQ(Classify(r.F[i], r.F_bound), Classify(star.F[i], star.summary.bound))
-        << "state " << i;
-    if (Classify(star.F[i], star.summary.bound) == RegionLabel::kFr) {
-      EXPECT_NEAR(r.V[i], v_star[i], tolV) << "state " << i;
-    }
-    // Without slipping V^π = F^π/γ on the region, so maximising V maximises F: F^π = F*.
-    if (!GetParam().slippery) {
-      EXPECT_NEAR(r.F[i], star.F[i], r.F_bound + star.summary.bound) << "state " << i;
-    }
+  ExpectStarsRegionAndVStar(r);
+  // Without slipping V^π = F^π/γ on the region, so maximising V maximises F: F^π = F*.
+  if (!GetParam().slippery) {
+    for (std::int64_t i = 0; i < t().num_nodes; ++i)
+      EXPECT_NEAR(r.F[i], star().F[i], r.F_bound + star().summary.bound) << "state " << i;
   }
   for (const FrpiIteration& it : r.trace) EXPECT_FALSE(it.change.shrank()) << it.iteration;
 }
@@ -200,36 +226,15 @@ TEST_P(FrozenLakeFrpi, FinalRegionIsTheRiskyBellmanRegionAndVIsVStar) {
 // ends at the same answer: F*'s region and V = V* within the final iteration's bounds, since
 // FRPI stops only once both evaluations have converged and the policy is stable.
 TEST_P(FrozenLakeFrpi, TruncatedEvaluationEndsAtTheSameRegionAndV) {
-  cli::ProblemArgs args;
-  args.model_or_config = "frozen-lake";
-  args.sets = {"map=" + GetParam().map,
-               std::string("slippery=") + (GetParam().slippery ? "true" : "false")};
-  const cli::Problem p = cli::ResolveProblem(args);
-  Progress quiet(false);
-  const SuccessorTable t = cli::BuildTable(p, quiet);
-  const double gamma = p.model->gamma();
-  const FrSolution star = SolveRiskyBellman(t, gamma, p.solver, quiet);
   FrpiOptions o;
   o.evaluation = Evaluation::kIterative;
   o.evaluation_sweeps = 1;
   o.max_iterations = 20000;
-  const FrpiResult r = RunFrpi(t, gamma, o, quiet);
+  const FrpiResult r = Run(o);
   ASSERT_EQ(r.termination, Termination::kConverged);
   ASSERT_TRUE(r.trace.back().evaluation_converged());
   EXPECT_FALSE(r.trace.front().evaluation_converged()) << "one sweep should not converge";
-  SweepSummary vs;
-  const auto v_star =
-      SolveFeasibleReachableBellman(t, gamma, star.F, star.summary.bound, 0, 0, p.solver, &vs);
-  double vmax = 1;
-  for (double v : r.V) vmax = std::max(vmax, std::abs(v));
-  const double tolV = vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    EXPECT_EQ(Classify(r.F[i], r.F_bound), Classify(star.F[i], star.summary.bound))
-        << "state " << i;
-    if (Classify(star.F[i], star.summary.bound) == RegionLabel::kFr) {
-      EXPECT_NEAR(r.V[i], v_star[i], tolV) << "state " << i;
-    }
-  }
+  ExpectStarsRegionAndVStar(r);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMaps, FrozenLakeFrpi,
@@ -348,13 +353,6 @@ class AccFrpi : public ::testing::Test {
     return SolveFeasibleReachableBellman(t(), gamma(), star().F, star().summary.bound,
                                          goal_value, 0, problem_->solver, vs);
   }
-  /// How far FRPI's V may be from V* given both bounds (V* = V^π up to the evaluation
-  /// errors propagated through the in-region improvement).
-  double VTolerance(const SweepSummary& vs, const FrpiResult& r) const {
-    double vmax = 1;
-    for (double v : r.V) vmax = std::max(vmax, std::abs(v));
-    return vs.bound + r.V_bound + (4 * gamma() * r.V_bound + 2e-12 * vmax) / (1 - gamma());
-  }
 
  private:
   static std::unique_ptr<cli::Problem> problem_;
@@ -386,7 +384,7 @@ TEST_F(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
     if (want == RegionLabel::kFr) dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
   }
   EXPECT_EQ(mismatches, 0);
-  EXPECT_LE(dV, VTolerance(vs, r));
+  EXPECT_LE(dV, VTolerance(gamma(), vs, r));
 }
 
 // At the CLI's default goal value goal_reward/(1-γ), FRPI converges to the optimum of eq. 8
@@ -425,7 +423,7 @@ TEST_F(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNo
   }
   EXPECT_EQ(region_diff, 0) << "FRPI's region differs from eq. 8's optimal policy's";
   EXPECT_EQ(outside_star, 0) << "FRPI's region leaves the maximum FR region";
-  EXPECT_LE(dV, VTolerance(vs, r)) << "V differs from V* of eq. 8 on FRPI's region";
+  EXPECT_LE(dV, VTolerance(gamma(), vs, r)) << "V differs from V* of eq. 8 on FRPI's region";
   EXPECT_EQ(missing_not_infeasible, 0)
       << "a node of {F* > 0} missed by FRPI where eq. 8's own policy is not infeasible";
   // The shortfall is real on this grid (26 of 15 831 nodes when this was written); if it
@@ -457,7 +455,7 @@ TEST_F(AccFrpi, TruncatedEvaluationEndsAtTheSameOptimum) {
       dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
   }
   EXPECT_EQ(policy_diff, 0);
-  EXPECT_LE(dV, VTolerance(vs, r));
+  EXPECT_LE(dV, VTolerance(gamma(), vs, r));
 }
 
 }  // namespace
