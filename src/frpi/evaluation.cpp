@@ -60,17 +60,15 @@ double JacobiApply(const PolicySystem& sys, const std::vector<double>& X,
 }
 
 // The certified loop (solve/sweep_loop.h) on a per-node update, Jacobi or serial
-// Gauss–Seidel; `observer` (may be empty) sees every sweep.
+// Gauss–Seidel as opt.method; `observer` (may be empty) sees every sweep.
 template <typename Update>
 SweepSummary CertifiedSweeps(const SuccessorTable& t, double gamma, const SolverOptions& opt,
-                             bool jacobi, std::vector<double>& X, const Update& update,
+                             std::vector<double>& X, const Update& update,
                              const SweepObserver& observer) {
   SweepSummary s;
-  SolverOptions o = opt;
-  o.method = jacobi ? Method::kJacobi : Method::kGaussSeidel;
   SweepLoopHooks hooks;
   hooks.on_values = observer;
-  CertifiedNodeSweeps(t, o, s, X, update, hooks);
+  CertifiedNodeSweeps(t, opt, s, X, update, hooks);
   s.bound = gamma / (1 - gamma) * s.residual;
   return s;
 }
@@ -100,7 +98,7 @@ SweepSummary IterateSystem(const PolicySystem& sys, const SolverOptions& opt,
   const auto start = std::chrono::steady_clock::now();
   ResetTerminals(sys, X);
   SweepSummary s = CertifiedSweeps(
-      *sys.table, sys.gamma, opt, opt.method == Method::kJacobi, X,
+      *sys.table, sys.gamma, opt, X,
       [&](const double* Y, std::int64_t i) { return sys.Apply(Y, i); }, observer);
   s.seconds = SecondsSince(start);
   return s;
@@ -186,8 +184,10 @@ std::vector<double> SolveFeasibleReachableBellman(const SuccessorTable& t, doubl
   std::vector<double> V = term.TerminalValues();
   // (T V)(x) = Q_V of the region-wise greedy action: a max over a fixed (F*-determined)
   // action set per node, hence a γ-contraction; Gauss–Seidel with a certifying Jacobi step.
+  SolverOptions gs = opt;
+  gs.method = Method::kGaussSeidel;
   SweepSummary s = CertifiedSweeps(
-      t, gamma, opt, /*jacobi=*/false, V,
+      t, gamma, gs, V,
       [&](const double* X, std::int64_t i) {
         return RegionWiseGreedy(t, gamma, F_star.data(), X, i, zero_tol, 0, -1).value;
       },

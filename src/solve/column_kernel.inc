@@ -127,10 +127,9 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
   for (int64_t ci = 0; ci < chunks; ++ci) {
     const int64_t r0 = (p.reverse ? chunks - 1 - ci : ci) * kRowChunk;
     const int64_t r1 = R < r0 + kRowChunk ? R : r0 + kRowChunk;
-    // A chunk of terminal rows only keeps its values: nothing to compute (on grids where
-    // most nodes violate a constraint, as quad-track's, most chunks).
-    // The runs are disjoint and sorted: only the last one beginning at or before r0 can
-    // cover the chunk (binary search; no <algorithm> in this per-ISA file).
+    // A chunk of terminal rows only keeps its values: nothing to compute. The terminal runs
+    // are disjoint and sorted, so only the last one beginning at or before r0 can cover the
+    // chunk (binary search; no <algorithm> in this per-ISA file).
     int32_t lo = t_lo, hi = t_hi;  // first run with begin > r0 is in [lo, hi]
     while (lo < hi) {
       const int32_t mid = lo + (hi - lo) / 2;

@@ -72,7 +72,7 @@ bool ColumnSweep::Applies(const SuccessorTable& t) {
   // The layouts the plan describes: drift-free axes leading with none periodic (s = i mod
   // sub_size, pairs of class 0-2), or in addition one trailing periodic axis (sub_div = its
   // nodes; wrapped pairs, class 3, read their seam-crossing entries one period back).
-  const bool leading = t.sub_div == 1 && t.wrap_axes.empty() && t.pairs_wrapping == 0;
+  const bool leading = t.sub_div == 1 && t.wrap_axes.empty();
   return t.invariant && (leading || TrailingPeriod(t) > 0) && t.sub_size > 0 &&
          t.num_nodes % (t.sub_size * std::max<std::int64_t>(t.sub_div, 1)) == 0 && t.K >= 1 &&
          t.K <= 1024 && t.num_nodes < std::numeric_limits<std::int32_t>::max() &&

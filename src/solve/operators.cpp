@@ -18,20 +18,13 @@ Semantics ParseSemantics(const std::string& s) {
 double ApplyRiskyBellman(const SuccessorTable& t, double gamma, const std::vector<double>& F,
                          std::vector<double>& out, Semantics sem,
                          std::vector<std::int32_t>* policy) {
-  out = F;
   if (policy) policy->assign(t.num_nodes, -1);
-  double change = 0;
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-#pragma omp parallel for schedule(static) reduction(max : change)
-  for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes[k];
+  return ApplyOnFreeNodes(t, F, out, [&](const double* X, std::int64_t i) {
     int best = 0;
-    const double v = gamma * MaxQ(t, F.data(), i, sem, &best);
-    out[i] = v;
-    if (policy) (*policy)[i] = best;
-    change = std::max(change, std::abs(v - F[i]));
-  }
-  return change;
+    const double v = gamma * MaxQ(t, X, i, sem, &best);
+    if (policy) (*policy)[i] = best;  // each free node written by one thread
+    return v;
+  });
 }
 
 double ApplyFrOperator(const SuccessorTable& t, double gamma, const std::vector<std::int32_t>& policy,
