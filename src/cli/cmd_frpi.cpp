@@ -18,6 +18,7 @@
 namespace frdp::cli {
 namespace {
 
+constexpr double kRegionAgreement = 0.01;  // "within 1%": |A Δ B| / |B| ≤ 0.01
 
 struct FrpiArgs {
   ProblemArgs problem;
@@ -147,7 +148,8 @@ void WriteTrace(const RunDir& dir, const FrpiResult& r, const Grid& grid) {
     csv += Str(it.iteration, ",", it.policy_changes, ",", it.fr, ",", it.feasible, ",",
                it.infeasible, ",", it.unreachable, ",", it.v_initial, ",", it.v_eval.sweeps, ",",
                it.f_eval.sweeps, ",", it.cumulative_sweeps, ",", it.f_eval.bound, ",",
-               it.v_eval.bound, ",", it.evaluation_converged() ? 1 : 0, ",", it.change.gained, ",", it.change.lost, ",", verdict, "\n");
+               it.v_eval.bound, ",", it.evaluation_converged() ? 1 : 0, ",", it.change.gained,
+               ",", it.change.lost, ",", verdict, "\n");
   }
   WriteFileAtomic(dir.Path("trace.json"), tr.dump(2) + "\n");
   WriteFileAtomic(dir.Path("trace.csv"), csv);
@@ -414,14 +416,14 @@ int RunFrpiCommand(const FrpiArgs& a) {
   // Sweeps until each region estimate stays within 1% of its final region.
   std::string row;
   if (a.sweeps_to_region) {
-    RegionTracker frpi_track(fr, 0.01);
+    RegionTracker frpi_track(fr, kRegionAgreement);
     FrpiOptions o2 = opt;
     o2.region_observer = [&](std::int64_t s, const std::vector<double>& F) {
       frpi_track.Observe(s, [&](std::size_t i) { return F[i] > r.F_bound; });
     };
     Progress quiet(false);
     RunFrpi(t, gamma, o2, quiet);
-    RegionTracker fpi_track(g_feas, 0.01);
+    RegionTracker fpi_track(g_feas, kRegionAgreement);
     std::int64_t gs = 0;
     SolveConstraintDecay(t, gamma, p.solver, [&](const std::vector<double>& X) {
       fpi_track.Observe(++gs, [&](std::size_t i) { return X[i] <= kFpiRho; });

@@ -160,8 +160,6 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
     sweeps += it.f_eval.sweeps;
     // Truncated evaluations are not certified: their regions and ties use the bound the
     // converged answer will have (the stopping test below waits for convergence).
-    const bool evaluated = it.v_eval.termination == Termination::kConverged &&
-                           it.f_eval.termination == Termination::kConverged;
     const double bF = it.f_eval.termination == Termination::kConverged
                           ? it.f_eval.bound : std::min(it.f_eval.bound, target_bound);
     const double bV = it.v_eval.termination == Termination::kConverged
@@ -218,8 +216,8 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
                     static_cast<long long>(it.fr), static_cast<long long>(changes));
       progress.Update(k + 1, detail);
     }
-    if (evaluated) truncating = false;
-    if (changes == 0 && (evaluated || !truncated)) {
+    if (it.evaluation_converged()) truncating = false;
+    if (changes == 0 && (it.evaluation_converged() || !truncated)) {
       res.termination = Termination::kConverged;
       break;
     }
