@@ -550,7 +550,7 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
     return v;
   };
   const json& solver = in.result.at("solver");
-  const Semantics sem = ParseSemantics(solver.at("semantics").get<std::string>());
+  const Semantics sem = ParseEnum<Semantics>(solver.at("semantics").get<std::string>());
   const std::vector<double> F = with_sinks(in.F);
   std::vector<double> Fpi;
   VerifyArray(in, opt, "", sem, F, in.policy, solver, in.region.empty() ? nullptr : &in.region,

@@ -13,28 +13,6 @@
 
 namespace frdp::verify {
 
-std::string ToString(SimPolicy p) { return p == SimPolicy::kNearest ? "nearest" : "lookahead"; }
-
-SimPolicy ParseSimPolicy(const std::string& s) {
-  if (s == "lookahead") return SimPolicy::kLookahead;
-  if (s == "nearest") return SimPolicy::kNearest;
-  throw UserError(Str("unknown simulation policy '", s, "' (expected 'lookahead' or 'nearest')"));
-}
-
-std::string ToString(Outcome o) {
-  switch (o) {
-    case Outcome::kGoal:
-      return "goal";
-    case Outcome::kViolation:
-      return "violation";
-    case Outcome::kLeftBox:
-      return "left_box";
-    case Outcome::kTimeout:
-      return "timeout";
-  }
-  return "?";
-}
-
 nlohmann::json ClassResult::ToJson(const std::vector<std::string>& axis_names, int worst,
                                    bool fr_claim) const {
   nlohmann::json j = {{"samples", runs.size()},    {"draws", draws},

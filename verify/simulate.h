@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "dynamics/integrator.h"
 #include "grid/grid.h"
 #include "model/model.h"
@@ -30,8 +31,6 @@
 namespace frdp::verify {
 
 enum class SimPolicy { kLookahead, kNearest };
-std::string ToString(SimPolicy);
-SimPolicy ParseSimPolicy(const std::string&);
 
 struct SimulationOptions {
   int samples = 1000;  // claimed-FR samples; claimed-infeasible and boundary get half
@@ -45,7 +44,26 @@ struct SimulationOptions {
 };
 
 enum class Outcome { kGoal, kViolation, kLeftBox, kTimeout };
-std::string ToString(Outcome);
+}  // namespace frdp::verify
+namespace frdp {
+template <>
+struct EnumNames<verify::SimPolicy> {
+  static constexpr std::string_view kWhat = "simulation policy";
+  static constexpr EnumName<verify::SimPolicy> kTable[] = {
+      {verify::SimPolicy::kLookahead, "lookahead"},
+      {verify::SimPolicy::kNearest, "nearest"}};
+};
+template <>
+struct EnumNames<verify::Outcome> {
+  static constexpr std::string_view kWhat = "outcome";
+  static constexpr EnumName<verify::Outcome> kTable[] = {
+      {verify::Outcome::kGoal, "goal"},
+      {verify::Outcome::kViolation, "violation"},
+      {verify::Outcome::kLeftBox, "left_box"},
+      {verify::Outcome::kTimeout, "timeout"}};
+};
+}  // namespace frdp
+namespace frdp::verify {
 
 struct Trajectory {
   std::vector<double> x0, x_end;

@@ -105,20 +105,6 @@ std::vector<std::string> SplitCsv(const std::string& line) {
 
 }  // namespace
 
-Convention ParseConvention(const std::string& s) {
-  if (s == "fr") return Convention::kFr;
-  if (s == "cost") return Convention::kCost;
-  throw UserError(Str("--convention '", s,
-                      "' is not one of fr (region {value > level}) or cost (region {value <= "
-                      "level})"));
-}
-
-TruthSet ParseTruthSet(const std::string& s) {
-  if (s == "fr") return TruthSet::kFr;
-  if (s == "feasible") return TruthSet::kFeasible;
-  throw UserError(Str("--truth-set '", s, "' is not one of fr ({F > 0}) or feasible ({F >= 0})"));
-}
-
 std::string Truth::Describe() const {
   return set == TruthSet::kFr ? Str("{F > ", Short(zero_tol), "}")
                               : Str("{F >= ", Short(-zero_tol), "}");
@@ -187,7 +173,7 @@ Grid LoadLearnedGrid(const std::string& path, const Model& model, const Grid& tr
     const std::string interp = j.contains("grid") && j["grid"].contains("interpolation")
                                    ? j["grid"]["interpolation"].get<std::string>()
                                    : j.value("interpolation", std::string("multilinear"));
-    return Grid(std::move(out), ParseInterpolation(interp), fs::path(path).stem().string());
+    return Grid(std::move(out), ParseEnum<Interpolation>(interp), fs::path(path).stem().string());
   } catch (const nlohmann::json::exception& e) {
     throw UserError(Str(path, ": not a grid description (", e.what(),
                         "); expected {\"axes\": [{\"name\", \"lo\", \"hi\", \"n\"}, ...]}"));

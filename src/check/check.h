@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "grid/grid.h"
 #include "plots/field.h"
 
@@ -36,12 +37,29 @@ class Model;
 
 namespace frdp::check {
 
+/// Learned region: fr {value > level} (an FR function); cost {value <= level} (a
+/// feasibility certificate such as FPI's G or an HJ value).
 enum class Convention { kFr, kCost };
-/// Parses "fr" or "cost"; throws UserError otherwise.
-Convention ParseConvention(const std::string& s);
+/// Truth region: fr {F > 0}, feasible {F >= 0}.
 enum class TruthSet { kFr, kFeasible };
-/// Parses "fr" or "feasible"; throws UserError otherwise.
-TruthSet ParseTruthSet(const std::string& s);
+}  // namespace frdp::check
+namespace frdp {
+template <>
+struct EnumNames<check::Convention> {
+  static constexpr std::string_view kWhat = "convention";
+  static constexpr EnumName<check::Convention> kTable[] = {
+      {check::Convention::kFr, "fr"},
+      {check::Convention::kCost, "cost"}};
+};
+template <>
+struct EnumNames<check::TruthSet> {
+  static constexpr std::string_view kWhat = "truth set";
+  static constexpr EnumName<check::TruthSet> kTable[] = {
+      {check::TruthSet::kFr, "fr"},
+      {check::TruthSet::kFeasible, "feasible"}};
+};
+}  // namespace frdp
+namespace frdp::check {
 
 /// A run's F on its grid, with the certified bound b used as the zero tolerance.
 struct Truth {

@@ -37,7 +37,7 @@ check::Truth LoadTruth(const CheckArgs& a, Problem* problem) {
   check::Truth t;
   t.grid = problem->grid;
   t.tabular = problem->tabular() != nullptr;
-  t.set = check::ParseTruthSet(a.truth_set);
+  t.set = ParseEnum<check::TruthSet>(a.truth_set);
   std::string known;
   if (j.contains("arrays") && j["arrays"].is_object())
     for (const auto& [k, v] : j["arrays"].items())
@@ -80,7 +80,7 @@ nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 
 int RunCheck(const CheckArgs& a) {
   // Everything is validated and computed first; the report and figure are written last.
-  const check::LearnedRule rule{check::ParseConvention(a.convention), a.level};
+  const check::LearnedRule rule{ParseEnum<check::Convention>(a.convention), a.level};
   FRDP_THROW_UNLESS(std::isfinite(a.level), Str("--level ", a.level, " is not finite"));
   for (auto [v, name] : {std::pair{a.min_iou, "--min-iou"}, std::pair{a.max_unsafe, "--max-unsafe"},
                          std::pair{a.max_missed, "--max-missed"}})

@@ -174,7 +174,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
                     Str("--goal-value must be finite, got ", a.goal_value));
   FrpiOptions opt;
   opt.solver = p.solver;
-  opt.evaluation = a.sweeps_to_region ? Evaluation::kIterative : ParseEvaluation(a.evaluation);
+  opt.evaluation = a.sweeps_to_region ? Evaluation::kIterative : ParseEnum<Evaluation>(a.evaluation);
   opt.direct_max_free_nodes = a.direct_max_free_nodes;
   opt.max_iterations = a.max_iterations;
   FRDP_THROW_UNLESS(a.evaluation_sweeps >= 0,
@@ -514,7 +514,7 @@ int RunLearn(const LearnArgs& a) {
       m, Str("frdp learn needs a tabular model (frozen-lake), got '", p.model->name(), "'"));
   FRDP_THROW_UNLESS(a.seed >= 0, Str("--seed must be >= 0, got ", a.seed));
   LearnOptions o = a.learn;
-  o.learner = ParseLearner(a.learner);
+  o.learner = ParseEnum<Learner>(a.learner);
   o.seed = static_cast<std::uint64_t>(a.seed);
   std::string why;
   FRDP_THROW_UNLESS(o.IsValid(&why), "learner options: " + why);

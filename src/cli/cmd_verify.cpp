@@ -64,7 +64,7 @@ int RunVerify(VerifyArgs& a) {
                     Str("--min-certified must be in [0, 1], got ", a.opt.min_certified));
   FRDP_THROW_UNLESS(a.opt.min_success >= 0 && a.opt.min_success <= 1,
                     Str("--min-success must be in [0, 1], got ", a.opt.min_success));
-  a.opt.simulation.policy = verify::ParseSimPolicy(a.sim_policy);
+  a.opt.simulation.policy = ParseEnum<verify::SimPolicy>(a.sim_policy);
   a.opt.simulate = !a.no_simulate;
   a.opt.progress = !a.quiet;
 

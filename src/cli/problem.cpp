@@ -187,13 +187,13 @@ Problem ResolveProblem(const ProblemArgs& args) {
   if (const toml::table* t = config["integrator"].as_table()) integ_t = *t;
   CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics", "kernel"});
   CheckKeys(integ_t, iw, {"rtol", "atol"});
-  p.solver.method = ParseMethod(args.method.empty()
+  p.solver.method = ParseEnum<Method>(args.method.empty()
                                     ? Get<std::string>(solver_t, "method", "gauss-seidel", sw)
                                     : args.method);
-  p.solver.semantics = ParseSemantics(
+  p.solver.semantics = ParseEnum<Semantics>(
       args.semantics.empty() ? Get<std::string>(solver_t, "semantics", "expected", sw)
                              : args.semantics);
-  p.solver.kernel = ParseSweepKernel(
+  p.solver.kernel = ParseEnum<SweepKernel>(
       args.kernel.empty() ? Get<std::string>(solver_t, "kernel", "auto", sw) : args.kernel);
   p.solver.tol = args.tol != 0 ? args.tol : Get<double>(solver_t, "tol", 1e-9, sw);
   p.solver.max_sweeps = args.max_sweeps != 0
@@ -206,7 +206,7 @@ Problem ResolveProblem(const ProblemArgs& args) {
   FRDP_THROW_UNLESS(p.successors.integrator.rtol > 0 && p.successors.integrator.atol > 0,
                     "integrator tolerances rtol and atol must be > 0");
   if (!args.max_memory.empty()) p.successors.memory_limit = ParseBytes(args.max_memory);
-  if (!args.table.empty()) p.successors.storage = ParseTableStorage(args.table);
+  if (!args.table.empty()) p.successors.storage = ParseEnum<TableStorage>(args.table);
   FRDP_THROW_UNLESS(args.threads >= 0, Str("--threads must be >= 0, got ", args.threads));
   if (args.threads > 0) omp_set_num_threads(args.threads);
   // A file model's expressions must be finite at every node (named if not).
@@ -253,7 +253,7 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
         axes.push_back({a.at("name").get<std::string>(), a.at("unit").get<std::string>(),
                         a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<int>(),
                         a.at("periodic").get<bool>()});
-      p.grid = Grid(axes, ParseInterpolation(j.at("grid").at("interpolation").get<std::string>()),
+      p.grid = Grid(axes, ParseEnum<Interpolation>(j.at("grid").at("interpolation").get<std::string>()),
                     j.at("grid").at("name").get<std::string>());
       p.successors.integrator.rtol = j.at("integrator").at("rtol").get<double>();
       p.successors.integrator.atol = j.at("integrator").at("atol").get<double>();
@@ -261,8 +261,8 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
     p.grid_source = j.at("grid").at("source").get<std::string>();
     if (j.contains("solver")) {
       const auto& s = j.at("solver");
-      p.solver.method = ParseMethod(s.at("method").get<std::string>());
-      p.solver.semantics = ParseSemantics(s.at("semantics").get<std::string>());
+      p.solver.method = ParseEnum<Method>(s.at("method").get<std::string>());
+      p.solver.semantics = ParseEnum<Semantics>(s.at("semantics").get<std::string>());
       p.solver.tol = s.at("tol").get<double>();
       p.solver.max_sweeps = s.at("max_sweeps").get<std::int64_t>();
     }

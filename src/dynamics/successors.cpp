@@ -24,21 +24,6 @@ std::vector<double> SuccessorTable::InitialValues() const {
   return v;
 }
 
-std::string ToString(TableStorage s) {
-  switch (s) {
-    case TableStorage::kExplicit: return "explicit";
-    case TableStorage::kInvariant: return "invariant";
-    default: return "auto";
-  }
-}
-
-TableStorage ParseTableStorage(const std::string& s) {
-  if (s == "auto") return TableStorage::kAuto;
-  if (s == "explicit") return TableStorage::kExplicit;
-  if (s == "invariant") return TableStorage::kInvariant;
-  throw UserError(Str("unknown table storage '", s, "' (expected auto, explicit or invariant)"));
-}
-
 void SuccessorTable::PairStencil(std::int64_t node, int a, std::int32_t* idx_out,
                                  double* w_out) const {
   if (!invariant) {

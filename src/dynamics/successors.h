@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "common/progress.h"
 #include "dynamics/integrator.h"
 #include "grid/grid.h"
@@ -119,8 +120,14 @@ struct SuccessorTable {
 };
 
 enum class TableStorage { kAuto, kExplicit, kInvariant };
-std::string ToString(TableStorage);
-TableStorage ParseTableStorage(const std::string&);
+template <>
+struct EnumNames<TableStorage> {
+  static constexpr std::string_view kWhat = "table storage";
+  static constexpr EnumName<TableStorage> kTable[] = {
+      {TableStorage::kAuto, "auto"},
+      {TableStorage::kExplicit, "explicit"},
+      {TableStorage::kInvariant, "invariant"}};
+};
 
 struct SuccessorOptions {
   IntegratorOptions integrator;

@@ -10,17 +10,6 @@
 
 namespace frdp {
 
-std::string ToString(Evaluation e) {
-  return e == Evaluation::kDirect ? "direct" : e == Evaluation::kIterative ? "iterative" : "auto";
-}
-
-Evaluation ParseEvaluation(const std::string& s) {
-  if (s == "auto") return Evaluation::kAuto;
-  if (s == "iterative") return Evaluation::kIterative;
-  if (s == "direct") return Evaluation::kDirect;
-  throw UserError(Str("unknown evaluation '", s, "' (expected auto, iterative or direct)"));
-}
-
 bool FrpiOptions::IsValid(std::string* why) const {
   if (!solver.IsValid(why)) return false;
   if (solver.semantics != Semantics::kExpected) {

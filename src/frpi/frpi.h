@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "common/progress.h"
 #include "dynamics/successors.h"
 #include "frpi/evaluation.h"
@@ -28,8 +29,14 @@
 namespace frdp {
 
 enum class Evaluation { kAuto, kIterative, kDirect };
-std::string ToString(Evaluation);
-Evaluation ParseEvaluation(const std::string&);
+template <>
+struct EnumNames<Evaluation> {
+  static constexpr std::string_view kWhat = "evaluation";
+  static constexpr EnumName<Evaluation> kTable[] = {
+      {Evaluation::kAuto, "auto"},
+      {Evaluation::kIterative, "iterative"},
+      {Evaluation::kDirect, "direct"}};
+};
 
 struct FrpiOptions {
   SolverOptions solver;  // iterative evaluations: method, tol, max_sweeps

@@ -9,16 +9,6 @@
 
 namespace frdp {
 
-std::string ToString(Interpolation i) {
-  return i == Interpolation::kSimplex ? "simplex" : "multilinear";
-}
-
-Interpolation ParseInterpolation(const std::string& s) {
-  if (s == "multilinear") return Interpolation::kMultilinear;
-  if (s == "simplex") return Interpolation::kSimplex;
-  throw UserError(Str("unknown interpolation '", s, "' (expected 'multilinear' or 'simplex')"));
-}
-
 Grid::Grid(std::vector<Axis> axes, Interpolation interp, std::string name)
     : name_(std::move(name)), axes_(std::move(axes)), interp_(interp) {
   FRDP_THROW_UNLESS(!axes_.empty(), "a grid needs at least one axis");

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
+
 namespace frdp {
 
 /// One uniform axis. Non-periodic: n nodes lo, lo+h, …, hi with h = (hi-lo)/(n-1).
@@ -41,9 +43,13 @@ struct Axis {
 };
 
 enum class Interpolation { kMultilinear, kSimplex };
-std::string ToString(Interpolation);
-/// Parses "multilinear" or "simplex"; throws UserError otherwise.
-Interpolation ParseInterpolation(const std::string&);
+template <>
+struct EnumNames<Interpolation> {
+  static constexpr std::string_view kWhat = "interpolation";
+  static constexpr EnumName<Interpolation> kTable[] = {
+      {Interpolation::kMultilinear, "multilinear"},
+      {Interpolation::kSimplex, "simplex"}};
+};
 
 class Grid {
  public:

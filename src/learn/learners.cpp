@@ -9,17 +9,6 @@
 
 namespace frdp {
 
-std::string ToString(Learner l) {
-  return l == Learner::kPenalty ? "penalty" : l == Learner::kFpi ? "fpi" : "frpi";
-}
-
-Learner ParseLearner(const std::string& s) {
-  if (s == "penalty") return Learner::kPenalty;
-  if (s == "fpi") return Learner::kFpi;
-  if (s == "frpi") return Learner::kFrpi;
-  throw UserError(Str("unknown learner '", s, "' (expected penalty, fpi or frpi)"));
-}
-
 bool LearnOptions::IsValid(std::string* why) const {
   if (episodes < 1)
     *why = Str("episodes must be >= 1, got ", episodes);

@@ -25,13 +25,20 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "model/model.h"
 
 namespace frdp {
 
 enum class Learner { kPenalty, kFpi, kFrpi };
-std::string ToString(Learner);
-Learner ParseLearner(const std::string&);
+template <>
+struct EnumNames<Learner> {
+  static constexpr std::string_view kWhat = "learner";
+  static constexpr EnumName<Learner> kTable[] = {
+      {Learner::kPenalty, "penalty"},
+      {Learner::kFpi, "fpi"},
+      {Learner::kFrpi, "frpi"}};
+};
 
 struct LearnOptions {
   Learner learner = Learner::kFrpi;

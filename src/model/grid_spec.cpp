@@ -105,7 +105,7 @@ Grid GridFromToml(const toml::table& t, const Model& model, const std::string& n
                                               "', not '", model.name(), "'"));
   }
   const Interpolation interp =
-      ParseInterpolation(t["interpolation"].value_or(std::string("multilinear")));
+      ParseEnum<Interpolation>(t["interpolation"].value_or(std::string("multilinear")));
   const toml::array* axes = t["axis"].as_array();
   const auto state = model.state();
   FRDP_THROW_UNLESS(axes && axes->size() == state.size(),

@@ -11,23 +11,6 @@
 
 namespace frdp {
 
-std::string ToString(SimdLevel l) {
-  switch (l) {
-    case SimdLevel::kGeneric: return "generic";
-    case SimdLevel::kAvx2: return "avx2";
-    case SimdLevel::kAvx512: return "avx512";
-    default: return "auto";
-  }
-}
-
-SimdLevel ParseSimdLevel(const std::string& s) {
-  if (s == "auto") return SimdLevel::kAuto;
-  if (s == "generic") return SimdLevel::kGeneric;
-  if (s == "avx2") return SimdLevel::kAvx2;
-  if (s == "avx512") return SimdLevel::kAvx512;
-  throw UserError(Str("unknown SIMD level '", s, "' (expected auto, generic, avx2 or avx512)"));
-}
-
 bool SimdLevelSupported(SimdLevel l) {
   switch (l) {
     case SimdLevel::kAuto:
@@ -48,7 +31,7 @@ bool SimdLevelSupported(SimdLevel l) {
 SimdLevel BestSimdLevel() {
   SimdLevel cap = SimdLevel::kAvx512;
   if (const char* env = std::getenv("FRDP_SIMD"); env && *env) {
-    cap = ParseSimdLevel(env);
+    cap = ParseEnum<SimdLevel>(env);
     if (cap == SimdLevel::kAuto) cap = SimdLevel::kAvx512;
   }
   for (SimdLevel l : {SimdLevel::kAvx512, SimdLevel::kAvx2})

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "dynamics/successors.h"
 #include "solve/column_kernel.h"
 #include "solve/operators.h"
@@ -42,8 +43,15 @@
 namespace frdp {
 
 enum class SimdLevel { kAuto, kGeneric, kAvx2, kAvx512 };
-std::string ToString(SimdLevel);
-SimdLevel ParseSimdLevel(const std::string&);
+template <>
+struct EnumNames<SimdLevel> {
+  static constexpr std::string_view kWhat = "SIMD level";
+  static constexpr EnumName<SimdLevel> kTable[] = {
+      {SimdLevel::kAuto, "auto"},
+      {SimdLevel::kGeneric, "generic"},
+      {SimdLevel::kAvx2, "avx2"},
+      {SimdLevel::kAvx512, "avx512"}};
+};
 /// The widest kernel this build has and this CPU runs, capped by FRDP_SIMD if set.
 SimdLevel BestSimdLevel();
 /// Whether this build and CPU can run `level` (kAuto and kGeneric always).

@@ -7,14 +7,6 @@
 
 namespace frdp {
 
-std::string ToString(Semantics s) { return s == Semantics::kSure ? "sure" : "expected"; }
-
-Semantics ParseSemantics(const std::string& s) {
-  if (s == "expected") return Semantics::kExpected;
-  if (s == "sure") return Semantics::kSure;
-  throw UserError(Str("unknown semantics '", s, "' (expected 'expected' or 'sure')"));
-}
-
 double ApplyRiskyBellman(const SuccessorTable& t, double gamma, const std::vector<double>& F,
                          std::vector<double>& out, Semantics sem,
                          std::vector<std::int32_t>* policy) {

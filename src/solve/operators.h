@@ -16,13 +16,19 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "dynamics/successors.h"
 
 namespace frdp {
 
 enum class Semantics { kExpected, kSure };
-std::string ToString(Semantics);
-Semantics ParseSemantics(const std::string&);
+template <>
+struct EnumNames<Semantics> {
+  static constexpr std::string_view kWhat = "semantics";
+  static constexpr EnumName<Semantics> kTable[] = {
+      {Semantics::kExpected, "expected"},
+      {Semantics::kSure, "sure"}};
+};
 
 namespace internal {
 template <int K, typename Reader>

@@ -13,33 +13,6 @@
 
 namespace frdp {
 
-std::string ToString(Method m) { return m == Method::kJacobi ? "jacobi" : "gauss-seidel"; }
-
-Method ParseMethod(const std::string& s) {
-  if (s == "gauss-seidel" || s == "gs") return Method::kGaussSeidel;
-  if (s == "jacobi") return Method::kJacobi;
-  throw UserError(Str("unknown method '", s, "' (expected 'gauss-seidel' or 'jacobi')"));
-}
-
-std::string ToString(SweepKernel k) {
-  switch (k) {
-    case SweepKernel::kScalar: return "scalar";
-    case SweepKernel::kColumns: return "columns";
-    default: return "auto";
-  }
-}
-
-SweepKernel ParseSweepKernel(const std::string& s) {
-  if (s == "auto") return SweepKernel::kAuto;
-  if (s == "scalar") return SweepKernel::kScalar;
-  if (s == "columns") return SweepKernel::kColumns;
-  throw UserError(Str("unknown solver kernel '", s, "' (expected auto, scalar or columns)"));
-}
-
-std::string ToString(Termination t) {
-  return t == Termination::kConverged ? "converged" : "max_sweeps";
-}
-
 bool SolverOptions::IsValid(std::string* why) const {
   if (!(tol > 0 && std::isfinite(tol))) {
     *why = Str("tol must be a finite number > 0, got ", tol);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "common/progress.h"
 #include "dynamics/successors.h"
 #include "solve/column_sweep.h"
@@ -30,16 +31,28 @@
 namespace frdp {
 
 enum class Method { kGaussSeidel, kJacobi };
-std::string ToString(Method);
-Method ParseMethod(const std::string&);
+template <>
+struct EnumNames<Method> {
+  static constexpr std::string_view kWhat = "method";
+  static constexpr EnumName<Method> kTable[] = {
+      {Method::kGaussSeidel, "gauss-seidel"},
+      {Method::kJacobi, "jacobi"},
+      {Method::kGaussSeidel, "gs"}};
+};
 
 // How D* sweeps are computed. Scalar: node by node in node order (operators.h). Columns:
 // the vectorised column sweep on translation-invariant tables (column_sweep.h), whose
 // Gauss–Seidel orders the updates by sub-node column. Auto: columns where it applies.
 // Policy evaluation (D^π) always uses the scalar path.
 enum class SweepKernel { kAuto, kScalar, kColumns };
-std::string ToString(SweepKernel);
-SweepKernel ParseSweepKernel(const std::string&);
+template <>
+struct EnumNames<SweepKernel> {
+  static constexpr std::string_view kWhat = "solver kernel";
+  static constexpr EnumName<SweepKernel> kTable[] = {
+      {SweepKernel::kAuto, "auto"},
+      {SweepKernel::kScalar, "scalar"},
+      {SweepKernel::kColumns, "columns"}};
+};
 
 struct SolverOptions {
   Method method = Method::kGaussSeidel;
@@ -53,7 +66,13 @@ struct SolverOptions {
 };
 
 enum class Termination { kConverged, kMaxSweeps };
-std::string ToString(Termination);
+template <>
+struct EnumNames<Termination> {
+  static constexpr std::string_view kWhat = "termination";
+  static constexpr EnumName<Termination> kTable[] = {
+      {Termination::kConverged, "converged"},
+      {Termination::kMaxSweeps, "max_sweeps"}};
+};
 
 struct SolveSummary {
   Termination termination = Termination::kMaxSweeps;
