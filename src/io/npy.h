@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace frdp {
@@ -24,8 +25,24 @@ struct NpyArray {
   std::int64_t size() const;
 };
 
-/// Reads a .npy file; throws UserError naming the file and the problem (not a .npy file,
-/// Fortran order, big endian, unsupported dtype, truncated data).
+/// NumPy's limit on the header's length (numpy.lib.format, max_header_size).
+inline constexpr std::uint32_t kMaxNpyHeaderBytes = 10000;
+
+/// The header dict of a .npy file.
+struct NpyHeader {
+  std::string descr;
+  bool fortran_order = false;
+  std::vector<std::int64_t> shape;
+};
+/// Parses the header text (the Python dict literal after the length field); throws
+/// UserError naming `path`, the byte offset and the problem. Every header NumPy refuses is
+/// refused here (unknown or missing keys, a shape that is not a tuple of non-negative
+/// ints, fortran_order not a bool, text after the dict).
+NpyHeader ParseNpyHeader(std::string_view text, const std::string& path);
+
+/// Reads a .npy file; throws UserError naming the file and the problem (not a .npy file, a
+/// malformed header, Fortran order, big endian, unsupported dtype, a shape whose size
+/// overflows or exceeds the file). Sizes are checked before anything is allocated.
 NpyArray ReadNpy(const std::string& path);
 
 }  // namespace frdp
