@@ -67,8 +67,8 @@ TEST(Npy, ParsesTheHeaderDictLikePython) {
   EXPECT_EQ(h.descr, "<i4");
   EXPECT_TRUE(h.fortran_order);
   EXPECT_EQ(h.shape, (std::vector<std::int64_t>{4, 5}));
-  EXPECT_TRUE(frdp::ParseNpyHeader("{'descr': '<f8', 'fortran_order': False, 'shape': ()}",
-                                   "x.npy").shape.empty());
+  EXPECT_TRUE(frdp::ParseNpyHeader("{'descr': '<f8', 'fortran_order': False, 'shape': ()}", "x.npy")
+                  .shape.empty());
 }
 
 TEST(Npy, MalformedHeadersAreRefusedNamingTheProblem) {
@@ -106,13 +106,14 @@ TEST(Npy, ShapesAreCheckedAgainstTheFileBeforeAllocation) {
   EXPECT_NE(Refusal(WriteRaw(dir, "ovf.npy", h + "(4, 4611686018427387904)}", ""))
                 .find("shape's element count overflows"),
             std::string::npos);
-  EXPECT_NE(Refusal(WriteRaw(dir, "fortran.npy",
-                             "{'descr': '<f8', 'fortran_order': True, 'shape': (1,)}",
-                             std::string(8, '\0')))
-                .find("Fortran-order arrays are not supported"),
-            std::string::npos);
-  EXPECT_NE(Refusal(WriteRaw(dir, "be.npy", "{'descr': '>f8', 'fortran_order': False, "
-                                            "'shape': (1,)}",
+  EXPECT_NE(
+      Refusal(WriteRaw(dir, "fortran.npy", "{'descr': '<f8', 'fortran_order': True, 'shape': (1,)}",
+                       std::string(8, '\0')))
+          .find("Fortran-order arrays are not supported"),
+      std::string::npos);
+  EXPECT_NE(Refusal(WriteRaw(dir, "be.npy",
+                             "{'descr': '>f8', 'fortran_order': False, "
+                             "'shape': (1,)}",
                              std::string(8, '\0')))
                 .find("big endian"),
             std::string::npos);
@@ -125,8 +126,8 @@ TEST(Npy, ShapesAreCheckedAgainstTheFileBeforeAllocation) {
 // tests/npy_corpus.py writes hand-made and mutated files with NumPy's verdict on each.
 TEST(Npy, RefusesEveryFileNumpyRefusesAndReadsTheOthersAlike) {
   const std::string dir = TempDir("corpus");
-  const std::string cmd = std::string(FRDP_PYTHON) + " " + FRDP_SOURCE_DIR +
-                          "/tests/npy_corpus.py " + dir + " 7 400";
+  const std::string cmd =
+      std::string(FRDP_PYTHON) + " " + FRDP_SOURCE_DIR + "/tests/npy_corpus.py " + dir + " 7 400";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << " (needs Debian's python3-numpy)";
   std::ifstream verdicts(dir + "/verdicts.txt");
   std::string line;
@@ -158,9 +159,10 @@ TEST(Npy, RefusesEveryFileNumpyRefusesAndReadsTheOthersAlike) {
   EXPECT_GT(rejected, 100);
   EXPECT_GE(accepted, 12);
   EXPECT_LE(refused_too, accepted / 4) << "frdp refuses too many files NumPy reads";
-  std::printf("corpus: %d refused by NumPy (all refused by frdp), %d read by NumPy (%d of them "
-              "refused by frdp)\n",
-              rejected, accepted, refused_too);
+  std::printf(
+      "corpus: %d refused by NumPy (all refused by frdp), %d read by NumPy (%d of them "
+      "refused by frdp)\n",
+      rejected, accepted, refused_too);
 }
 
 }  // namespace

@@ -62,8 +62,10 @@ std::string EnumChoices() {
   for (std::size_t i = 0; i < std::size(t); ++i) canonical += is_canonical(i);
   for (std::size_t i = 0; i < std::size(t); ++i) {
     if (!is_canonical(i)) continue;
-    if (listed) out += ++listed == canonical ? " or " : ", ";
-    else ++listed;
+    if (listed)
+      out += ++listed == canonical ? " or " : ", ";
+    else
+      ++listed;
     out += t[i].name;
   }
   return out;

@@ -15,8 +15,10 @@ namespace {
 std::string Header(const std::string& descr, const std::vector<std::int64_t>& shape) {
   std::string s = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': (";
   for (size_t i = 0; i < shape.size(); ++i) s += std::to_string(shape[i]) + ", ";
-  if (shape.size() > 1) s.resize(s.size() - 2);  // (n,) keeps its comma
-  else if (shape.size() == 1) s.resize(s.size() - 1);
+  if (shape.size() > 1)
+    s.resize(s.size() - 2);  // (n,) keeps its comma
+  else if (shape.size() == 1)
+    s.resize(s.size() - 1);
   s += "), }";
   // magic(6) + version(2) + len(2) + header + '\n' padded to a multiple of 64.
   const size_t total = 10 + s.size() + 1;
@@ -79,7 +81,10 @@ class HeaderParser {
     SkipSpace();
     if (pos_ != s_.size()) Fail("text after the header's closing brace");
     if (!has_descr || !has_order || !has_shape)
-      Fail(Str("missing key '", !has_descr ? "descr" : !has_order ? "fortran_order" : "shape",
+      Fail(Str("missing key '",
+               !has_descr   ? "descr"
+               : !has_order ? "fortran_order"
+                            : "shape",
                "'"));
     return h;
   }
@@ -89,8 +94,8 @@ class HeaderParser {
     throw UserError(Str(path_, ": malformed .npy header at byte ", pos_, ": ", what));
   }
   void SkipSpace() {
-    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\n' ||
-                                s_[pos_] == '\r'))
+    while (pos_ < s_.size() &&
+           (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\n' || s_[pos_] == '\r'))
       ++pos_;
   }
   bool Peek(char c) {
@@ -121,8 +126,8 @@ class HeaderParser {
     SkipSpace();
     if (s_.substr(pos_, w.size()) != w) return false;
     const std::size_t after = pos_ + w.size();
-    if (after < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[after])) ||
-                              s_[after] == '_'))
+    if (after < s_.size() &&
+        (std::isalnum(static_cast<unsigned char>(s_[after])) || s_[after] == '_'))
       return false;
     pos_ = after;
     return true;
@@ -280,13 +285,20 @@ NpyArray ReadNpy(const std::string& path) {
       for (std::uint64_t i = 0; i < m; ++i) a.data[at + i] = static_cast<double>(buf[i]);
     }
   };
-  if (code == "f8") read_as(double{});
-  else if (code == "f4") read_as(float{});
-  else if (code == "i8") read_as(std::int64_t{});
-  else if (code == "i4") read_as(std::int32_t{});
-  else if (code == "i2") read_as(std::int16_t{});
-  else if (code == "i1") read_as(std::int8_t{});
-  else read_as(std::uint8_t{});  // u1, b1
+  if (code == "f8")
+    read_as(double{});
+  else if (code == "f4")
+    read_as(float{});
+  else if (code == "i8")
+    read_as(std::int64_t{});
+  else if (code == "i4")
+    read_as(std::int32_t{});
+  else if (code == "i2")
+    read_as(std::int16_t{});
+  else if (code == "i1")
+    read_as(std::int8_t{});
+  else
+    read_as(std::uint8_t{});  // u1, b1
   return a;
 }
 

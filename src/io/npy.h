@@ -20,8 +20,8 @@ void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
 
 struct NpyArray {
   std::vector<std::int64_t> shape;
-  std::string descr;          // as in the file, e.g. "<f8"
-  std::vector<double> data;   // converted to double, C order
+  std::string descr;         // as in the file, e.g. "<f8"
+  std::vector<double> data;  // converted to double, C order
   std::int64_t size() const;
 };
 
