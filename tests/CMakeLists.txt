@@ -29,6 +29,7 @@ add_dependencies(test_cli frdp)
 add_frdp_test(test_check SOURCES test_check.cpp LIBS frdp_check nlohmann_json::nlohmann_json)
 add_dependencies(test_check frdp)
 add_frdp_test(test_verify SOURCES test_verify.cpp LIBS frdp_verify frdp_core)
+add_frdp_test(test_witness SOURCES test_witness.cpp LIBS frdp_verify frdp_core)
 add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frdp_core LABELS long)
 add_frdp_test(test_frpi SOURCES test_frpi.cpp ${PROJECT_SOURCE_DIR}/src/cli/problem.cpp
   LIBS frdp_core CLI11::CLI11)

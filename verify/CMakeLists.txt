@@ -10,6 +10,7 @@ add_library(frdp_verify STATIC
   acc_exact.cpp
   exact_tabular.cpp
   run_verify.cpp
+  witness.cpp
 )
 target_include_directories(frdp_verify PUBLIC ${PROJECT_SOURCE_DIR} ${GMP_INCLUDE_DIR})
 target_link_libraries(frdp_verify PUBLIC frdp_core ${GMPXX_LIBRARY} ${GMP_LIBRARY})

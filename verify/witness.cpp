@@ -1,0 +1,216 @@
+#include "verify/witness.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <unordered_map>
+
+#include "common/error.h"
+
+namespace frdp::verify {
+
+std::string WitnessOptions::Invalid() const {
+  if (beam < 1) return Str("witness beam must be >= 1, got ", beam);
+  if (horizon < 1) return Str("witness horizon must be >= 1 step, got ", horizon);
+  if (budget < 1) return Str("witness budget must be >= 1 integration, got ", budget);
+  if (!(explore >= 0 && explore <= 1))
+    return Str("witness exploration share must be in [0, 1], got ", explore);
+  return "";
+}
+
+namespace {
+
+enum class Fate { kGoal, kDropped, kAlive };
+
+// Where a sample lands: out of the box or violating (dropped), in the goal, or alive.
+// Periodic coordinates are wrapped in place.
+Fate Classify(const ContinuousModel& model, const Grid& grid, double* x) {
+  if (grid.OutsideFace(x) >= 0) return Fate::kDropped;
+  grid.Wrap(x);
+  if (model.Violates(x)) return Fate::kDropped;
+  return model.InGoal(x) ? Fate::kGoal : Fate::kAlive;
+}
+
+// The grid cell of a point (its nearest node), the beam's diversity key.
+std::int64_t CellKey(const Grid& grid, const double* x) {
+  std::int64_t key = 0;
+  for (int d = 0; d < grid.dim(); ++d) {
+    const Axis& a = grid.axis(d);
+    const int i =
+        std::clamp(static_cast<int>(std::lround((x[d] - a.lo) / a.spacing())), 0, a.n - 1);
+    key += grid.stride(d) * i;
+  }
+  return key;
+}
+
+}  // namespace
+
+Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const double* F,
+                      const double* x0, const WitnessOptions& o, std::uint64_t seed,
+                      FlowIntegrator& flow) {
+  const int n = grid.dim(), A = model.num_actions();
+  const double dt = model.dt();
+  Witness w;
+  w.x0.assign(x0, x0 + n);
+  std::mt19937_64 rng(seed);
+  // Every state the search keeps, with its parent and the action that led to it, so a
+  // witness is read back from its last state.
+  struct Node {
+    std::int64_t parent;
+    int action;
+  };
+  std::vector<Node> tree = {{-1, -1}};
+  std::vector<double> beam(x0, x0 + n);  // states of the current beam, n each
+  std::vector<std::int64_t> beam_id = {0};
+  struct Candidate {
+    double score;
+    std::int64_t parent;
+    int action;
+    std::size_t at;  // offset of its state in `next`
+  };
+  std::vector<double> next;
+  std::vector<Candidate> cand;
+  std::unordered_map<std::int64_t, std::size_t> best_in_cell;
+  for (int step = 0; step < o.horizon && !beam_id.empty(); ++step) {
+    next.clear();
+    cand.clear();
+    best_in_cell.clear();
+    std::vector<double> x1(n);
+    for (std::size_t b = 0; b < beam_id.size(); ++b) {
+      for (int a = 0; a < A; ++a) {
+        if (w.integrations >= o.budget) break;
+        flow.Step(&beam[b * n], model.actions()[a].data(), dt, x1.data());
+        ++w.integrations;
+        const Fate fate = Classify(model, grid, x1.data());
+        if (fate == Fate::kDropped) continue;
+        if (fate == Fate::kGoal) {
+          w.actions = {a};
+          for (std::int64_t k = beam_id[b]; tree[k].parent >= 0; k = tree[k].parent)
+            w.actions.push_back(tree[k].action);
+          std::reverse(w.actions.begin(), w.actions.end());
+          w.x_goal = x1;
+          w.found = true;
+          return w;
+        }
+        const double score = grid.Interpolate(x1.data(), F);
+        const std::int64_t key = CellKey(grid, x1.data());
+        auto [it, fresh] = best_in_cell.try_emplace(key, cand.size());
+        if (!fresh) {
+          if (cand[it->second].score >= score) continue;
+          Candidate& c = cand[it->second];  // replace the cell's candidate in place
+          c.score = score;
+          c.parent = beam_id[b];
+          c.action = a;
+          std::copy(x1.begin(), x1.end(), next.begin() + c.at);
+          continue;
+        }
+        cand.push_back({score, beam_id[b], a, next.size()});
+        next.insert(next.end(), x1.begin(), x1.end());
+      }
+    }
+    if (w.integrations >= o.budget) break;
+    // The best by F, then a random share of the others.
+    const std::size_t keep = std::min<std::size_t>(o.beam, cand.size());
+    const std::size_t greedy =
+        keep - std::min<std::size_t>(keep, static_cast<std::size_t>(o.explore * o.beam));
+    std::vector<std::size_t> order(cand.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t i, std::size_t j) { return cand[i].score > cand[j].score; });
+    std::shuffle(order.begin() + greedy, order.end(), rng);
+    std::vector<double> kept(keep * n);
+    beam_id.assign(keep, 0);
+    for (std::size_t k = 0; k < keep; ++k) {
+      const Candidate& c = cand[order[k]];
+      std::copy(next.begin() + c.at, next.begin() + c.at + n, kept.begin() + k * n);
+      beam_id[k] = static_cast<std::int64_t>(tree.size());
+      tree.push_back({c.parent, c.action});
+    }
+    beam.swap(kept);
+  }
+  return w;
+}
+
+bool ReplayWitness(const ContinuousModel& model, const Grid& grid, const double* x0,
+                   const std::vector<int>& actions, const IntegratorOptions& integrator,
+                   std::vector<double>* x_end) {
+  const int n = grid.dim();
+  FlowIntegrator flow(model, integrator);
+  std::vector<double> x(x0, x0 + n), x1(n);
+  if (grid.OutsideFace(x.data()) >= 0 || model.Violates(x.data())) return false;
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    if (actions[k] < 0 || actions[k] >= model.num_actions()) return false;
+    flow.Step(x.data(), model.actions()[actions[k]].data(), model.dt(), x1.data());
+    const Fate fate = Classify(model, grid, x1.data());
+    x.swap(x1);
+    if (fate == Fate::kDropped) return false;
+    if (fate == Fate::kGoal) {
+      if (x_end) *x_end = x;
+      return k + 1 == actions.size();
+    }
+  }
+  return false;
+}
+
+nlohmann::json WitnessSearch::ToJson(const std::vector<std::string>& axis_names, int listed) const {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Witness& w : witnesses) {
+    if (!w.found) continue;
+    if (static_cast<int>(list.size()) >= listed) break;
+    nlohmann::json x0, xg;
+    for (std::size_t d = 0; d < axis_names.size(); ++d) {
+      x0[axis_names[d]] = w.x0[d];
+      xg[axis_names[d]] = w.x_goal[d];
+    }
+    list.push_back(
+        {{"x0", x0}, {"steps", w.actions.size()}, {"actions", w.actions}, {"x_goal", xg}});
+  }
+  return {{"starts", witnesses.size()},
+          {"found", found},
+          {"fraction_found", fraction()},
+          {"wilson95", {ci.lo, ci.hi}},
+          {"integrations", integrations},
+          {"seconds", seconds},
+          {"witnesses", list}};
+}
+
+WitnessSearch SearchWitnesses(const ContinuousModel& model, const Grid& grid,
+                              const std::vector<double>& F,
+                              const std::vector<std::vector<double>>& starts,
+                              const WitnessOptions& o) {
+  const std::string invalid = o.Invalid();
+  FRDP_THROW_UNLESS(invalid.empty(), invalid);
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F.size()) >= grid.size(),
+                    "witness search: F does not match the grid");
+  const auto start = std::chrono::steady_clock::now();
+  WitnessSearch s;
+  s.witnesses.resize(starts.size());
+  IntegratorOptions tight = o.integrator;
+  tight.rtol /= 100;
+  tight.atol /= 100;
+  std::int64_t integrations = 0, found = 0;
+#pragma omp parallel reduction(+ : integrations, found)
+  {
+    FlowIntegrator flow(model, o.integrator);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(starts.size()); ++i) {
+      Witness w = SearchWitness(model, grid, F.data(), starts[i].data(), o, o.seed + i, flow);
+      // A witness counts only if a fresh integrator at 100x tighter tolerances reproduces it.
+      if (w.found && !ReplayWitness(model, grid, w.x0.data(), w.actions, tight)) w.found = false;
+      integrations += w.integrations;
+      found += w.found;
+      s.witnesses[i] = std::move(w);
+    }
+  }
+  s.integrations = integrations;
+  s.found = found;
+  s.ci = WilsonInterval(found, static_cast<std::int64_t>(starts.size()));
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+}  // namespace frdp::verify
