@@ -391,6 +391,43 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
   }
 }
 
+// A claimed-infeasible sample is disproved by a safe goal-reaching trajectory: the
+// closed-loop simulation's own, or one the witness search finds from the rest.
+void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
+                     const ClassResult& inf, const VerifyOptions& opt,
+                     const std::vector<std::string>& names, Report& rep, json& summary) {
+  std::vector<std::vector<double>> starts;
+  for (const Trajectory& t : inf.runs)
+    if (t.outcome != Outcome::kGoal) starts.push_back(t.x0);
+  WitnessOptions wo = opt.witness_search;
+  wo.seed = opt.seed;
+  wo.integrator = opt.simulation.integrator;
+  const WitnessSearch ws = SearchWitnesses(model, grid, F, starts, wo);
+  const std::int64_t n = static_cast<std::int64_t>(inf.runs.size());
+  const std::int64_t with = inf.reached + ws.found;
+  const Interval ci = WilsonInterval(with, n);
+  const double fraction = n ? double(with) / double(n) : 0;
+  json d = ws.ToJson(names, opt.simulation.worst);
+  d["samples"] = n;
+  d["by_simulation"] = inf.reached;
+  d["by_search"] = ws.found;
+  d["fraction_with_witness"] = fraction;
+  d["wilson95"] = {ci.lo, ci.hi};
+  d["tolerance"] = opt.max_witness;
+  d["beam"] = wo.beam;
+  d["horizon_steps"] = wo.horizon;
+  d["budget_integrations"] = wo.budget;
+  rep.Add(
+      Make("witness_infeasible", n > 0 && fraction <= opt.max_witness,
+           Str(with, " of ", n, " claimed-infeasible samples (", 100 * fraction,
+               " %, Wilson 95 % [", 100 * ci.lo, ", ", 100 * ci.hi,
+               "]) have a witness: a safe trajectory to the goal (", inf.reached,
+               " from the simulation, ", ws.found, " found by the witness search, beam ", wo.beam,
+               ", ", wo.budget, " integrations per sample); need <= ", 100 * opt.max_witness, " %"),
+           d));
+  summary["witness"] = {{"infeasible_fraction", fraction}, {"seconds", ws.seconds}};
+}
+
 SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
                                   const std::vector<double>& F, double b_s, Report& rep,
                                   json& summary) {
@@ -427,6 +464,7 @@ SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& o
                100 * inf.fraction(), " %, Wilson 95 % [", 100 * inf.ci.lo, ", ", 100 * inf.ci.hi,
                "]) nevertheless reach the goal; need <= ", 100 * (1 - opt.min_success), " %"),
            d2));
+  if (opt.witness) VerifyWitnesses(*cm, *in.grid, F, inf, opt, names, rep, summary);
   json d3 = s.boundary.ToJson(names, so.worst, true);
   std::int64_t agree = 0, pos = 0, pos_ok = 0;
   for (const Trajectory& t : s.boundary.runs) {

@@ -22,6 +22,10 @@
 //   simulation_*        continuous models: closed-loop SUNDIALS simulation (simulate.h):
 //                       claimed FR reach the goal ≥ min_success; claimed infeasible reach
 //                       it ≤ 1 - min_success; the boundary band is reported.
+//   witness_infeasible  continuous models: claimed-infeasible samples with a witness (a
+//                       safe goal-reaching trajectory of the sampled-time system: the
+//                       simulation's own, or one found by the witness search, witness.h)
+//                       ≤ max_witness.
 //   acc_braking         ACC: grid FR region vs the discrete-time braking condition; every
 //                       disagreeing node within band_cells cells of the exact boundary.
 //   acc_level_sets      ACC: {F ≥ γ^N} vs exact minimum step counts (acc_exact.h); the grid
@@ -39,6 +43,7 @@
 #include "model/model.h"
 #include "verify/simulate.h"
 #include "verify/verify.h"
+#include "verify/witness.h"
 
 namespace frdp::verify {
 
@@ -51,6 +56,9 @@ struct VerifyOptions {
   IntervalOptions intervals;
   bool simulate = true;
   SimulationOptions simulation;
+  bool witness = true;        // search witnesses from the claimed-infeasible samples
+  double max_witness = 0.05;  // fraction of them that may have one
+  WitnessOptions witness_search;
   std::uint64_t seed = 1;
   bool progress = true;
 };
