@@ -214,6 +214,10 @@ NpyArray ReadNpy(const std::string& path) {
   FRDP_THROW_UNLESS(in.good(), Str(path, ": cannot open file"));
   const std::uint64_t file_size = static_cast<std::uint64_t>(in.tellg());
   in.seekg(0);
+  return ReadNpy(in, file_size, path);
+}
+
+NpyArray ReadNpy(std::istream& in, std::uint64_t file_size, const std::string& path) {
   char magic[8] = {};
   in.read(magic, 8);
   FRDP_THROW_UNLESS(in.gcount() == 8 && std::memcmp(magic, "\x93NUMPY", 6) == 0,

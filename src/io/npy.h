@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,5 +45,7 @@ NpyHeader ParseNpyHeader(std::string_view text, const std::string& path);
 /// malformed header, Fortran order, big endian, unsupported dtype, a shape whose size
 /// overflows or exceeds the file). Sizes are checked before anything is allocated.
 NpyArray ReadNpy(const std::string& path);
+/// The same from a stream of `size` bytes; `path` names it in messages.
+NpyArray ReadNpy(std::istream& in, std::uint64_t size, const std::string& path);
 
 }  // namespace frdp
