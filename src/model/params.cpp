@@ -188,7 +188,9 @@ void ParamSet::SetFromToml(const toml::table& table, const std::string& where) {
 
 void ParamSet::SetFromJson(const nlohmann::json& object, const std::string& where) {
   FRDP_THROW_UNLESS(object.is_object(), Str(where, ": parameters must be an object"));
-  for (const auto& [name, v] : object.items()) {
+  for (const auto& item : object.items()) {
+    const std::string name = item.key();  // a named variable: lambdas may not capture bindings
+    const nlohmann::json& v = item.value();
     Param& p = Find(name);
     const auto bad = [&]() {
       return UserError(Str(where, ": parameter '", name, "' expects a ", TypeName(p.value)));
