@@ -12,31 +12,6 @@
 namespace frdp::plots {
 namespace {
 
-int AxisIndex(const Grid& g, const std::string& name) {
-  std::string known;
-  for (int d = 0; d < g.dim(); ++d) {
-    if (g.axis(d).name == name) return d;
-    known += (d ? ", " : "") + g.axis(d).name;
-  }
-  throw UserError(Str("unknown axis '", name, "' (axes: ", known, ")"));
-}
-
-int NearestNode(const Axis& a, double v) {
-  const double t = (v - a.lo) / a.spacing();
-  return std::clamp(static_cast<int>(std::lround(t)), 0, a.n - 1);
-}
-
-// Node index on each hidden axis for a slice.
-std::vector<int> SliceNodes(const Grid& g, const SliceSpec& s) {
-  std::vector<int> node(g.dim(), 0);
-  for (int d = 0; d < g.dim(); ++d) {
-    const Axis& a = g.axis(d);
-    node[d] = (a.lo <= 0 && 0 <= a.hi) ? NearestNode(a, 0.0) : a.n / 2;
-  }
-  for (const auto& [name, v] : s.fixed) node[AxisIndex(g, name)] = NearestNode(g.axis(AxisIndex(g, name)), v);
-  return node;
-}
-
 std::string Fmt(double v) {
   std::ostringstream os;
   os.precision(4);
@@ -46,42 +21,10 @@ std::string Fmt(double v) {
 
 }  // namespace
 
-SliceSpec ParseSlice(const Grid& grid, const std::vector<std::string>& fixed,
-                     const std::string& axes, bool project_max) {
-  SliceSpec s;
-  s.project_max = project_max;
-  FRDP_THROW_UNLESS(grid.dim() >= 2, Str("grid '", grid.name(), "' has fewer than 2 axes"));
-  if (!axes.empty()) {
-    const auto comma = axes.find(',');
-    FRDP_THROW_UNLESS(comma != std::string::npos, Str("--axes expects two names a,b, got '", axes, "'"));
-    s.x_axis = AxisIndex(grid, axes.substr(0, comma));
-    s.y_axis = AxisIndex(grid, axes.substr(comma + 1));
-    FRDP_THROW_UNLESS(s.x_axis != s.y_axis, Str("--axes names the same axis twice: '", axes, "'"));
-  }
-  for (const std::string& item : fixed) {
-    const auto eq = item.find('=');
-    FRDP_THROW_UNLESS(eq != std::string::npos, Str("--slice expects axis=value, got '", item, "'"));
-    const std::string name = item.substr(0, eq);
-    const int d = AxisIndex(grid, name);
-    FRDP_THROW_UNLESS(d != s.x_axis && d != s.y_axis,
-                      Str("--slice fixes '", name, "', which is a drawn axis"));
-    char* end = nullptr;
-    const std::string num = item.substr(eq + 1);
-    const double v = std::strtod(num.c_str(), &end);
-    FRDP_THROW_UNLESS(!num.empty() && end == num.c_str() + num.size() && std::isfinite(v),
-                      Str("--slice value for '", name, "' is not a number: '", num, "'"));
-    const Axis& a = grid.axis(d);
-    FRDP_THROW_UNLESS(a.lo <= v && v <= a.hi, Str("--slice ", name, "=", v, " is outside [", a.lo,
-                                                  ", ", a.hi, "]"));
-    s.fixed.emplace_back(name, v);
-  }
-  return s;
-}
-
-Field2D SliceField(const Grid& g, const std::vector<double>& values, const SliceSpec& s,
-                   std::string* description) {
-  const Axis& ax = g.axis(s.x_axis);
-  const Axis& ay = g.axis(s.y_axis);
+Field2D SliceField(const Grid& g, const std::vector<double>& values, const Slice& s,
+                   bool project_max, std::string* description) {
+  const Axis& ax = g.axis(s.ax);
+  const Axis& ay = g.axis(s.ay);
   Field2D f;
   f.x_name = ax.name;
   f.x_unit = ax.unit;
@@ -95,27 +38,27 @@ Field2D SliceField(const Grid& g, const std::vector<double>& values, const Slice
   f.ny = ay.n;
   f.v.assign(static_cast<size_t>(ax.n) * ay.n, -std::numeric_limits<double>::infinity());
   std::string desc;
-  if (!s.project_max) {
-    std::vector<int> node = SliceNodes(g, s);
+  if (!project_max) {
+    std::vector<int> node = s.fixed;
     for (int d = 0; d < g.dim(); ++d) {
-      if (d == s.x_axis || d == s.y_axis) continue;
+      if (d == s.ax || d == s.ay) continue;
       desc += (desc.empty() ? "" : ", ") + g.axis(d).name + " = " + Fmt(g.axis(d).node(node[d]));
     }
     for (int i = 0; i < ax.n; ++i)
       for (int j = 0; j < ay.n; ++j) {
-        node[s.x_axis] = i;
-        node[s.y_axis] = j;
+        node[s.ax] = i;
+        node[s.ay] = j;
         f.v[static_cast<size_t>(i) * ay.n + j] = values[g.Index(node.data())];
       }
   } else {
     std::vector<int> multi(g.dim());
     for (std::int64_t k = 0; k < g.size(); ++k) {
       g.Multi(k, multi.data());
-      double& cell = f.v[static_cast<size_t>(multi[s.x_axis]) * ay.n + multi[s.y_axis]];
+      double& cell = f.v[static_cast<size_t>(multi[s.ax]) * ay.n + multi[s.ay]];
       cell = std::max(cell, values[k]);
     }
     for (int d = 0; d < g.dim(); ++d)
-      if (d != s.x_axis && d != s.y_axis) desc += (desc.empty() ? "" : ", ") + g.axis(d).name;
+      if (d != s.ax && d != s.ay) desc += (desc.empty() ? "" : ", ") + g.axis(d).name;
     desc = "max over " + desc;
   }
   if (description) *description = desc;
@@ -124,7 +67,7 @@ Field2D SliceField(const Grid& g, const std::vector<double>& values, const Slice
 
 std::string FHeatmapSvg(const FHeatmapInput& in) {
   std::string slice_desc;
-  const Field2D f = SliceField(in.grid, in.F, in.slice, &slice_desc);
+  const Field2D f = SliceField(in.grid, in.F, in.slice, in.project_max, &slice_desc);
   HeatmapOptions opt;
   opt.title = in.title;
   opt.subtitle = slice_desc.empty() ? Str("grid ", in.grid.name(), ", ", in.grid.size(), " nodes")
@@ -138,16 +81,16 @@ std::string FHeatmapSvg(const FHeatmapInput& in) {
   for (size_t k = 0; k < in.levels.size(); ++k) {
     const double L = in.levels[k];
     const double N = std::log(L) / std::log(gamma);
-    opt.contours.push_back({L, Str("F = ", Fmt(L), " (", static_cast<int>(std::floor(N)), "-step FR)"),
+    opt.contours.push_back({L,
+                            Str("F = ", Fmt(L), " (", static_cast<int>(std::floor(N)), "-step FR)"),
                             colors[k % 4], true, 1.2, 0.0, false});
   }
   if (const auto* c = dynamic_cast<const ContinuousModel*>(&in.model)) {
     // Constraint lines and goal outline on a fine raster of the slice (exact functions, not
     // node values), other coordinates fixed as in the slice.
     const int R = 400;
-    std::vector<int> node = SliceNodes(in.grid, in.slice);
     std::vector<double> x(in.grid.dim());
-    for (int d = 0; d < in.grid.dim(); ++d) x[d] = in.grid.axis(d).node(node[d]);
+    for (int d = 0; d < in.grid.dim(); ++d) x[d] = in.grid.axis(d).node(in.slice.fixed[d]);
     const std::vector<std::string> names = c->constraint_names();
     std::vector<double> h(c->num_constraints());
     std::vector<Field2D> hf(c->num_constraints());
@@ -162,8 +105,8 @@ std::string FHeatmapSvg(const FHeatmapInput& in) {
     setup(gf);
     for (int i = 0; i < R; ++i)
       for (int j = 0; j < R; ++j) {
-        x[in.slice.x_axis] = f.x_lo + (f.x_hi - f.x_lo) * i / (R - 1);
-        x[in.slice.y_axis] = f.y_lo + (f.y_hi - f.y_lo) * j / (R - 1);
+        x[in.slice.ax] = f.x_lo + (f.x_hi - f.x_lo) * i / (R - 1);
+        x[in.slice.ay] = f.y_lo + (f.y_hi - f.y_lo) * j / (R - 1);
         c->Constraints(x.data(), h.data());
         for (int k = 0; k < c->num_constraints(); ++k) hf[k].v[size_t(i) * R + j] = -h[k];
         gf.v[size_t(i) * R + j] = c->InGoal(x.data()) ? 1.0 : -1.0;
@@ -174,8 +117,7 @@ std::string FHeatmapSvg(const FHeatmapInput& in) {
       opt.overlays.push_back({"constraint " + names[k], lines, "#000000", true, false, 0.0, 1.4});
     }
     auto goal = RegionBoundaries(SuperlevelRegions(gf, 0.0, false));
-    if (!goal.empty())
-      opt.overlays.push_back({"goal", goal, "#00a651", false, true, 0.35, 1.6});
+    if (!goal.empty()) opt.overlays.push_back({"goal", goal, "#00a651", false, true, 0.35, 1.6});
   }
   return HeatmapFigure(f, opt);
 }
@@ -207,12 +149,12 @@ std::string MapSvg(const TabularModel& model, const std::vector<double>& F,
   return FrozenLakeFigure(map, v, a, opt);
 }
 
-std::string SnapshotsSvg(const Grid& grid, const SliceSpec& slice,
+std::string SnapshotsSvg(const Grid& grid, const Slice& slice, bool project_max,
                          const std::vector<std::vector<RegionSnapshot>>& rows,
                          const std::vector<double>& reference, const std::string& reference_label,
                          const std::string& title) {
   std::string desc;
-  const Field2D ref = SliceField(grid, reference, slice, &desc);
+  const Field2D ref = SliceField(grid, reference, slice, project_max, &desc);
   std::vector<Panel> panels;
   int columns = 1;
   for (const auto& row : rows) columns = std::max(columns, static_cast<int>(row.size()));
@@ -221,9 +163,9 @@ std::string SnapshotsSvg(const Grid& grid, const SliceSpec& slice,
       Panel p;
       if (k < static_cast<int>(row.size())) {
         p.title = row[k].title;
-        PanelLayer region{SliceField(grid, row[k].region, slice, nullptr), {}};
-        region.levels.push_back({0.5, k == 0 ? "region of the snapshot" : "", "#b2182b", false,
-                                 1.4, 0.45, true});
+        PanelLayer region{SliceField(grid, row[k].region, slice, project_max, nullptr), {}};
+        region.levels.push_back(
+            {0.5, k == 0 ? "region of the snapshot" : "", "#b2182b", false, 1.4, 0.45, true});
         p.layers.push_back(region);
         PanelLayer r{ref, {}};
         r.levels.push_back({0.5, k == 0 ? reference_label : "", "#111111", true, 1.4, 0.0, true});

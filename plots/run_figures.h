@@ -2,9 +2,9 @@
 // of a higher-dimensional one, with the zero-level boundaries, the γ^N level curves, the
 // constraint lines and the goal outline; convergence curves; the FrozenLake map figure.
 //
-//   SliceSpec s;                       // default: axes 0 and 1, others at the node nearest 0
-//   Field2D f = SliceField(grid, F, s, &description);
-//   std::string svg = FHeatmapSvg({model, grid, F, bound, levels, s, title});
+//   Slice s = ParseSlice(grid, "theta=0.1");   // grid/slice.h
+//   Field2D f = SliceField(grid, F, s, false, &description);
+//   std::string svg = FHeatmapSvg({model, grid, F, bound, levels, s, false, title});
 #pragma once
 
 #include <string>
@@ -12,28 +12,17 @@
 #include <vector>
 
 #include "grid/grid.h"
+#include "grid/slice.h"
 #include "model/model.h"
 #include "plots/field.h"
 
 namespace frdp::plots {
 
-struct SliceSpec {
-  int x_axis = 0;  // grid axis drawn horizontally
-  int y_axis = 1;  // grid axis drawn vertically
-  /// Values of the other axes ("theta" → 0.05), snapped to the nearest node; axes not named
-  /// sit at the node nearest 0 (or the middle node when 0 is outside the box).
-  std::vector<std::pair<std::string, double>> fixed;
-  bool project_max = false;  // max over the hidden axes instead of a slice
-};
-
-/// Parses "--slice name=value" items and "--axes a,b" against the grid; throws UserError.
-SliceSpec ParseSlice(const Grid& grid, const std::vector<std::string>& fixed,
-                     const std::string& axes, bool project_max);
-
-/// The 2-D field of node values on the slice (or projection) and, in *description, what was
+/// The 2-D field of node values on the slice's free axes: the slice itself, or with
+/// `project_max` the max over every other axis; *description (optional) receives what was
 /// fixed ("xdot = 0, zdot = 0, ..." or "max over xdot, zdot, ...").
-Field2D SliceField(const Grid& grid, const std::vector<double>& values, const SliceSpec& slice,
-                   std::string* description);
+Field2D SliceField(const Grid& grid, const std::vector<double>& values, const Slice& slice,
+                   bool project_max, std::string* description);
 
 struct FHeatmapInput {
   const Model& model;
@@ -41,7 +30,8 @@ struct FHeatmapInput {
   const std::vector<double>& F;  // at least grid.size() values
   double bound;                  // certified error: zero tolerance of the region boundaries
   std::vector<double> levels;    // γ^N levels drawn as labelled curves
-  SliceSpec slice;
+  Slice slice;
+  bool project_max;  // max over the hidden axes instead of the slice
   std::string title;
 };
 
@@ -66,7 +56,7 @@ struct RegionSnapshot {
 /// Small multiples of region snapshots (the paper's Figs. 7–8, exact): one panel per
 /// snapshot, its region filled, with the reference region (e.g. F* > bound) drawn dashed in
 /// every panel. Rows are the snapshot lists given (e.g. FRPI iterations, FPI sweeps).
-std::string SnapshotsSvg(const Grid& grid, const SliceSpec& slice,
+std::string SnapshotsSvg(const Grid& grid, const Slice& slice, bool project_max,
                          const std::vector<std::vector<RegionSnapshot>>& rows,
                          const std::vector<double>& reference, const std::string& reference_label,
                          const std::string& title);

@@ -5,6 +5,7 @@ add_library(frdp_core STATIC
   common/memory.cpp
   common/progress.cpp
   grid/grid.cpp
+  grid/slice.cpp
   model/params.cpp
   model/model.cpp
   model/grid_spec.cpp

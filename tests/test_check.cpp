@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "check/check.h"
-#include "common/error.h"
 #include "cli_util.h"
+#include "common/error.h"
 #include "io/npy.h"
 
 namespace fs = std::filesystem;
@@ -288,23 +288,23 @@ TEST_F(Check, FrozenLakeTableChecksAgainstTheExactFWithAReport) {
   EXPECT_EQ(sure.code, 0) << sure.output;
 }
 
-TEST_F(Check, SlicesFixTheOtherAxesAtNodesDefaultingToTheMiddleNode) {
+TEST_F(Check, SlicesFixTheOtherAxesAtNodesDefaultingToTheNodeNearestZero) {
   const frdp::Grid g({{"x", "m", -1, 1, 21}, {"z", "m", -1, 1, 11}, {"th", "rad", 0, 1, 5}});
-  const auto def = frdp::check::ParseSlices({}, g);
+  const auto def = frdp::ParseSlices(g, {});
   ASSERT_EQ(def.size(), 1u);
   EXPECT_EQ(def[0].ax, 0);
   EXPECT_EQ(def[0].ay, 1);
-  EXPECT_EQ(def[0].fixed[2], 2);  // middle node of 5
-  const auto two = frdp::check::ParseSlices({"th=0.8", "x=0.04"}, g);
+  EXPECT_EQ(def[0].fixed[2], 0);  // th = 0 is the node nearest 0 (not the middle node, 2)
+  const auto two = frdp::ParseSlices(g, {"th=0.8", "x=0.04"});
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two[0].fixed[2], 3);  // nearest node to 0.8 is 0.75
   EXPECT_EQ(two[1].ax, 1);
   EXPECT_EQ(two[1].ay, 2);
   EXPECT_EQ(two[1].fixed[0], 10);  // x = 0 is nearest to 0.04
   EXPECT_EQ(two[1].Describe(g), "z x th at x=0");
-  EXPECT_THROW(frdp::check::ParseSlices({"th=2"}, g), frdp::UserError);
-  EXPECT_THROW(frdp::check::ParseSlices({"y=0"}, g), frdp::UserError);
-  EXPECT_THROW(frdp::check::ParseSlices({"x=0,z=0"}, g), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSlices(g, {"th=2"}), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSlices(g, {"y=0"}), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSlices(g, {"x=0,z=0"}), frdp::UserError);
 }
 
 TEST_F(Check, EmptyRegionsFollowTheDocumentedConventions) {

@@ -400,82 +400,6 @@ Counts ComparePoints(const Truth& truth, const LearnedPoints& points, const Lear
 // ---------------------------------------------------------------------------------------------
 // Slices and boundaries.
 
-std::string Slice::Describe(const Grid& g) const {
-  std::string s = g.axis(ax).name + " x " + g.axis(ay).name;
-  std::string at;
-  for (int d = 0; d < g.dim(); ++d)
-    if (d != ax && d != ay)
-      at += Str(at.empty() ? " at " : ", ", g.axis(d).name, "=", Short(g.axis(d).node(fixed[d])));
-  return s + at;
-}
-
-nlohmann::json Slice::ToJson(const Grid& g) const {
-  nlohmann::json fx = nlohmann::json::object();
-  for (int d = 0; d < g.dim(); ++d)
-    if (d != ax && d != ay)
-      fx[g.axis(d).name] = {{"node", fixed[d]}, {"value", g.axis(d).node(fixed[d])}};
-  return {{"axes", {g.axis(ax).name, g.axis(ay).name}}, {"fixed", fx}, {"name", Describe(g)}};
-}
-
-std::vector<Slice> ParseSlices(const std::vector<std::string>& specs, const Grid& g) {
-  const int n = g.dim();
-  FRDP_THROW_UNLESS(n >= 2, Str("a 1-D grid has no 2-D slice"));
-  auto make = [&](const std::vector<int>& given) {  // node per axis, -1 = not given
-    Slice s;
-    s.fixed.assign(n, 0);
-    std::vector<int> free;
-    for (int d = 0; d < n; ++d) {
-      if (given[d] >= 0) {
-        s.fixed[d] = given[d];
-      } else if (free.size() < 2) {
-        free.push_back(d);
-      } else {
-        s.fixed[d] = g.axis(d).n / 2;
-      }
-    }
-    FRDP_THROW_UNLESS(free.size() == 2,
-                      Str("--slice fixes ", n - static_cast<int>(free.size()), " of the ", n,
-                          " axes; a 2-D slice needs two axes left free"));
-    s.ax = free[0];
-    s.ay = free[1];
-    return s;
-  };
-  if (specs.empty()) return {make(std::vector<int>(n, -1))};
-  std::vector<Slice> out;
-  for (const std::string& spec : specs) {
-    std::vector<int> given(n, -1);
-    std::istringstream in(spec);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-      const size_t eq = item.find('=');
-      FRDP_THROW_UNLESS(eq != std::string::npos,
-                        Str("--slice '", spec, "': '", item, "' is not axis=value"));
-      const std::string name = Trim(item.substr(0, eq));
-      int d = 0;
-      while (d < n && g.axis(d).name != name) ++d;
-      std::string names;
-      for (const Axis& a : g.axes()) names += (names.empty() ? "" : ", ") + a.name;
-      FRDP_THROW_UNLESS(d < n,
-                        Str("--slice '", spec, "': no axis '", name, "' (axes: ", names, ")"));
-      const auto v = ParseNumber(item.substr(eq + 1));
-      FRDP_THROW_UNLESS(v && std::isfinite(*v),
-                        Str("--slice '", spec, "': '", item.substr(eq + 1), "' is not a number"));
-      const Axis& a = g.axis(d);
-      double x = *v;
-      if (a.periodic)
-        x = a.lo + std::fmod(std::fmod(x - a.lo, a.hi - a.lo) + (a.hi - a.lo), a.hi - a.lo);
-      FRDP_THROW_UNLESS(a.periodic || (x >= a.lo && x <= a.hi),
-                        Str("--slice '", spec, "': ", name, " = ", Short(x), " is outside [",
-                            Short(a.lo), ", ", Short(a.hi), "]"));
-      int i = static_cast<int>(std::lround((x - a.lo) / a.spacing()));
-      i = a.periodic ? i % a.n : std::clamp(i, 0, a.n - 1);
-      given[d] = i;
-    }
-    out.push_back(make(given));
-  }
-  return out;
-}
-
 namespace {
 
 // A field whose 0-level curve bounds exactly the nodes marked inside: where the sign of φ
@@ -535,7 +459,13 @@ SliceResult CompareSlice(const Truth& truth, const std::vector<double>& learned,
 }
 
 nlohmann::json SliceResult::ToJson(const Grid& g) const {
-  nlohmann::json j = slice.ToJson(g);
+  nlohmann::json fx = nlohmann::json::object();
+  for (int d = 0; d < g.dim(); ++d)
+    if (d != slice.ax && d != slice.ay)
+      fx[g.axis(d).name] = {{"node", slice.fixed[d]}, {"value", g.axis(d).node(slice.fixed[d])}};
+  nlohmann::json j = {{"axes", {g.axis(slice.ax).name, g.axis(slice.ay).name}},
+                      {"fixed", fx},
+                      {"name", slice.Describe(g)}};
   size_t tp = 0, lp = 0;
   for (const auto& c : truth_curves) tp += c.size();
   for (const auto& c : learned_curves) lp += c.size();

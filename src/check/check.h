@@ -29,6 +29,7 @@
 
 #include "common/enum_names.h"
 #include "grid/grid.h"
+#include "grid/slice.h"
 #include "plots/field.h"
 
 namespace frdp {
@@ -144,20 +145,8 @@ Counts CompareNodes(const Truth& truth, const std::vector<double>& learned, cons
 /// interpolant of values within b of F* is within b of the interpolant of F*).
 Counts ComparePoints(const Truth& truth, const LearnedPoints& points, const LearnedRule& rule);
 
-/// A 2-D slice: two free axes, every other axis fixed at a node.
-struct Slice {
-  int ax = 0, ay = 1;                         // free axes, ax < ay
-  std::vector<int> fixed;                     // node index per axis (ignored for ax, ay)
-  std::string Describe(const Grid& g) const;  // "ds x dv" or "x x z at xdot=0, ..."
-  nlohmann::json ToJson(const Grid& g) const;
-};
-/// Slices from `--slice` specs, each "axis=value[,axis=value...]": the named axes are fixed
-/// at the node nearest to value (which must lie in the box), the first two unnamed axes are
-/// free, the rest sit at their middle node (n/2). No spec: one slice with the first two
-/// axes free (a 2-D grid's slice is the whole grid).
-std::vector<Slice> ParseSlices(const std::vector<std::string>& specs, const Grid& g);
-
-/// The boundaries of both regions on one slice and their Hausdorff distance.
+/// The boundaries of both regions on one slice (grid/slice.h; `frdp check --slice` specs
+/// parse with ParseSlices) and their Hausdorff distance.
 struct SliceResult {
   Slice slice;
   plots::Field2D truth_field, learned_field;  // sign-corrected fields whose 0-level curves

@@ -1,15 +1,14 @@
-# The frdp command line: one file per subcommand group.
+# The frdp command line: one file per subcommand group; the pipelines are in frdp_analysis.
 add_executable(frdp
   main.cpp
-  problem.cpp
+  problem_options.cpp
   cmd_solve.cpp
   cmd_list.cpp
   cmd_plot.cpp
   cmd_check.cpp
   cmd_verify.cpp
-  figures.cpp
   cmd_frpi.cpp
 )
 target_include_directories(frdp PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(frdp PRIVATE frdp_core frdp_plots frdp_check frdp_verify CLI11::CLI11)
+target_link_libraries(frdp PRIVATE frdp_analysis CLI11::CLI11)
 set_target_properties(frdp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,249 +1,44 @@
 // frdp check: regression-check a learned region against a run's ground truth (SPEC §5).
-// Metrics and conventions are defined in check/check.h; docs/check.md walks through a use.
+// The pipeline is analysis/check_run.h; metrics and conventions are defined in check/check.h.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <limits>
 #include <memory>
-#include <optional>
 
-#include "check/check.h"
+#include "analysis/check_run.h"
 #include "cli/commands.h"
-#include "cli/problem.h"
-#include "common/error.h"
-#include "io/npy.h"
+#include "io/run_dir.h"
 
 namespace frdp::cli {
 namespace {
-namespace fs = std::filesystem;
 
 struct CheckArgs {
-  std::string truth, learned, learned_grid, truth_array = "F", value_column;
-  std::string convention = "fr", truth_set = "fr";
-  double level = 0;
-  std::vector<std::string> slices;
-  std::optional<double> min_iou, max_unsafe, max_missed, max_hausdorff;
-  std::string report, figure;
+  analysis::CheckRunOptions run;
   bool quiet = false;
 };
 
-// The truth: the run's F array (F, or F_sure / F_expected of a tabular run) with the
-// certified bound of the solve that produced it as the zero tolerance.
-check::Truth LoadTruth(const CheckArgs& a, Problem* problem) {
-  nlohmann::json j;
-  *problem = LoadRunProblem(a.truth, &j);
-  const std::string rj = (fs::path(a.truth) / "result.json").string();
-  check::Truth t;
-  t.grid = problem->grid;
-  t.tabular = problem->tabular() != nullptr;
-  t.set = ParseEnum<check::TruthSet>(a.truth_set);
-  std::string known;
-  if (j.contains("arrays") && j["arrays"].is_object())
-    for (const auto& [k, v] : j["arrays"].items())
-      if (k.rfind("F", 0) == 0) known += (known.empty() ? "" : ", ") + k;
-  FRDP_THROW_UNLESS(a.truth_array.rfind("F", 0) == 0 && j.contains("arrays") &&
-                        j["arrays"].contains(a.truth_array),
-                    Str(rj, ": no array '", a.truth_array,
-                        "' (F arrays of this run: ", known.empty() ? "none" : known, ")"));
-  const std::string suffix = a.truth_array.substr(1);  // "" or "_sure" / "_expected"
-  try {
-    const std::string file = j["arrays"][a.truth_array].at("file").get<std::string>();
-    const nlohmann::json& sets =
-        suffix.empty() ? j.at("sets") : j.at("semantics" + suffix).at("sets");
-    t.zero_tol = sets.at("zero_tol").get<double>();
-    const std::string path = (fs::path(a.truth) / file).string();
-    NpyArray F = ReadNpy(path);
-    const auto shape = NodeShape(t.grid);
-    FRDP_THROW_UNLESS(F.shape == shape, Str(path, ": shape does not match the grid axes of ", rj));
-    for (double v : F.data)
-      FRDP_THROW_UNLESS(std::isfinite(v), Str(path, ": non-finite F value: not a frdp result"));
-    t.F = std::move(F.data);
-  } catch (const nlohmann::json::exception& e) {
-    throw UserError(Str(rj, ": not a frdp result (", e.what(), ")"));
-  }
-  FRDP_THROW_UNLESS(std::isfinite(t.zero_tol) && t.zero_tol >= 0,
-                    Str(rj, ": zero_tol ", t.zero_tol, " is not a certified bound"));
-  return t;
-}
-
-// A parent directory that exists, so a write after the computation cannot fail on it.
-void RequireWritable(const std::string& path, const char* option) {
-  if (path.empty()) return;
-  const fs::path parent = fs::absolute(path).parent_path();
-  FRDP_THROW_UNLESS(fs::is_directory(parent),
-                    Str(option, " '", path, "': directory '", parent.string(), "' does not exist"));
-  FRDP_THROW_UNLESS(!fs::is_directory(path), Str(option, " '", path, "' is a directory"));
-}
-
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
 int RunCheck(const CheckArgs& a) {
-  // Everything is validated and computed first; the report and figure are written last.
-  const check::LearnedRule rule{ParseEnum<check::Convention>(a.convention), a.level};
-  FRDP_THROW_UNLESS(std::isfinite(a.level), Str("--level ", a.level, " is not finite"));
-  for (auto [v, name] : {std::pair{a.min_iou, "--min-iou"}, std::pair{a.max_unsafe, "--max-unsafe"},
-                         std::pair{a.max_missed, "--max-missed"}})
-    FRDP_THROW_UNLESS(!v || (*v >= 0 && *v <= 1),
-                      Str(name, " ", v.value_or(0), " is not a fraction in [0, 1]"));
-  FRDP_THROW_UNLESS(!a.max_hausdorff || *a.max_hausdorff >= 0,
-                    Str("--max-hausdorff ", a.max_hausdorff.value_or(0), " is negative"));
-  RequireWritable(a.report, "--report");
-  RequireWritable(a.figure, "--figure");
-  FRDP_THROW_UNLESS(a.report.empty() || a.report != a.figure,
-                    Str("--report and --figure name the same file '", a.report, "'"));
-
-  Problem problem;
-  const check::Truth truth = LoadTruth(a, &problem);
-  const bool csv = fs::path(a.learned).extension() == ".csv";
-
-  check::Counts counts;
-  std::vector<check::SliceResult> slices;
-  nlohmann::json learned_info;
-  if (csv) {
-    FRDP_THROW_UNLESS(a.learned_grid.empty(),
-                      Str(a.learned,
-                          ": a CSV of points carries its own coordinates; drop "
-                          "--learned-grid"));
-    const check::LearnedPoints pts = check::LoadLearnedCsv(a.learned, truth, a.value_column);
-    const char* gridded_only = !a.slices.empty()             ? "--slice"
-                               : a.max_hausdorff.has_value() ? "--max-hausdorff"
-                               : !a.figure.empty()           ? "--figure"
-                                                             : nullptr;
-    FRDP_THROW_UNLESS(!gridded_only,
-                      Str(a.learned, ": ", gridded_only,
-                          " needs a gridded learned input (boundary contours do not exist for "
-                          "scattered points)"));
-    counts = check::ComparePoints(truth, pts, rule);
-    learned_info = pts.info;
-  } else {
-    FRDP_THROW_UNLESS(a.value_column.empty(), "--value-column applies to CSV input only");
-    const std::vector<check::Slice> specs = check::ParseSlices(a.slices, truth.grid);
-    const check::LearnedField field =
-        a.learned_grid.empty()
-            ? check::LoadLearnedOnTruthGrid(a.learned, truth)
-            : check::LoadLearnedResampled(
-                  a.learned, check::LoadLearnedGrid(a.learned_grid, *problem.model, truth.grid),
-                  truth);
-    counts = check::CompareNodes(truth, field.values, rule);
-    for (const check::Slice& s : specs)
-      slices.push_back(check::CompareSlice(truth, field.values, rule, s));
-    learned_info = field.info;
-  }
-  learned_info["convention"] = a.convention;
-  learned_info["level"] = a.level;
-  learned_info["region"] = rule.Describe();
-
-  // Metrics and verdict.
-  double hausdorff = 0;
-  for (const auto& s : slices) hausdorff = std::max(hausdorff, s.hausdorff);
-  const double iou = counts.Iou(), unsafe = counts.UnsafeInclusion(),
-               missed = counts.MissedFraction();
-  nlohmann::json checks = nlohmann::json::array();
-  bool pass = true;
-  auto check = [&](const char* metric, double value, const std::optional<double>& thr,
-                   bool at_least) {
-    if (!thr) return;
-    const bool ok = at_least ? value >= *thr : value <= *thr;  // inf fails a maximum
-    pass = pass && ok;
-    checks.push_back({{"metric", metric},
-                      {"value", Finite(value)},
-                      {"op", at_least ? ">=" : "<="},
-                      {"threshold", *thr},
-                      {"pass", ok}});
-  };
-  check("iou", iou, a.min_iou, true);
-  check("unsafe_inclusion", unsafe, a.max_unsafe, false);
-  check("missed_fraction", missed, a.max_missed, false);
-  if (!csv) check("hausdorff", hausdorff, a.max_hausdorff, false);
-
-  const double cell = truth.tabular ? 1.0 : truth.grid.cell_volume();
-  const char* unit = csv ? "points" : "nodes";
-  nlohmann::json counts_j = {{"unit", unit},
-                             {"total", counts.total},
-                             {"truth_region", counts.truth},
-                             {"truth_infeasible", counts.infeasible},
-                             {"learned_region", counts.learned},
-                             {"intersection", counts.intersection},
-                             {"union", counts.unite},
-                             {"unsafe", counts.unsafe},
-                             {"missed", counts.missed},
-                             {"overclaimed_not_infeasible", counts.overclaim}};
-  auto opt = [](const std::optional<double>& v) {
-    return v ? nlohmann::json(*v) : nlohmann::json();
-  };
-  nlohmann::json report = {
-      {"command", "check"},
-      {"frdp_version", "0.1.0"},
-      {"truth",
-       {{"run", a.truth},
-        {"model", problem.model->name()},
-        {"grid", truth.grid.name()},
-        {"array", a.truth_array},
-        {"zero_tol", truth.zero_tol},
-        {"set", a.truth_set},
-        {"region", truth.Describe()},
-        {"infeasible", Str("{F < ", -truth.zero_tol, "}")}}},
-      {"learned", learned_info},
-      {"counts", counts_j},
-      {"metrics",
-       {{"iou", iou},
-        {"unsafe_inclusion", unsafe},
-        {"missed_fraction", missed},
-        {"hausdorff", csv ? nlohmann::json() : Finite(hausdorff)}}},
-      {"definitions",
-       {{"iou", "|L ∩ T| / |L ∪ T| (1 if both empty)"},
-        {"unsafe_inclusion", "|L ∩ I| / |L|, I = {F < -zero_tol} (0 if L empty)"},
-        {"missed_fraction", "|T \\ L| / |T| (0 if T empty)"},
-        {"hausdorff", csv ? "not computed for scattered points"
-                          : "max over slices of the Hausdorff distance between the boundary "
-                            "curves, in the slice's state units"}}},
-      {"thresholds",
-       {{"min_iou", opt(a.min_iou)},
-        {"max_unsafe", opt(a.max_unsafe)},
-        {"max_missed", opt(a.max_missed)},
-        {"max_hausdorff", opt(a.max_hausdorff)}}},
-      {"checks", checks},
-      {"verdict", pass ? "pass" : "fail"}};
-  if (!csv) {
-    report["volumes"] = {{"cell_volume", cell},
-                         {"truth_region", counts.truth * cell},
-                         {"learned_region", counts.learned * cell},
-                         {"intersection", counts.intersection * cell},
-                         {"unsafe", counts.unsafe * cell},
-                         {"missed", counts.missed * cell}};
-    nlohmann::json sj = nlohmann::json::array();
-    for (const auto& s : slices) sj.push_back(s.ToJson(truth.grid));
-    report["slices"] = sj;
-  }
-  std::string svg;
-  if (!a.figure.empty())
-    svg = check::OverlayFigure(truth.grid, slices,
-                               Str("frdp check: ", fs::path(a.learned).filename().string(), " vs ",
-                                   problem.model->name(), " on ", truth.grid.name()));
-  if (!a.figure.empty()) WriteFileAtomic(a.figure, svg);
-  if (!a.report.empty()) WriteFileAtomic(a.report, report.dump(2) + "\n");
-
-  if (!a.quiet) {
-    std::printf("check %s against %s (%s on %s, truth region %s)\n", a.learned.c_str(),
-                a.truth.c_str(), problem.model->name().c_str(), truth.grid.name().c_str(),
-                truth.Describe().c_str());
-    std::printf("  learned region %s: %lld of %lld %s; truth region %lld\n",
-                rule.Describe().c_str(), static_cast<long long>(counts.learned),
-                static_cast<long long>(counts.total), unit, static_cast<long long>(counts.truth));
-    std::printf("  IoU %.6g  unsafe inclusion %.6g  missed %.6g\n", iou, unsafe, missed);
-    for (const auto& s : slices)
-      std::printf("  Hausdorff on %s: %.6g\n", s.slice.Describe(truth.grid).c_str(), s.hausdorff);
-    for (const auto& c : checks)
-      std::printf("  %-16s %.6g %s %g: %s\n", c["metric"].get<std::string>().c_str(),
-                  c["value"].is_null() ? INFINITY : c["value"].get<double>(),
-                  c["op"].get<std::string>().c_str(), c["threshold"].get<double>(),
-                  c["pass"].get<bool>() ? "ok" : "FAILED");
-    std::printf("  %s\n", pass ? "PASS" : "FAIL");
-    if (!a.report.empty()) std::printf("  wrote %s\n", a.report.c_str());
-    if (!a.figure.empty()) std::printf("  wrote %s\n", a.figure.c_str());
-  }
-  return pass ? 0 : 1;
+  const analysis::CheckRunOptions& o = a.run;
+  const analysis::CheckReport r = analysis::RunCheck(o);
+  if (!o.figure.empty()) WriteFileAtomic(o.figure, r.figure_svg);
+  if (!o.report.empty()) WriteFileAtomic(o.report, r.json.dump(2) + "\n");
+  if (a.quiet) return r.pass ? 0 : 1;
+  std::printf("check %s against %s (%s on %s, truth region %s)\n", o.learned.c_str(),
+              o.truth.c_str(), r.model.c_str(), r.grid.c_str(), r.truth_region.c_str());
+  std::printf("  learned region %s: %lld of %lld %s; truth region %lld\n", r.learned_region.c_str(),
+              static_cast<long long>(r.counts.learned), static_cast<long long>(r.counts.total),
+              r.unit, static_cast<long long>(r.counts.truth));
+  std::printf("  IoU %.6g  unsafe inclusion %.6g  missed %.6g\n", r.iou, r.unsafe, r.missed);
+  for (const auto& [name, d] : r.hausdorff)
+    std::printf("  Hausdorff on %s: %.6g\n", name.c_str(), d);
+  for (const auto& c : r.json["checks"])
+    std::printf("  %-16s %.6g %s %g: %s\n", c["metric"].get<std::string>().c_str(),
+                c["value"].is_null() ? INFINITY : c["value"].get<double>(),
+                c["op"].get<std::string>().c_str(), c["threshold"].get<double>(),
+                c["pass"].get<bool>() ? "ok" : "FAILED");
+  std::printf("  %s\n", r.pass ? "PASS" : "FAIL");
+  if (!o.report.empty()) std::printf("  wrote %s\n", o.report.c_str());
+  if (!o.figure.empty()) std::printf("  wrote %s\n", o.figure.c_str());
+  return r.pass ? 0 : 1;
 }
 
 }  // namespace
@@ -254,40 +49,41 @@ void AddCheckCommand(CLI::App& app, int* exit_code) {
       "check",
       "compare a learned region with a run's ground truth: IoU, unsafe inclusion, missed "
       "fraction, volumes, Hausdorff distance of the boundaries per 2-D slice");
-  cmd->add_option("--truth", a->truth, "run directory of the ground truth (frdp solve --out)")
+  cmd->add_option("--truth", a->run.truth, "run directory of the ground truth (frdp solve --out)")
       ->required();
-  cmd->add_option("--learned", a->learned,
+  cmd->add_option("--learned", a->run.learned,
                   "learned values: a .npy on the truth's grid, a .npy on --learned-grid, or a "
                   ".csv of points with a header naming the truth's axes and a value column")
       ->required();
-  cmd->add_option("--learned-grid", a->learned_grid,
+  cmd->add_option("--learned-grid", a->run.learned_grid,
                   "grid of the learned .npy: a grid TOML or name, or JSON {\"axes\": [{name, lo, "
                   "hi, n}, ...]} or a result.json; resampled onto the truth's nodes, which must "
                   "all lie in its box");
-  cmd->add_option("--convention", a->convention,
+  cmd->add_option("--convention", a->run.convention,
                   "fr: learned region {value > level} (an FR function); cost: {value <= level} (a "
                   "feasibility certificate, e.g. FPI's G with level rho, an HJ value)")
       ->capture_default_str();
-  cmd->add_option("--level", a->level, "level of the learned region")->capture_default_str();
-  cmd->add_option("--truth-set", a->truth_set,
+  cmd->add_option("--level", a->run.level, "level of the learned region")->capture_default_str();
+  cmd->add_option("--truth-set", a->run.truth_set,
                   "truth region: fr {F* > 0} or feasible {F* >= 0}, at the certified bound")
       ->capture_default_str();
-  cmd->add_option("--truth-array", a->truth_array,
+  cmd->add_option("--truth-array", a->run.truth_array,
                   "F array of the run (F, or F_sure / F_expected of a tabular run)")
       ->capture_default_str();
-  cmd->add_option("--value-column", a->value_column,
+  cmd->add_option("--value-column", a->run.value_column,
                   "CSV value column (default 'value', or the only non-axis column)");
-  cmd->add_option("--slice", a->slices,
-                  "a 2-D slice for the Hausdorff distance, 'axis=value[,axis=value...]': named "
-                  "axes fixed at the nearest node, the first two others free, the rest at their "
-                  "middle node; repeat for several slices (default: first two axes free)");
-  cmd->add_option("--min-iou", a->min_iou, "fail unless IoU >= X");
-  cmd->add_option("--max-unsafe", a->max_unsafe, "fail unless unsafe inclusion <= Y");
-  cmd->add_option("--max-missed", a->max_missed, "fail unless missed fraction <= Y");
-  cmd->add_option("--max-hausdorff", a->max_hausdorff,
+  cmd->add_option("--slice", a->run.slices,
+                  "a 2-D slice for the Hausdorff distance, 'axis=value[,axis=value...]' (the "
+                  "slices of frdp plot): named axes fixed at the nearest node, the first two "
+                  "others free, every other axis at its node nearest 0 (clamped into the box); "
+                  "repeat for several slices (default: the first two axes free)");
+  cmd->add_option("--min-iou", a->run.min_iou, "fail unless IoU >= X");
+  cmd->add_option("--max-unsafe", a->run.max_unsafe, "fail unless unsafe inclusion <= Y");
+  cmd->add_option("--max-missed", a->run.max_missed, "fail unless missed fraction <= Y");
+  cmd->add_option("--max-hausdorff", a->run.max_hausdorff,
                   "fail unless the Hausdorff distance on every slice is <= Z (state units)");
-  cmd->add_option("--report", a->report, "write the JSON report here");
-  cmd->add_option("--figure", a->figure, "write the overlay figure (SVG) here");
+  cmd->add_option("--report", a->run.report, "write the JSON report here");
+  cmd->add_option("--figure", a->run.figure, "write the overlay figure (SVG) here");
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing on success");
   cmd->footer(
       "Exit codes: 0 every threshold passed, 1 a threshold failed (report written), 2 bad "

@@ -4,12 +4,28 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
+#include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
 
 namespace frdp {
+
+bool IntegratorOptions::IsValid(std::string* why) const {
+  for (auto [v, name] : {std::pair{rtol, "rtol"}, std::pair{atol, "atol"}}) {
+    if (!(v > 0 && std::isfinite(v))) {
+      *why = Str(name, " must be a finite number > 0, got ", v);
+      return false;
+    }
+  }
+  if (max_steps < 1) {
+    *why = Str("max_steps must be >= 1, got ", max_steps);
+    return false;
+  }
+  return true;
+}
 
 struct FlowIntegrator::Impl {
   const ContinuousModel* model;

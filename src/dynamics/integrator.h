@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "model/model.h"
 
@@ -18,6 +19,8 @@ struct IntegratorOptions {
   double rtol = 1e-10;  // relative tolerance of ERKStep's error control
   double atol = 1e-12;  // absolute tolerance, in state units
   long max_steps = 100000;
+  /// False (with the reason in *why) if an option is out of range.
+  bool IsValid(std::string* why) const;
 };
 
 class FlowIntegrator {

@@ -1,4 +1,4 @@
-#include "cli/figures.h"
+#include "analysis/figures.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -6,16 +6,26 @@
 #include "common/error.h"
 #include "io/run_dir.h"
 
-namespace frdp::cli {
+namespace frdp::analysis {
 
-std::vector<std::string> WriteFigures(const std::string& dir, const Problem& p,
-                                      const FigureData& d, const plots::SliceSpec& slice) {
+Slice FigureSlice(const Grid& g, const std::vector<std::string>& specs, const std::string& axes) {
+  if (g.dim() < 2 && specs.empty() && axes.empty()) return {};  // no heatmap to slice
+  std::string spec;
+  for (const std::string& s : specs) spec += (spec.empty() ? "" : ",") + s;
+  if (axes.empty()) return ParseSlice(g, spec);
+  const auto [ax, ay] = ParseSliceAxes(g, axes);
+  return ParseSlice(g, spec, ax, ay);
+}
+
+std::vector<std::string> WriteFigures(const std::string& dir, const Problem& p, const FigureData& d,
+                                      const Slice& slice, bool project_max) {
   std::filesystem::create_directories(dir);
   std::vector<std::string> written;
   const std::string what = d.suffix.empty() ? "" : " (" + d.suffix.substr(1) + ")";
   char gamma[32];
   std::snprintf(gamma, sizeof gamma, "%g", p.model->gamma());
-  const std::string title = Str(p.model->name(), ": F* on ", p.grid.name(), what, ", gamma = ", gamma);
+  const std::string title =
+      Str(p.model->name(), ": F* on ", p.grid.name(), what, ", gamma = ", gamma);
   const std::string f_path = dir + "/F" + d.suffix + ".svg";
   if (const TabularModel* tab = p.tabular(); tab && !tab->map_rows().empty()) {
     FRDP_ASSERT(d.policy != nullptr);
@@ -23,8 +33,8 @@ std::vector<std::string> WriteFigures(const std::string& dir, const Problem& p,
     written.push_back(f_path);
   } else if (p.grid.dim() >= 2) {
     WriteFileAtomic(f_path, plots::FHeatmapSvg({*p.model, p.grid, *d.F, d.bound,
-                                                d.levels.value_or(p.model->default_levels()),
-                                                slice, title}));
+                                                d.levels.value_or(p.model->default_levels()), slice,
+                                                project_max, title}));
     written.push_back(f_path);
   }
   if (!d.history.empty()) {
@@ -35,4 +45,4 @@ std::vector<std::string> WriteFigures(const std::string& dir, const Problem& p,
   return written;
 }
 
-}  // namespace frdp::cli
+}  // namespace frdp::analysis

@@ -1,57 +1,28 @@
-#include "cli/problem.h"
+#include "analysis/problem.h"
 
 #include <omp.h>
+#include <toml++/toml.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <toml++/toml.h>
 
 #include "common/error.h"
 #include "common/memory.h"
-#include "io/run_dir.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
 
 namespace fs = std::filesystem;
 
-namespace frdp::cli {
+namespace frdp::analysis {
 
 const ContinuousModel* Problem::continuous() const {
   return dynamic_cast<const ContinuousModel*>(model.get());
 }
 const TabularModel* Problem::tabular() const {
   return dynamic_cast<const TabularModel*>(model.get());
-}
-
-void AddProblemOptions(CLI::App* cmd, ProblemArgs* a) {
-  cmd->add_option("model", a->model_or_config,
-                  "model name (see `frdp models`) or a config file CONFIG.toml")
-      ->required();
-  cmd->add_option("--grid,-g", a->grid,
-                  "named grid (see `frdp grids`) or a grid .toml file; default: the model's");
-  cmd->add_option("--set,-s", a->sets, "override a model parameter: --set name=value (repeatable)")
-      ->take_all();
-  cmd->add_option("--out,-o", a->out, "output run directory (default runs/<model>-<grid>)");
-  cmd->add_option("--method", a->method, "fixed-point sweep: gauss-seidel (default) or jacobi");
-  cmd->add_option("--kernel", a->kernel,
-                  "risky-Bellman sweep: auto (default: the vectorised column sweep on "
-                  "translation-invariant tables), columns, scalar");
-  cmd->add_option("--tol", a->tol, "stop when the residual ||F - D F||_inf <= tol (default 1e-9)");
-  cmd->add_option("--max-sweeps", a->max_sweeps, "sweep limit (default 1000000)");
-  cmd->add_option("--semantics", a->semantics,
-                  "expected (default) or sure: E[F(x')] replaced by the worst successor");
-  cmd->add_option("--rtol", a->rtol, "ODE relative tolerance (default 1e-10)");
-  cmd->add_option("--atol", a->atol, "ODE absolute tolerance (default 1e-12)");
-  cmd->add_option("--max-memory", a->max_memory,
-                  "refuse runs whose memory estimate exceeds this (bytes, or with k/M/G suffix); "
-                  "default: MemAvailable");
-  cmd->add_option("--threads", a->threads, "OpenMP threads (default: all cores)");
-  cmd->add_option("--table", a->table,
-                  "successor storage: auto (default: translation-invariant where the model's "
-                  "drift-free axes allow it), explicit, invariant");
-  cmd->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
 }
 
 namespace {
@@ -96,6 +67,13 @@ T Get(const toml::table& t, const char* key, T def, const std::string& where) {
     FRDP_THROW_UNLESS(node.is_string(), Str(where, ": '", key, "' must be a string"));
   }
   return *node.template value<T>();
+}
+
+// The command line's value if given, else the config key's, else `def`.
+template <typename T>
+T Pick(const std::optional<T>& flag, const toml::table& t, const char* key, T def,
+       const std::string& where) {
+  return flag ? *flag : Get<T>(t, key, std::move(def), where);
 }
 
 // A config's `model = "path.toml"`: the path as given, else relative to the config's directory.
@@ -156,13 +134,13 @@ Problem ResolveProblem(const ProblemArgs& args) {
 
   // Grid.
   if (const TabularModel* tab = p.tabular()) {
-    FRDP_THROW_UNLESS(args.grid.empty() && !config["grid"],
+    FRDP_THROW_UNLESS(!args.grid && !config["grid"],
                       Str("model '", model_name, "' is tabular and has its own grid; drop --grid"));
     p.grid = tab->grid();
     p.grid_source = p.grid.name();
-  } else if (!args.grid.empty()) {
-    p.grid = LoadGrid(args.grid, *p.model);
-    p.grid_source = args.grid;
+  } else if (args.grid) {
+    p.grid = LoadGrid(*args.grid, *p.model);
+    p.grid_source = *args.grid;
   } else if (const toml::table* gt = config["grid"].as_table()) {
     p.grid = GridFromToml(*gt, *p.model, "inline", p.config_path + " [grid]");
     p.grid_source = p.config_path + " [grid]";
@@ -187,34 +165,29 @@ Problem ResolveProblem(const ProblemArgs& args) {
   if (const toml::table* t = config["integrator"].as_table()) integ_t = *t;
   CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics", "kernel"});
   CheckKeys(integ_t, iw, {"rtol", "atol"});
-  p.solver.method = ParseEnum<Method>(args.method.empty()
-                                    ? Get<std::string>(solver_t, "method", "gauss-seidel", sw)
-                                    : args.method);
-  p.solver.semantics = ParseEnum<Semantics>(
-      args.semantics.empty() ? Get<std::string>(solver_t, "semantics", "expected", sw)
-                             : args.semantics);
-  p.solver.kernel = ParseEnum<SweepKernel>(
-      args.kernel.empty() ? Get<std::string>(solver_t, "kernel", "auto", sw) : args.kernel);
-  p.solver.tol = args.tol != 0 ? args.tol : Get<double>(solver_t, "tol", 1e-9, sw);
-  p.solver.max_sweeps = args.max_sweeps != 0
-                            ? args.max_sweeps
-                            : Get<std::int64_t>(solver_t, "max_sweeps", 1000000, sw);
+  // Absent values keep the options structs' defaults.
+  SolverOptions& so = p.solver;
+  so.method = ParseEnum<Method>(Pick(args.method, solver_t, "method", ToString(so.method), sw));
+  so.semantics =
+      ParseEnum<Semantics>(Pick(args.semantics, solver_t, "semantics", ToString(so.semantics), sw));
+  so.kernel =
+      ParseEnum<SweepKernel>(Pick(args.kernel, solver_t, "kernel", ToString(so.kernel), sw));
+  so.tol = Pick(args.tol, solver_t, "tol", so.tol, sw);
+  so.max_sweeps = Pick(args.max_sweeps, solver_t, "max_sweeps", so.max_sweeps, sw);
   std::string why;
-  FRDP_THROW_UNLESS(p.solver.IsValid(&why), "solver options: " + why);
-  p.successors.integrator.rtol = args.rtol != 0 ? args.rtol : Get<double>(integ_t, "rtol", 1e-10, iw);
-  p.successors.integrator.atol = args.atol != 0 ? args.atol : Get<double>(integ_t, "atol", 1e-12, iw);
-  FRDP_THROW_UNLESS(p.successors.integrator.rtol > 0 && p.successors.integrator.atol > 0,
-                    "integrator tolerances rtol and atol must be > 0");
-  if (!args.max_memory.empty()) p.successors.memory_limit = ParseBytes(args.max_memory);
-  if (!args.table.empty()) p.successors.storage = ParseEnum<TableStorage>(args.table);
-  FRDP_THROW_UNLESS(args.threads >= 0, Str("--threads must be >= 0, got ", args.threads));
-  if (args.threads > 0) omp_set_num_threads(args.threads);
+  FRDP_THROW_UNLESS(so.IsValid(&why), "solver options: " + why);
+  IntegratorOptions& io = p.successors.integrator;
+  io.rtol = Pick(args.rtol, integ_t, "rtol", io.rtol, iw);
+  io.atol = Pick(args.atol, integ_t, "atol", io.atol, iw);
+  FRDP_THROW_UNLESS(io.IsValid(&why), "integrator options: " + why);
+  if (args.max_memory) p.successors.memory_limit = ParseBytes(*args.max_memory);
+  if (args.table) p.successors.storage = ParseEnum<TableStorage>(*args.table);
+  SetThreads(args.threads);
   // A file model's expressions must be finite at every node (named if not).
   models::CheckFileModelAtNodes(*p.model, p.grid);
 
-  p.out = !args.out.empty() ? args.out
-                            : config["out"].value_or(
-                                  Str("runs/", p.model->name(), "-", p.grid.name()));
+  p.out = args.out ? *args.out
+                   : config["out"].value_or(Str("runs/", p.model->name(), "-", p.grid.name()));
   return p;
 }
 
@@ -253,8 +226,9 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
         axes.push_back({a.at("name").get<std::string>(), a.at("unit").get<std::string>(),
                         a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<int>(),
                         a.at("periodic").get<bool>()});
-      p.grid = Grid(axes, ParseEnum<Interpolation>(j.at("grid").at("interpolation").get<std::string>()),
-                    j.at("grid").at("name").get<std::string>());
+      p.grid =
+          Grid(axes, ParseEnum<Interpolation>(j.at("grid").at("interpolation").get<std::string>()),
+               j.at("grid").at("name").get<std::string>());
       p.successors.integrator.rtol = j.at("integrator").at("rtol").get<double>();
       p.successors.integrator.atol = j.at("integrator").at("atol").get<double>();
     }
@@ -274,6 +248,12 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
   }
 }
 
+void SetThreads(std::optional<int> threads) {
+  if (!threads) return;
+  FRDP_THROW_UNLESS(*threads >= 1, Str("--threads must be >= 1, got ", *threads));
+  omp_set_num_threads(*threads);
+}
+
 SuccessorTable BuildTable(const Problem& p, Progress& progress) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
   bool invariant = false;
@@ -286,96 +266,4 @@ SuccessorTable BuildTable(const Problem& p, Progress& progress) {
   return BuildSuccessors(*p.continuous(), p.grid, p.successors, progress);
 }
 
-std::vector<std::int64_t> NodeShape(const Grid& g) {
-  std::vector<std::int64_t> s;
-  for (const Axis& a : g.axes()) s.push_back(a.n);
-  return s;
-}
-
-nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
-  using nlohmann::json;
-  const Model& m = *p.model;
-  json j;
-  j["frdp_version"] = "0.1.0";
-  json model = {{"name", m.name()},
-                {"kind", m.kind() == Model::Kind::kTabular ? "tabular" : "continuous"},
-                {"description", m.description()},
-                {"params", m.params().ToJson()}};
-  if (const models::ModelFile* f = models::FileOf(m)) {
-    model["file"] = f->path();
-    model["file_text"] = f->text();
-  }
-  if (!p.config_path.empty()) j["config"] = p.config_path;
-  j["model"] = model;
-  json axes = json::array();
-  for (const Axis& a : p.grid.axes())
-    axes.push_back({{"name", a.name}, {"unit", a.unit}, {"lo", a.lo}, {"hi", a.hi}, {"n", a.n},
-                    {"periodic", a.periodic}, {"spacing", a.spacing()}});
-  j["grid"] = {{"name", p.grid.name()},
-               {"source", p.grid_source},
-               {"interpolation", ToString(p.grid.interpolation())},
-               {"nodes", p.grid.size()},
-               {"cell_volume", p.grid.cell_volume()},
-               {"axes", axes}};
-  j["action_names"] = m.action_names();
-  j["actions"] = m.actions();
-  j["gamma"] = m.gamma();
-  if (const ContinuousModel* c = p.continuous()) {
-    j["dt"] = c->dt();
-    j["integrator"] = {{"method", "SUNDIALS ARKODE ERKStep (adaptive explicit RK)"},
-                       {"rtol", p.successors.integrator.rtol},
-                       {"atol", p.successors.integrator.atol},
-                       {"integrations", t.integrations},
-                       {"drift_free_axes", c->drift_free_axes()}};
-  } else {
-    j["dt"] = nullptr;
-  }
-  json faces = json::array();
-  for (int d = 0; d < p.grid.dim(); ++d)
-    for (int side = 0; side < 2; ++side)
-      faces.push_back({{"axis", p.grid.axis(d).name},
-                       {"side", side ? "hi" : "lo"},
-                       {"count", t.out_of_box_face.empty() ? 0 : t.out_of_box_face[2 * d + side]}});
-  std::int64_t goal_nodes = 0, violation_nodes = 0;
-  for (NodeKind k : t.kind) {
-    goal_nodes += k == NodeKind::kGoal;
-    violation_nodes += k == NodeKind::kViolation;
-  }
-  j["nodes"] = {{"total", t.num_nodes},
-                {"goal", goal_nodes},
-                {"violation", violation_nodes},
-                {"free", static_cast<std::int64_t>(t.free_nodes.size())}};
-  j["successors"] = {{"pairs", static_cast<std::int64_t>(t.free_nodes.size()) * t.num_actions},
-                     {"storage", t.invariant ? "invariant" : "explicit"},
-                     {"invariant_fallbacks", t.invariant_fallbacks},
-                     {"pairs_wrapping", t.pairs_wrapping},
-                     {"to_goal", t.pairs_to_goal},
-                     {"to_violation", t.pairs_to_violation},
-                     {"stencil_size", t.K},
-                     {"seconds", t.seconds}};
-  j["out_of_box"] = {{"total", t.out_of_box},
-                     {"faces", faces},
-                     {"note", "(node, action) pairs of free nodes whose exact successor left the "
-                              "box on a non-periodic axis; counted as violations"}};
-  return j;
-}
-
-nlohmann::json DescribeSolve(const SolverOptions& o, const SolveSummary& s) {
-  return {{"method", ToString(o.method)},
-          {"semantics", ToString(o.semantics)},
-          {"tol", o.tol},
-          {"max_sweeps", o.max_sweeps},
-          {"termination", ToString(s.termination)},
-          {"sweeps", s.sweeps},
-          {"kernel", s.kernel},
-          {"residual", s.residual},
-          {"bound", s.bound},
-          {"bound_definition", "||F - F_fixed_point||_inf <= gamma/(1-gamma) * residual"},
-          {"seconds", s.seconds}};
-}
-
-void WriteResultJson(const RunDir& dir, const nlohmann::json& j) {
-  WriteFileAtomic(dir.Path("result.json"), j.dump(2) + "\n");
-}
-
-}  // namespace frdp::cli
+}  // namespace frdp::analysis

@@ -1,0 +1,13 @@
+# frdp_analysis: one pipeline per command (solve, check, verify, plot), each returning a
+# report; the command line (src/cli/) only parses flags, calls them and prints.
+add_library(frdp_analysis STATIC
+  problem.cpp
+  run_record.cpp
+  figures.cpp
+  solve_run.cpp
+  check_run.cpp
+  verify_run.cpp
+  plot_run.cpp
+)
+target_include_directories(frdp_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(frdp_analysis PUBLIC frdp_core frdp_plots frdp_check frdp_verify)

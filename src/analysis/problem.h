@@ -1,0 +1,87 @@
+// What every analysis shares: turning a model name or config file, a grid and parameter
+// overrides into a model and grid (validated before anything is allocated or written), and
+// rebuilding the problem of an existing run directory from its result.json (SPEC §5).
+//
+//   # run.toml — a config file; every key is optional except model
+//   model = "acc"
+//   grid = "acc-coarse"            # a name, a path, or an inline [grid] table
+//   out = "runs/acc"
+//   [params]                       # model parameters, as --set
+//   gamma = 0.99
+//   [solver]                       # SolverOptions (solve/solver.h); absent keys keep its defaults
+//   method = "gauss-seidel"        # or "jacobi"
+//   tol = 1e-9
+//   max_sweeps = 1000000
+//   semantics = "expected"         # or "sure"
+//   kernel = "auto"                # or "columns", "scalar" (solve/solver.h SweepKernel)
+//   [integrator]                   # IntegratorOptions (dynamics/integrator.h)
+//   rtol = 1e-10
+//   atol = 1e-12
+//
+// Command-line values override the config's, which override the options structs' defaults;
+// every value, whichever its source, is checked by the struct's IsValid.
+//
+// A .toml argument with [[state]] tables is a model file instead (models/file_model.h,
+// models/examples/README.md), solved like a built-in model; a config's model may name one:
+// model = "models/examples/acc.toml" (as given, else relative to the config's directory).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "dynamics/successors.h"
+#include "grid/grid.h"
+#include "model/model.h"
+#include "solve/solver.h"
+
+namespace frdp::analysis {
+
+/// What the command line gave; an absent value is taken from the config file, else from
+/// the options structs' defaults.
+struct ProblemArgs {
+  std::string model_or_config;
+  std::optional<std::string> grid;  // name or grid .toml; else config's, else model's default
+  std::vector<std::string> sets;    // "name=value"
+  std::optional<std::string> out;   // else config's, else runs/<model>-<grid>
+  std::optional<std::string> method, semantics, kernel;  // SolverOptions' names
+  std::optional<double> tol;
+  std::optional<std::int64_t> max_sweeps;
+  std::optional<double> rtol, atol;
+  std::optional<std::string> max_memory;  // bytes with optional k/M/G suffix; else MemAvailable
+  std::optional<std::string> table;       // TableStorage's names
+  std::optional<int> threads;             // OpenMP threads (>= 1); else all cores
+  bool quiet = false;
+};
+
+struct Problem {
+  std::unique_ptr<Model> model;
+  Grid grid;
+  std::string grid_source;  // name or path the grid came from
+  std::string config_path;  // "" when no config file
+  SolverOptions solver;
+  SuccessorOptions successors;
+  std::string out;
+  const ContinuousModel* continuous() const;
+  const TabularModel* tabular() const;
+};
+
+/// Resolves and validates everything; throws UserError on bad input. Nothing is written.
+Problem ResolveProblem(const ProblemArgs& args);
+
+/// Reconstructs the problem of an existing run directory from its result.json (model with
+/// its recorded parameters, grid axes, solver and integrator options); `*result` receives
+/// the parsed result.json. Throws UserError naming the directory if it is not a run.
+Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result);
+
+/// Builds the successor table (printing the memory estimate first when `progress` is on).
+SuccessorTable BuildTable(const Problem& p, Progress& progress);
+
+/// Sets the OpenMP thread count; throws UserError unless `threads` >= 1.
+void SetThreads(std::optional<int> threads);
+
+}  // namespace frdp::analysis

@@ -1,0 +1,125 @@
+#include "analysis/run_record.h"
+
+#include <cmath>
+
+#include "common/error.h"
+#include "models/file_model.h"
+
+namespace fs = std::filesystem;
+
+namespace frdp::analysis {
+
+std::vector<std::int64_t> NodeShape(const Grid& g) {
+  std::vector<std::int64_t> s;
+  for (const Axis& a : g.axes()) s.push_back(a.n);
+  return s;
+}
+
+nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
+  using nlohmann::json;
+  const Model& m = *p.model;
+  json j;
+  j["frdp_version"] = "0.1.0";
+  json model = {{"name", m.name()},
+                {"kind", m.kind() == Model::Kind::kTabular ? "tabular" : "continuous"},
+                {"description", m.description()},
+                {"params", m.params().ToJson()}};
+  if (const models::ModelFile* f = models::FileOf(m)) {
+    model["file"] = f->path();
+    model["file_text"] = f->text();
+  }
+  if (!p.config_path.empty()) j["config"] = p.config_path;
+  j["model"] = model;
+  json axes = json::array();
+  for (const Axis& a : p.grid.axes())
+    axes.push_back({{"name", a.name},
+                    {"unit", a.unit},
+                    {"lo", a.lo},
+                    {"hi", a.hi},
+                    {"n", a.n},
+                    {"periodic", a.periodic},
+                    {"spacing", a.spacing()}});
+  j["grid"] = {{"name", p.grid.name()},
+               {"source", p.grid_source},
+               {"interpolation", ToString(p.grid.interpolation())},
+               {"nodes", p.grid.size()},
+               {"cell_volume", p.grid.cell_volume()},
+               {"axes", axes}};
+  j["action_names"] = m.action_names();
+  j["actions"] = m.actions();
+  j["gamma"] = m.gamma();
+  if (const ContinuousModel* c = p.continuous()) {
+    j["dt"] = c->dt();
+    j["integrator"] = {{"method", "SUNDIALS ARKODE ERKStep (adaptive explicit RK)"},
+                       {"rtol", p.successors.integrator.rtol},
+                       {"atol", p.successors.integrator.atol},
+                       {"integrations", t.integrations},
+                       {"drift_free_axes", c->drift_free_axes()}};
+  } else {
+    j["dt"] = nullptr;
+  }
+  json faces = json::array();
+  for (int d = 0; d < p.grid.dim(); ++d)
+    for (int side = 0; side < 2; ++side)
+      faces.push_back({{"axis", p.grid.axis(d).name},
+                       {"side", side ? "hi" : "lo"},
+                       {"count", t.out_of_box_face.empty() ? 0 : t.out_of_box_face[2 * d + side]}});
+  std::int64_t goal_nodes = 0, violation_nodes = 0;
+  for (NodeKind k : t.kind) {
+    goal_nodes += k == NodeKind::kGoal;
+    violation_nodes += k == NodeKind::kViolation;
+  }
+  j["nodes"] = {{"total", t.num_nodes},
+                {"goal", goal_nodes},
+                {"violation", violation_nodes},
+                {"free", static_cast<std::int64_t>(t.free_nodes.size())}};
+  j["successors"] = {{"pairs", static_cast<std::int64_t>(t.free_nodes.size()) * t.num_actions},
+                     {"storage", t.invariant ? "invariant" : "explicit"},
+                     {"invariant_fallbacks", t.invariant_fallbacks},
+                     {"pairs_wrapping", t.pairs_wrapping},
+                     {"to_goal", t.pairs_to_goal},
+                     {"to_violation", t.pairs_to_violation},
+                     {"stencil_size", t.K},
+                     {"seconds", t.seconds}};
+  j["out_of_box"] = {{"total", t.out_of_box},
+                     {"faces", faces},
+                     {"note",
+                      "(node, action) pairs of free nodes whose exact successor left the "
+                      "box on a non-periodic axis; counted as violations"}};
+  return j;
+}
+
+nlohmann::json DescribeSolve(const SolverOptions& o, const SolveSummary& s) {
+  return {{"method", ToString(o.method)},
+          {"semantics", ToString(o.semantics)},
+          {"tol", o.tol},
+          {"max_sweeps", o.max_sweeps},
+          {"termination", ToString(s.termination)},
+          {"sweeps", s.sweeps},
+          {"kernel", s.kernel},
+          {"residual", s.residual},
+          {"bound", s.bound},
+          {"bound_definition", "||F - F_fixed_point||_inf <= gamma/(1-gamma) * residual"},
+          {"seconds", s.seconds}};
+}
+
+void WriteResultJson(const RunDir& dir, const nlohmann::json& j) {
+  WriteFileAtomic(dir.Path("result.json"), j.dump(2) + "\n");
+}
+
+NpyArray ReadNodeArray(const fs::path& dir, const std::string& file, const Grid& grid) {
+  const fs::path path = dir / file;
+  FRDP_THROW_UNLESS(fs::is_regular_file(path), Str("run '", dir.string(), "' has no ", file));
+  NpyArray a = ReadNpy(path.string());
+  const auto shape = NodeShape(grid);
+  std::string want, got;
+  for (auto s : shape) want += Str(want.empty() ? "" : ", ", s);
+  for (auto s : a.shape) got += Str(got.empty() ? "" : ", ", s);
+  FRDP_THROW_UNLESS(a.shape == shape, Str(path.string(), " has shape (", got,
+                                          "), but the run's grid has shape (", want, ")"));
+  for (double v : a.data)
+    FRDP_THROW_UNLESS(std::isfinite(v), Str(path.string(), " contains a non-finite value"));
+  return a;
+}
+
+}  // namespace frdp::analysis

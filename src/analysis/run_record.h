@@ -1,0 +1,34 @@
+// A run directory's record (SPEC §5): the parts of result.json every run has, and the node
+// arrays (F.npy, policy.npy, region.npy) in the grid's shape.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/problem.h"
+#include "dynamics/successors.h"
+#include "grid/grid.h"
+#include "io/npy.h"
+#include "io/run_dir.h"
+#include "solve/solver.h"
+
+namespace frdp::analysis {
+
+/// The parts of result.json every run has: model, params, grid axes, actions, γ, dt,
+/// integrator, successor statistics, out-of-box counts.
+nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t);
+/// The solver options and summary as JSON (result.json's "solver").
+nlohmann::json DescribeSolve(const SolverOptions& o, const SolveSummary& s);
+/// Array shape of node arrays: the grid's node counts in axis order.
+std::vector<std::int64_t> NodeShape(const Grid& g);
+/// Writes `j` as result.json into the run directory.
+void WriteResultJson(const RunDir& dir, const nlohmann::json& j);
+
+/// A node array of a run: `dir/file` must exist, parse, have the grid's shape and hold
+/// only finite values; throws UserError naming the file otherwise.
+NpyArray ReadNodeArray(const std::filesystem::path& dir, const std::string& file, const Grid& grid);
+
+}  // namespace frdp::analysis

@@ -1,0 +1,40 @@
+// `frdp solve` as a pipeline: F* by risky-Bellman iteration (eq. 9) on a resolved problem,
+// its region labels and sets, written as a run directory (SPEC §5) with its figures.
+//
+//   ProblemArgs args;  args.model_or_config = "acc";  args.grid = "acc-coarse";
+//   SolveReport r = RunSolve(args, SolveRunOptions{});   // writes runs/acc-acc-coarse
+//   r.summary.termination;                               // converged or max_sweeps
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/problem.h"
+#include "regions/regions.h"
+#include "solve/solver.h"
+
+namespace frdp::analysis {
+
+struct SolveRunOptions {
+  bool figures = true;             // figures/F.svg and figures/convergence.svg
+  std::vector<std::string> slice;  // the figure's slice specs (analysis/figures.h FigureSlice)
+};
+
+/// What the run found, for the caller to print; everything else is in the run directory.
+struct SolveReport {
+  std::string model, grid;
+  std::string dir;       // the run directory written
+  SolveSummary summary;  // of the requested semantics
+  RegionReport regions;
+  std::int64_t nodes = 0;
+};
+
+/// Resolves the problem and refuses an unwritable output directory before anything is
+/// computed; then builds the successor table, solves, and writes the run directory
+/// atomically. Tabular models are solved under both semantics (SPEC §3): the other one is
+/// written beside the requested one (F_sure.npy or F_expected.npy, ...). Throws UserError on
+/// bad input, leaving nothing behind.
+SolveReport RunSolve(const ProblemArgs& args, const SolveRunOptions& options);
+
+}  // namespace frdp::analysis

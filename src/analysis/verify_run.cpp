@@ -1,0 +1,105 @@
+#include "analysis/verify_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/problem.h"
+#include "analysis/run_record.h"
+#include "common/error.h"
+
+namespace fs = std::filesystem;
+
+namespace frdp::analysis {
+namespace {
+
+std::vector<std::int32_t> ToPolicy(const NpyArray& a, const std::string& what) {
+  std::vector<std::int32_t> p(a.data.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    FRDP_THROW_UNLESS(a.data[i] == std::floor(a.data[i]),
+                      Str(what, " entry ", i, " is ", a.data[i], ", not an action index"));
+    p[i] = static_cast<std::int32_t>(a.data[i]);
+  }
+  return p;
+}
+
+}  // namespace
+
+VerifyReport RunVerify(const VerifyRunOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  SetThreads(o.threads);
+  verify::VerifyOptions opt = o.checks;
+  FRDP_THROW_UNLESS(opt.min_certified >= 0 && opt.min_certified <= 1,
+                    Str("--min-certified must be in [0, 1], got ", opt.min_certified));
+  FRDP_THROW_UNLESS(opt.min_success >= 0 && opt.min_success <= 1,
+                    Str("--min-success must be in [0, 1], got ", opt.min_success));
+  opt.progress = !o.quiet;
+
+  nlohmann::json result;
+  Problem p = LoadRunProblem(o.run, &result);
+  FRDP_THROW_UNLESS(result.contains("solver") && result["solver"].contains("semantics"),
+                    Str("run '", o.run, "' has no solver section in result.json"));
+  const fs::path dir(o.run);
+  verify::VerifyInputs in;
+  in.model = p.model.get();
+  in.grid = &p.grid;
+  in.result = result;
+  in.F = ReadNodeArray(dir, "F.npy", p.grid).data;
+  in.policy = ToPolicy(ReadNodeArray(dir, "policy.npy", p.grid), "policy.npy");
+  if (fs::is_regular_file(dir / "region.npy"))
+    in.region = ReadNodeArray(dir, "region.npy", p.grid).data;
+  if (p.tabular()) {
+    const bool sure = p.solver.semantics == Semantics::kSure;
+    const std::string suffix = sure ? "_expected" : "_sure";
+    if (fs::is_regular_file(dir / ("F" + suffix + ".npy"))) {
+      in.F_secondary = ReadNodeArray(dir, "F" + suffix + ".npy", p.grid).data;
+      in.policy_secondary =
+          ToPolicy(ReadNodeArray(dir, "policy" + suffix + ".npy", p.grid), "policy" + suffix);
+    }
+  }
+  if (fs::is_regular_file(dir / "trace.json")) {
+    try {
+      std::ifstream tin(dir / "trace.json");
+      in.trace = nlohmann::json::parse(tin);
+    } catch (const nlohmann::json::exception& e) {
+      throw UserError(Str((dir / "trace.json").string(), ": malformed JSON: ", e.what()));
+    }
+  }
+  opt.simulation.integrator = p.successors.integrator;
+
+  Progress progress(!o.quiet);
+  p.successors.rewards = false;                          // the checks need no rewards
+  const SuccessorTable table = BuildTable(p, progress);  // rebuilt from the model
+  in.table = &table;
+  VerifyReport r;
+  nlohmann::json summary;
+  r.checks = verify::VerifySolution(in, opt, &summary);
+  r.seconds = SecondsSince(start);
+  r.model = p.model->name();
+  r.grid = p.grid.name();
+
+  nlohmann::json& j = r.json;
+  j["run"] = o.run;
+  j["model"] = r.model;
+  j["grid"] = r.grid;
+  j["passed"] = !r.checks.Failed();
+  j["failed_checks"] = r.checks.FailedNames();
+  j["checks"] = r.checks.ToJson();
+  j["summary"] = summary;
+  j["options"] = {{"seed", opt.seed},
+                  {"samples", opt.simulation.samples},
+                  {"sim_policy", ToString(opt.simulation.policy)},
+                  {"horizon_factor", opt.simulation.horizon_factor},
+                  {"max_steps", opt.simulation.max_steps},
+                  {"min_certified", opt.min_certified},
+                  {"min_success", opt.min_success},
+                  {"band_cells", opt.band_cells},
+                  {"interval_sweeps", opt.intervals.max_sweeps},
+                  {"contraction_pairs", opt.contraction_pairs},
+                  {"simulate", opt.simulate}};
+  j["timings"] = {{"successors_s", table.seconds}, {"total_s", r.seconds}};
+  return r;
+}
+
+}  // namespace frdp::analysis

@@ -1,0 +1,47 @@
+#include "cli/problem_options.h"
+
+#include "common/error.h"
+#include "dynamics/integrator.h"
+#include "dynamics/successors.h"
+#include "solve/solver.h"
+
+namespace frdp::cli {
+
+void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* a) {
+  const SolverOptions solver;
+  const IntegratorOptions integrator;
+  const auto dflt = [](const auto& v) { return Str(" (default ", v, ")"); };
+  cmd->add_option("model", a->model_or_config,
+                  "model name (see `frdp models`) or a config file CONFIG.toml")
+      ->required();
+  cmd->add_option("--grid,-g", a->grid,
+                  "named grid (see `frdp grids`) or a grid .toml file; default: the model's");
+  cmd->add_option("--set,-s", a->sets, "override a model parameter: --set name=value (repeatable)")
+      ->take_all();
+  cmd->add_option("--out,-o", a->out, "output run directory (default runs/<model>-<grid>)");
+  cmd->add_option("--method", a->method,
+                  "fixed-point sweep: gauss-seidel or jacobi" + dflt(ToString(solver.method)));
+  cmd->add_option("--kernel", a->kernel,
+                  "risky-Bellman sweep: auto (the vectorised column sweep on "
+                  "translation-invariant tables), columns, scalar" +
+                      dflt(ToString(solver.kernel)));
+  cmd->add_option("--tol", a->tol,
+                  "stop when the residual ||F - D F||_inf <= tol" + dflt(Short(solver.tol)));
+  cmd->add_option("--max-sweeps", a->max_sweeps, "sweep limit" + dflt(solver.max_sweeps));
+  cmd->add_option("--semantics", a->semantics,
+                  "expected or sure: E[F(x')] replaced by the worst successor" +
+                      dflt(ToString(solver.semantics)));
+  cmd->add_option("--rtol", a->rtol, "ODE relative tolerance" + dflt(Short(integrator.rtol)));
+  cmd->add_option("--atol", a->atol, "ODE absolute tolerance" + dflt(Short(integrator.atol)));
+  cmd->add_option("--max-memory", a->max_memory,
+                  "refuse runs whose memory estimate exceeds this (bytes, or with k/M/G suffix); "
+                  "default: MemAvailable");
+  cmd->add_option("--threads", a->threads, "OpenMP threads, >= 1 (default: all cores)");
+  cmd->add_option("--table", a->table,
+                  "successor storage: auto (translation-invariant where the model's drift-free "
+                  "axes allow it), explicit, invariant" +
+                      dflt(ToString(SuccessorOptions{}.storage)));
+  cmd->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
+}
+
+}  // namespace frdp::cli
