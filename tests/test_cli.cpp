@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_util.h"
 #include "io/npy.h"
@@ -22,7 +23,8 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("frdp-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("frdp-cli-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -58,12 +60,15 @@ TEST_F(Cli, SolveWritesResultJsonAndFWhoseShapeMatchesTheAxes) {
   }
   EXPECT_GT(j["solver"]["sweeps"].get<int>(), 0);
   EXPECT_LE(j["solver"]["residual"].get<double>(), 1e-9);
-  EXPECT_NEAR(j["solver"]["bound"].get<double>(), 99 * j["solver"]["residual"].get<double>(), 1e-15);
+  EXPECT_NEAR(j["solver"]["bound"].get<double>(), 99 * j["solver"]["residual"].get<double>(),
+              1e-15);
   std::int64_t total = 0;
-  for (const char* set : {"fr", "infeasible", "unreachable"}) total += j["sets"][set]["count"].get<std::int64_t>();
+  for (const char* set : {"fr", "infeasible", "unreachable"})
+    total += j["sets"][set]["count"].get<std::int64_t>();
   EXPECT_EQ(total, F.size());
   EXPECT_EQ(j["sets"]["feasible"]["count"].get<std::int64_t>(),
-            j["sets"]["fr"]["count"].get<std::int64_t>() + j["sets"]["unreachable"]["count"].get<std::int64_t>());
+            j["sets"]["fr"]["count"].get<std::int64_t>() +
+                j["sets"]["unreachable"]["count"].get<std::int64_t>());
   EXPECT_TRUE(j["out_of_box"].contains("faces"));
   EXPECT_TRUE(fs::exists(Out("acc/policy.npy")));
   EXPECT_TRUE(fs::exists(Out("acc/region.npy")));
@@ -112,7 +117,8 @@ TEST_F(Cli, NumpyLoadsTheArraysWithNoHelp) {
 }
 
 TEST_F(Cli, ConfigFileSetsGridParamsAndSolver) {
-  const CliResult r = Frdp(std::string("solve ") + FRDP_TEST_DATA_DIR + "/acc-config.toml -q --out " + Out("c"));
+  const CliResult r =
+      Frdp(std::string("solve ") + FRDP_TEST_DATA_DIR + "/acc-config.toml -q --out " + Out("c"));
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream in(Out("c/result.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -138,7 +144,8 @@ TEST_F(Cli, RerunReplacesAnEarlierRunButNeverForeignFiles) {
 // Figures render with rsvg-convert without a single warning (SPEC §7).
 void ExpectRendersCleanly(const std::string& svg) {
   ASSERT_TRUE(fs::exists(svg)) << svg;
-  if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0) GTEST_SKIP() << "no rsvg-convert";
+  if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no rsvg-convert";
   const std::string err = svg + ".stderr";
   const int rc = std::system(("rsvg-convert " + svg + " -o " + svg + ".png 2>" + err).c_str());
   EXPECT_EQ(rc, 0) << svg;
@@ -156,10 +163,11 @@ TEST_F(Cli, SolveWritesFiguresThatRenderCleanly) {
 
 TEST_F(Cli, PlotDrawsSlicesAndProjectionsOfHigherDimensionalRuns) {
   const std::string grid = Out("quad.toml");
-  std::ofstream(grid) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
-                         "[[axis]]\nname = \"x\"\nn = 7\n[[axis]]\nname = \"z\"\nn = 7\n"
-                         "[[axis]]\nname = \"xdot\"\nn = 3\n[[axis]]\nname = \"zdot\"\nn = 3\n"
-                         "[[axis]]\nname = \"theta\"\nn = 3\n[[axis]]\nname = \"thetadot\"\nn = 3\n";
+  std::ofstream(grid)
+      << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
+         "[[axis]]\nname = \"x\"\nn = 7\n[[axis]]\nname = \"z\"\nn = 7\n"
+         "[[axis]]\nname = \"xdot\"\nn = 3\n[[axis]]\nname = \"zdot\"\nn = 3\n"
+         "[[axis]]\nname = \"theta\"\nn = 3\n[[axis]]\nname = \"thetadot\"\nn = 3\n";
   ASSERT_EQ(Frdp("solve quad-hover --grid " + grid + " --no-figures -q --out " + Out("q")).code, 0);
   EXPECT_FALSE(fs::exists(Out("q/figures")));
   const CliResult r = Frdp("plot " + Out("q") + " --slice theta=0.2 --out " + Out("fig"));
@@ -193,11 +201,15 @@ TEST_F(Cli, PlotOfAnFrpiRunDrawsIterationsAgainstFpiAndRegionSizes) {
 // F* with a report. Without slip, a learned region can only be wrong by missing states: a
 // state that Q-learning labels FR was reached from safely, so none is truly infeasible.
 TEST_F(Cli, FrozenLakeLearnersRegionsCheckAgainstTheExactFStar) {
-  ASSERT_EQ(Frdp("solve frozen-lake --set map=gym-4x4 --set slippery=false -q --out " + Out("truth")).code, 0);
+  ASSERT_EQ(
+      Frdp("solve frozen-lake --set map=gym-4x4 --set slippery=false -q --out " + Out("truth"))
+          .code,
+      0);
   for (const char* learner : {"penalty", "fpi", "frpi"}) {
     const std::string dir = Out(std::string("learn-") + learner);
-    const CliResult l = Frdp(std::string("learn frozen-lake --learner ") + learner +
-                             " --episodes 5000 --seed 7 --set map=gym-4x4 --set slippery=false -o " + dir);
+    const CliResult l =
+        Frdp(std::string("learn frozen-lake --learner ") + learner +
+             " --episodes 5000 --seed 7 --set map=gym-4x4 --set slippery=false -o " + dir);
     ASSERT_EQ(l.code, 0) << l.output;
     const CliResult c = Frdp("check --truth " + Out("truth") + " --learned " + dir +
                              "/region.npy --report " + dir + "/check.json -q");
@@ -248,7 +260,8 @@ TEST_F(Cli, GridForAnotherModelIsRefused) {
 TEST_F(Cli, HelpDocumentsEveryCommand) {
   const CliResult r = Frdp("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"solve", "models", "grids", "plot"}) EXPECT_NE(r.output.find(cmd), std::string::npos);
+  for (const char* cmd : {"solve", "models", "grids", "plot"})
+    EXPECT_NE(r.output.find(cmd), std::string::npos);
   const CliResult s = Frdp("solve --help");
   EXPECT_EQ(s.code, 0);
   for (const char* opt : {"--grid", "--set", "--out", "--tol", "--method", "--max-memory"})
@@ -327,6 +340,126 @@ TEST_F(Cli, ModelFileWithAnUnknownSymbolIsRefusedWithFileAndLine) {
       "model-unknown-symbol.toml:20: [dynamics] q = \"u*sqrt(abs(pp))\": unknown symbol 'pp'");
   ExpectRefused("solve " + Example("acc.toml") + " --set u_max=-1",
                 "input 'u' has lo = 1 above hi = -1");
+}
+
+// Absent flags take the options structs' defaults; a given value is always used, so a
+// value the struct's IsValid refuses is refused (exit 2, naming the field, nothing written).
+TEST_F(Cli, ZeroTolIsRefusedNotReplacedByTheDefault) {
+  ExpectRefused("solve acc --grid acc-coarse --tol 0",
+                "solver options: tol must be a finite number > 0, got 0");
+}
+
+TEST_F(Cli, ZeroMaxSweepsIsRefusedNotReplacedByTheDefault) {
+  ExpectRefused("solve acc --grid acc-coarse --max-sweeps 0",
+                "solver options: max_sweeps must be >= 1, got 0");
+}
+
+TEST_F(Cli, ZeroRtolIsRefusedNotReplacedByTheDefault) {
+  ExpectRefused("solve acc --grid acc-coarse --rtol 0",
+                "integrator options: rtol must be a finite number > 0, got 0");
+}
+
+TEST_F(Cli, ZeroAtolIsRefusedNotReplacedByTheDefault) {
+  ExpectRefused("solve acc --grid acc-coarse --atol 0",
+                "integrator options: atol must be a finite number > 0, got 0");
+}
+
+TEST_F(Cli, ZeroThreadsIsRefusedNotReplacedByAllCores) {
+  ExpectRefused("solve acc --grid acc-coarse --threads 0", "--threads must be >= 1, got 0");
+  const CliResult v = Frdp("verify " + Out("nowhere") + " --threads 0");
+  EXPECT_EQ(v.code, 2) << v.output;
+  EXPECT_NE(v.output.find("--threads must be >= 1, got 0"), std::string::npos) << v.output;
+}
+
+TEST_F(Cli, EmptyMethodSemanticsKernelTableOrMemoryAreRefused) {
+  ExpectRefused("solve acc --grid acc-coarse --method ''", "unknown method ''");
+  ExpectRefused("solve acc --grid acc-coarse --semantics ''", "unknown semantics ''");
+  ExpectRefused("solve acc --grid acc-coarse --kernel ''", "unknown solver kernel ''");
+  ExpectRefused("solve acc --grid acc-coarse --table ''", "''");
+  ExpectRefused("solve acc --grid acc-coarse --max-memory ''", "--max-memory is empty");
+}
+
+TEST_F(Cli, ConfigFileValuesFollowTheSameRule) {
+  const fs::path config = fs::temp_directory_path() / "frdp-cli-zero-tol.toml";
+  for (const char* section : {"[solver]\ntol = 0", "[solver]\nmax_sweeps = 0",
+                              "[integrator]\nrtol = 0", "[integrator]\natol = 0"}) {
+    std::ofstream(config) << "model = \"acc\"\ngrid = \"acc-coarse\"\n" << section << "\n";
+    const std::string field = std::string(section).substr(std::string(section).find('\n') + 1);
+    ExpectRefused("solve " + config.string(), field.substr(0, field.find(' ')) + " must be");
+  }
+  fs::remove(config);
+}
+
+TEST_F(Cli, HelpShowsTheOptionsStructsDefaults) {
+  const CliResult s = Frdp("solve --help");
+  EXPECT_EQ(s.code, 0);
+  for (const char* text :
+       {"(default gauss-seidel)", "(default 1e-09)", "(default 1000000)", "(default expected)",
+        "(default auto)", "(default 1e-10)", "(default 1e-12)"})
+    EXPECT_NE(s.output.find(text), std::string::npos) << text;
+}
+
+// `frdp plot --slice` and `frdp check --slice` read the same specs as the same slice: named
+// axes at their nearest node, every other hidden axis at its node nearest 0 (here theta's
+// node 1 = 0 on [-0.25, 0.75], not its middle node 0.25).
+TEST_F(Cli, PlotAndCheckShareOneSliceSyntaxAndMeaning) {
+  const std::string grid = Out("quad.toml");
+  std::ofstream(grid) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
+                         "[[axis]]\nname = \"x\"\nn = 5\n[[axis]]\nname = \"z\"\nn = 5\n"
+                         "[[axis]]\nname = \"xdot\"\nn = 3\n[[axis]]\nname = \"zdot\"\nn = 3\n"
+                         "[[axis]]\nname = \"theta\"\nlo = -0.25\nhi = 0.75\nn = 5\n"
+                         "[[axis]]\nname = \"thetadot\"\nn = 3\n";
+  ASSERT_EQ(Frdp("solve quad-hover --grid " + grid + " --no-figures -q --out " + Out("q")).code, 0);
+  std::ifstream rin(Out("q/result.json"));
+  const nlohmann::json axes = nlohmann::json::parse(rin)["grid"]["axes"];
+  const auto fmt = [](double v) {
+    std::ostringstream os;
+    os.precision(4);
+    os << v;
+    return os.str();
+  };
+  int k = 0;
+  for (const std::string spec :
+       {"", " --slice xdot=0.4", " --slice zdot=-1,thetadot=0.6", " --slice x=0.1,theta=0.22"}) {
+    const std::string fig = Out("fig" + std::to_string(k)), rep = Out("r" + std::to_string(k));
+    ++k;
+    const CliResult p = Frdp("plot " + Out("q") + spec + " --out " + fig);
+    ASSERT_EQ(p.code, 0) << spec << "\n" << p.output;
+    const CliResult c = Frdp("check --truth " + Out("q") + " --learned " + Out("q/F.npy") + spec +
+                             " --report " + rep + " -q");
+    ASSERT_EQ(c.code, 0) << spec << "\n" << c.output;
+    std::ifstream sin(fig + "/F.svg");
+    const std::string svg((std::istreambuf_iterator<char>(sin)), {});
+    std::ifstream cin(rep);
+    const nlohmann::json slice = nlohmann::json::parse(cin)["slices"][0];
+    std::string want = "slice: ";
+    for (const auto& a : axes) {
+      const std::string name = a["name"];
+      if (!slice["fixed"].contains(name)) continue;
+      want += (want.size() > 7 ? ", " : "") + name + " = " +
+              fmt(slice["fixed"][name]["value"].get<double>());
+    }
+    EXPECT_NE(svg.find(want + "<"), std::string::npos) << spec << ": plot does not show " << want;
+    if (spec.empty()) {
+      EXPECT_EQ(slice["axes"], nlohmann::json({"x", "z"}));
+      EXPECT_EQ(slice["fixed"]["theta"]["node"], 1) << "the node nearest 0, not the middle node";
+      EXPECT_EQ(slice["fixed"]["theta"]["value"], 0.0);
+    }
+  }
+  // Bad input names the axis, in both commands.
+  for (const std::string& cmd :
+       {"plot " + Out("q") + " --out " + Out("bad"),
+        "check --truth " + Out("q") + " --learned " + Out("q/F.npy") + " --report " + Out("bad")}) {
+    for (const auto& [spec, needle] :
+         {std::pair{"yaw=0", "unknown axis 'yaw'"}, std::pair{"theta=abc", "theta = 'abc'"},
+          std::pair{"theta=0.9", "theta = 0.9 is outside [-0.25, 0.75]"},
+          std::pair{"x", "'x' is not axis=value"}}) {
+      const CliResult r = Frdp(cmd + " --slice " + spec);
+      EXPECT_EQ(r.code, 2) << cmd << " --slice " << spec << "\n" << r.output;
+      EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(Out("bad")));
+    }
+  }
 }
 
 }  // namespace
