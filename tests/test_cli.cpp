@@ -197,9 +197,9 @@ TEST_F(Cli, PlotOfAnFrpiRunDrawsIterationsAgainstFpiAndRegionSizes) {
   EXPECT_NE(svg.find("maximum FR region"), std::string::npos);
 }
 
-// Issue 5's third must-show: the tabular learners' exported regions check against the exact
-// F* with a report. Without slip, a learned region can only be wrong by missing states: a
-// state that Q-learning labels FR was reached from safely, so none is truly infeasible.
+// The tabular learners' exported regions check against the exact F* with a report. Without slip, a
+// learned region can only be wrong by missing states: a state that Q-learning labels FR was reached
+// from safely, so none is truly infeasible.
 TEST_F(Cli, FrozenLakeLearnersRegionsCheckAgainstTheExactFStar) {
   ASSERT_EQ(
       Frdp("solve frozen-lake --set map=gym-4x4 --set slippery=false -q --out " + Out("truth"))
@@ -249,7 +249,7 @@ TEST_F(Cli, MalformedTomlIsRefusedWithFileAndLine) {
 TEST_F(Cli, GridBeyondMemoryIsRefusedWithTheEstimate) {
   ExpectRefused(std::string("solve acc --grid ") + FRDP_TEST_DATA_DIR + "/huge-grid.toml",
                 "needs an estimated");
-  // An explicit budget: acc-coarse needs ~25 MB.
+  // An explicit budget below acc-coarse's estimate.
   ExpectRefused("solve acc --grid acc-coarse --max-memory 1M", "but only 1.0 MB is available");
 }
 
@@ -280,8 +280,8 @@ TEST_F(Cli, ModelsAndGridsAreListed) {
     EXPECT_NE(g.output.find(name), std::string::npos) << name;
 }
 
-// Model files (issue 8): `frdp solve path/to/model.toml` treats a file model like a
-// built-in one, and its runs reload from the text result.json records.
+// Model files: `frdp solve path/to/model.toml` treats a file model like a built-in one, and its
+// runs reload from the text result.json records.
 std::string Example(const std::string& name) {
   return std::string(FRDP_SOURCE_DIR) + "/models/examples/" + name;
 }
