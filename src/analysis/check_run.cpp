@@ -54,8 +54,10 @@ check::Truth LoadTruth(const CheckRunOptions& a, Problem* problem) {
 }
 
 // A parent directory that exists, so a write after the computation cannot fail on it.
-void RequireWritable(const std::string& path, const char* option) {
-  if (path.empty()) return;
+void RequireWritable(const std::optional<std::string>& file, const char* option) {
+  if (!file) return;
+  const std::string& path = *file;
+  FRDP_THROW_UNLESS(!path.empty(), Str(option, " is empty"));
   const fs::path parent = fs::absolute(path).parent_path();
   FRDP_THROW_UNLESS(fs::is_directory(parent),
                     Str(option, " '", path, "': directory '", parent.string(), "' does not exist"));
@@ -78,8 +80,8 @@ CheckReport RunCheck(const CheckRunOptions& a) {
                     Str("--max-hausdorff ", a.max_hausdorff.value_or(0), " is negative"));
   RequireWritable(a.report, "--report");
   RequireWritable(a.figure, "--figure");
-  FRDP_THROW_UNLESS(a.report.empty() || a.report != a.figure,
-                    Str("--report and --figure name the same file '", a.report, "'"));
+  FRDP_THROW_UNLESS(!a.report || a.report != a.figure,
+                    Str("--report and --figure name the same file '", *a.report, "'"));
 
   Problem problem;
   const check::Truth truth = LoadTruth(a, &problem);
@@ -89,14 +91,14 @@ CheckReport RunCheck(const CheckRunOptions& a) {
   std::vector<check::SliceResult> slices;
   nlohmann::json learned_info;
   if (csv) {
-    FRDP_THROW_UNLESS(a.learned_grid.empty(),
-                      Str(a.learned,
-                          ": a CSV of points carries its own coordinates; drop "
-                          "--learned-grid"));
-    const check::LearnedPoints pts = check::LoadLearnedCsv(a.learned, truth, a.value_column);
+    FRDP_THROW_UNLESS(!a.learned_grid, Str(a.learned,
+                                           ": a CSV of points carries its own coordinates; drop "
+                                           "--learned-grid"));
+    const check::LearnedPoints pts =
+        check::LoadLearnedCsv(a.learned, truth, a.value_column.value_or(""));
     const char* gridded_only = !a.slices.empty()             ? "--slice"
                                : a.max_hausdorff.has_value() ? "--max-hausdorff"
-                               : !a.figure.empty()           ? "--figure"
+                               : a.figure                    ? "--figure"
                                                              : nullptr;
     FRDP_THROW_UNLESS(!gridded_only,
                       Str(a.learned, ": ", gridded_only,
@@ -105,13 +107,13 @@ CheckReport RunCheck(const CheckRunOptions& a) {
     counts = check::ComparePoints(truth, pts, rule);
     learned_info = pts.info;
   } else {
-    FRDP_THROW_UNLESS(a.value_column.empty(), "--value-column applies to CSV input only");
+    FRDP_THROW_UNLESS(!a.value_column, "--value-column applies to CSV input only");
     const std::vector<Slice> specs = ParseSlices(truth.grid, a.slices);
     const check::LearnedField field =
-        a.learned_grid.empty()
+        !a.learned_grid
             ? check::LoadLearnedOnTruthGrid(a.learned, truth)
             : check::LoadLearnedResampled(
-                  a.learned, check::LoadLearnedGrid(a.learned_grid, *problem.model, truth.grid),
+                  a.learned, check::LoadLearnedGrid(*a.learned_grid, *problem.model, truth.grid),
                   truth);
     counts = check::CompareNodes(truth, field.values, rule);
     for (const Slice& s : specs)
@@ -205,7 +207,7 @@ CheckReport RunCheck(const CheckRunOptions& a) {
     for (const auto& s : slices) sj.push_back(s.ToJson(truth.grid));
     report["slices"] = sj;
   }
-  if (!a.figure.empty())
+  if (a.figure)
     r.figure_svg =
         check::OverlayFigure(truth.grid, slices,
                              Str("frdp check: ", fs::path(a.learned).filename().string(), " vs ",

@@ -17,17 +17,17 @@
 namespace frdp::analysis {
 
 struct CheckRunOptions {
-  std::string truth;                // run directory of the ground truth
-  std::string learned;              // .npy on the truth's grid or on learned_grid, or a .csv
-  std::string learned_grid;         // grid of a learned .npy not on the truth's grid
-  std::string truth_array = "F";    // F, or F_sure / F_expected of a tabular run
-  std::string value_column;         // CSV value column ("" = 'value' or the only other one)
-  std::string convention = "fr";    // check::Convention's names
-  std::string truth_set = "fr";     // check::TruthSet's names
-  double level = 0;                 // level of the learned region
-  std::vector<std::string> slices;  // slice specs (grid/slice.h); none = the default slice
+  std::string truth;    // run directory of the ground truth
+  std::string learned;  // .npy on the truth's grid or on learned_grid, or a .csv
+  std::optional<std::string> learned_grid;  // grid of a learned .npy off the truth's grid
+  std::string truth_array = "F";            // F, or F_sure / F_expected of a tabular run
+  std::optional<std::string> value_column;  // CSV value column; else 'value' or the only other
+  std::string convention = "fr";            // check::Convention's names
+  std::string truth_set = "fr";             // check::TruthSet's names
+  double level = 0;                         // level of the learned region
+  std::vector<std::string> slices;          // slice specs (grid/slice.h); none = the default slice
   std::optional<double> min_iou, max_unsafe, max_missed, max_hausdorff;
-  std::string report, figure;  // paths the caller will write (validated here); "" = none
+  std::optional<std::string> report, figure;  // paths the caller writes (validated here)
 };
 
 struct CheckReport {

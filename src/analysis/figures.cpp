@@ -8,12 +8,13 @@
 
 namespace frdp::analysis {
 
-Slice FigureSlice(const Grid& g, const std::vector<std::string>& specs, const std::string& axes) {
-  if (g.dim() < 2 && specs.empty() && axes.empty()) return {};  // no heatmap to slice
+Slice FigureSlice(const Grid& g, const std::vector<std::string>& specs,
+                  const std::optional<std::string>& axes) {
+  if (g.dim() < 2 && specs.empty() && !axes) return {};  // no heatmap to slice
   std::string spec;
   for (const std::string& s : specs) spec += (spec.empty() ? "" : ",") + s;
-  if (axes.empty()) return ParseSlice(g, spec);
-  const auto [ax, ay] = ParseSliceAxes(g, axes);
+  if (!axes) return ParseSlice(g, spec);
+  const auto [ax, ay] = ParseSliceAxes(g, *axes);
   return ParseSlice(g, spec, ax, ay);
 }
 

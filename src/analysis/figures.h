@@ -22,8 +22,9 @@ struct FigureData {
 };
 
 /// The slice a run's F figure shows: the `--slice` specs joined into one (grid/slice.h), the
-/// free pair from `axes` ("a,b"; "" = the first two axes the specs leave unnamed).
-Slice FigureSlice(const Grid& g, const std::vector<std::string>& specs, const std::string& axes);
+/// free pair from `axes` ("a,b"; absent: the first two axes the specs leave unnamed).
+Slice FigureSlice(const Grid& g, const std::vector<std::string>& specs,
+                  const std::optional<std::string>& axes);
 
 /// Writes F<suffix>.svg (heatmap or map) and convergence<suffix>.svg into `dir` (created);
 /// returns the files written. Every file is written atomically.

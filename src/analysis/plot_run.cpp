@@ -172,7 +172,7 @@ PlotReport RunPlot(const PlotRunOptions& a) {
   d.bound = j.contains("frpi") ? j.at("frpi").at("f_bound").get<double>()
                                : j.at("solver").at("bound").get<double>();
   d.history = ReadHistory(a.run + "/convergence.csv");
-  const std::string dir = a.out.empty() ? a.run + "/figures" : a.out;
+  const std::string dir = a.out.value_or(a.run + "/figures");
   if (!a.levels.empty()) {
     for (double L : a.levels)
       FRDP_THROW_UNLESS(L > 0 && L <= 1, Str("--levels must be in (0, 1], got ", L));

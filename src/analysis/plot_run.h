@@ -4,18 +4,19 @@
 // sizes against sweeps (the paper's Figs. 7-8, exact).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace frdp::analysis {
 
 struct PlotRunOptions {
-  std::string run;                 // run directory written by frdp solve or frdp frpi
-  std::vector<std::string> slice;  // slice specs, joined into one (grid/slice.h)
-  std::string axes;                // "a,b": the drawn axes; "" = the slice's first free two
-  bool project_max = false;        // max over the hidden axes instead of the slice
-  std::vector<double> levels;      // F levels drawn as N-step FR curves; empty = the model's
-  std::string out;                 // output directory; "" = RUN/figures
+  std::string run;                  // run directory written by frdp solve or frdp frpi
+  std::vector<std::string> slice;   // slice specs, joined into one (grid/slice.h)
+  std::optional<std::string> axes;  // "a,b": the drawn axes; else the slice's first free two
+  bool project_max = false;         // max over the hidden axes instead of the slice
+  std::vector<double> levels;       // F levels drawn as N-step FR curves; empty = the model's
+  std::optional<std::string> out;   // output directory; else RUN/figures
 };
 
 struct PlotReport {

@@ -68,7 +68,7 @@ SolveReport RunSolve(const ProblemArgs& args, const SolveRunOptions& options) {
   if (const ContinuousModel* c = p.continuous())
     j["memory_estimate_bytes"] = EstimateSolveBytes(*c, p.grid, p.successors);
 
-  const Slice slice = FigureSlice(p.grid, options.slice, "");
+  const Slice slice = FigureSlice(p.grid, options.slice, std::nullopt);
   RunDir dir(p.out);
   j["arrays"] = WriteArrays(dir, p.grid, sol, regions, "");
   std::vector<std::string> figures;

@@ -19,8 +19,8 @@ struct CheckArgs {
 int RunCheck(const CheckArgs& a) {
   const analysis::CheckRunOptions& o = a.run;
   const analysis::CheckReport r = analysis::RunCheck(o);
-  if (!o.figure.empty()) WriteFileAtomic(o.figure, r.figure_svg);
-  if (!o.report.empty()) WriteFileAtomic(o.report, r.json.dump(2) + "\n");
+  if (o.figure) WriteFileAtomic(*o.figure, r.figure_svg);
+  if (o.report) WriteFileAtomic(*o.report, r.json.dump(2) + "\n");
   if (a.quiet) return r.pass ? 0 : 1;
   std::printf("check %s against %s (%s on %s, truth region %s)\n", o.learned.c_str(),
               o.truth.c_str(), r.model.c_str(), r.grid.c_str(), r.truth_region.c_str());
@@ -36,8 +36,8 @@ int RunCheck(const CheckArgs& a) {
                 c["op"].get<std::string>().c_str(), c["threshold"].get<double>(),
                 c["pass"].get<bool>() ? "ok" : "FAILED");
   std::printf("  %s\n", r.pass ? "PASS" : "FAIL");
-  if (!o.report.empty()) std::printf("  wrote %s\n", o.report.c_str());
-  if (!o.figure.empty()) std::printf("  wrote %s\n", o.figure.c_str());
+  if (o.report) std::printf("  wrote %s\n", o.report->c_str());
+  if (o.figure) std::printf("  wrote %s\n", o.figure->c_str());
   return r.pass ? 0 : 1;
 }
 
