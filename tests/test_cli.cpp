@@ -379,6 +379,16 @@ TEST_F(Cli, EmptyMethodSemanticsKernelTableOrMemoryAreRefused) {
   ExpectRefused("solve acc --grid acc-coarse --max-memory ''", "--max-memory is empty");
 }
 
+TEST_F(Cli, EmptyCheckReportOrFigurePathIsRefusedNotIgnored) {
+  for (const char* option : {"--report", "--figure"}) {
+    const CliResult r =
+        Frdp("check --truth " + Out("t") + " --learned " + Out("l.npy") + " " + option + " ''");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(std::string(option) + " is empty"), std::string::npos) << r.output;
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
 TEST_F(Cli, ConfigFileValuesFollowTheSameRule) {
   const fs::path config = fs::temp_directory_path() / "frdp-cli-zero-tol.toml";
   for (const char* section : {"[solver]\ntol = 0", "[solver]\nmax_sweeps = 0",
