@@ -307,6 +307,43 @@ TEST_F(Check, SlicesFixTheOtherAxesAtNodesDefaultingToTheNodeNearestZero) {
   EXPECT_THROW(frdp::ParseSlices(g, {"x=0,z=0"}), frdp::UserError);
 }
 
+TEST_F(Check, HiddenAxesDefaultToTheNodeNearestZeroClampedIntoTheBox) {
+  const double pi = std::acos(-1.0);
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", 0.5, 1.5, 5}), 0);       // 0 below the box
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", -2, -1, 5}), 4);         // 0 above the box
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", -1, 3, 5}), 1);          // 0 inside, off-centre
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", -pi, pi, 8, true}), 4);  // periodic: 0 itself
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", 1, 1 + 2 * pi, 8, true}),
+            7);  // 0 ≡ 2π, nearest node 7
+}
+
+TEST_F(Check, SliceSpecsNameTheAxisTheyGetWrong) {
+  const double pi = std::acos(-1.0);
+  const frdp::Grid g(
+      {{"x", "m", -1, 1, 21}, {"z", "m", -1, 1, 11}, {"th", "rad", -pi, pi, 8, true}});
+  EXPECT_EQ(frdp::ParseSlice(g, "th=" + std::to_string(2 * pi + pi / 4)).fixed[2], 5);  // wraps
+  const frdp::Slice drawn = frdp::ParseSlice(g, "x=0.5", 2, 1);
+  EXPECT_EQ(drawn.ax, 2);
+  EXPECT_EQ(drawn.ay, 1);
+  EXPECT_EQ(drawn.fixed[0], 15);
+  EXPECT_EQ(frdp::ParseSliceAxes(g, "th,x"), std::make_pair(2, 0));
+  auto message = [&](const std::string& spec, int ax = -1, int ay = -1) {
+    try {
+      frdp::ParseSlice(g, spec, ax, ay);
+    } catch (const frdp::UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("yaw=0").find("unknown axis 'yaw' (axes: x, z, th)"), std::string::npos);
+  EXPECT_NE(message("z=high").find("z = 'high' is not a number"), std::string::npos);
+  EXPECT_NE(message("x=1.5").find("x = 1.5 is outside [-1, 1]"), std::string::npos);
+  EXPECT_NE(message("x=0", 0, 1).find("x is a drawn axis"), std::string::npos);
+  EXPECT_NE(message("x=0,z=0").find("a 2-D slice needs two axes left free"), std::string::npos);
+  EXPECT_THROW(frdp::ParseSliceAxes(g, "x,yaw"), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSliceAxes(g, "x,x"), frdp::UserError);
+}
+
 TEST_F(Check, EmptyRegionsFollowTheDocumentedConventions) {
   frdp::check::Counts c;
   EXPECT_EQ(c.Iou(), 1.0);
