@@ -19,7 +19,8 @@
 //   atol = 1e-12
 //
 // Command-line values override the config's, which override the options structs' defaults;
-// every value, whichever its source, is checked by the struct's IsValid.
+// solver and integrator values, whichever their source, are checked by SolverOptions::IsValid
+// and IntegratorOptions::IsValid (a zero tolerance is refused, not read as "default").
 //
 // A .toml argument with [[state]] tables is a model file instead (models/file_model.h,
 // models/examples/README.md), solved like a built-in model; a config's model may name one:
