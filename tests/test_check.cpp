@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "check/check.h"
-#include "common/error.h"
 #include "cli_util.h"
+#include "common/error.h"
 #include "io/npy.h"
 
 namespace fs = std::filesystem;
@@ -288,23 +288,60 @@ TEST_F(Check, FrozenLakeTableChecksAgainstTheExactFWithAReport) {
   EXPECT_EQ(sure.code, 0) << sure.output;
 }
 
-TEST_F(Check, SlicesFixTheOtherAxesAtNodesDefaultingToTheMiddleNode) {
+TEST_F(Check, SlicesFixTheOtherAxesAtNodesDefaultingToTheNodeNearestZero) {
   const frdp::Grid g({{"x", "m", -1, 1, 21}, {"z", "m", -1, 1, 11}, {"th", "rad", 0, 1, 5}});
-  const auto def = frdp::check::ParseSlices({}, g);
+  const auto def = frdp::ParseSlices(g, {});
   ASSERT_EQ(def.size(), 1u);
   EXPECT_EQ(def[0].ax, 0);
   EXPECT_EQ(def[0].ay, 1);
-  EXPECT_EQ(def[0].fixed[2], 2);  // middle node of 5
-  const auto two = frdp::check::ParseSlices({"th=0.8", "x=0.04"}, g);
+  EXPECT_EQ(def[0].fixed[2], 0);  // th = 0 is the node nearest 0 (not the middle node, 2)
+  const auto two = frdp::ParseSlices(g, {"th=0.8", "x=0.04"});
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two[0].fixed[2], 3);  // nearest node to 0.8 is 0.75
   EXPECT_EQ(two[1].ax, 1);
   EXPECT_EQ(two[1].ay, 2);
   EXPECT_EQ(two[1].fixed[0], 10);  // x = 0 is nearest to 0.04
   EXPECT_EQ(two[1].Describe(g), "z x th at x=0");
-  EXPECT_THROW(frdp::check::ParseSlices({"th=2"}, g), frdp::UserError);
-  EXPECT_THROW(frdp::check::ParseSlices({"y=0"}, g), frdp::UserError);
-  EXPECT_THROW(frdp::check::ParseSlices({"x=0,z=0"}, g), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSlices(g, {"th=2"}), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSlices(g, {"y=0"}), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSlices(g, {"x=0,z=0"}), frdp::UserError);
+}
+
+TEST_F(Check, HiddenAxesDefaultToTheNodeNearestZeroClampedIntoTheBox) {
+  const double pi = std::acos(-1.0);
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", 0.5, 1.5, 5}), 0);       // 0 below the box
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", -2, -1, 5}), 4);         // 0 above the box
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", -1, 3, 5}), 1);          // 0 inside, off-centre
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", -pi, pi, 8, true}), 4);  // periodic: 0 itself
+  EXPECT_EQ(frdp::DefaultSliceNode({"a", "", 1, 1 + 2 * pi, 8, true}),
+            7);  // 0 ≡ 2π, nearest node 7
+}
+
+TEST_F(Check, SliceSpecsNameTheAxisTheyGetWrong) {
+  const double pi = std::acos(-1.0);
+  const frdp::Grid g(
+      {{"x", "m", -1, 1, 21}, {"z", "m", -1, 1, 11}, {"th", "rad", -pi, pi, 8, true}});
+  EXPECT_EQ(frdp::ParseSlice(g, "th=" + std::to_string(2 * pi + pi / 4)).fixed[2], 5);  // wraps
+  const frdp::Slice drawn = frdp::ParseSlice(g, "x=0.5", 2, 1);
+  EXPECT_EQ(drawn.ax, 2);
+  EXPECT_EQ(drawn.ay, 1);
+  EXPECT_EQ(drawn.fixed[0], 15);
+  EXPECT_EQ(frdp::ParseSliceAxes(g, "th,x"), std::make_pair(2, 0));
+  auto message = [&](const std::string& spec, int ax = -1, int ay = -1) {
+    try {
+      frdp::ParseSlice(g, spec, ax, ay);
+    } catch (const frdp::UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("yaw=0").find("unknown axis 'yaw' (axes: x, z, th)"), std::string::npos);
+  EXPECT_NE(message("z=high").find("z = 'high' is not a number"), std::string::npos);
+  EXPECT_NE(message("x=1.5").find("x = 1.5 is outside [-1, 1]"), std::string::npos);
+  EXPECT_NE(message("x=0", 0, 1).find("x is a drawn axis"), std::string::npos);
+  EXPECT_NE(message("x=0,z=0").find("a 2-D slice needs two axes left free"), std::string::npos);
+  EXPECT_THROW(frdp::ParseSliceAxes(g, "x,yaw"), frdp::UserError);
+  EXPECT_THROW(frdp::ParseSliceAxes(g, "x,x"), frdp::UserError);
 }
 
 TEST_F(Check, EmptyRegionsFollowTheDocumentedConventions) {
