@@ -1,12 +1,14 @@
-# Built-in models: one file each, registered in registry.cpp. file_model.cpp reads models
-# from TOML files (models/examples/), with expressions compiled by muparser.
+# Built-in models: one file each, registered in registry.cpp. file_model/ reads models from
+# TOML files (models/examples/), with expressions compiled by muparser.
 find_package(muparser REQUIRED)
 target_sources(frdp_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/registry.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/acc.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/quadrotor.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/frozen_lake.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/file_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/file_model/reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/file_model/expression_check.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/file_model/file_model.cpp
 )
 target_compile_definitions(frdp_core PRIVATE FRDP_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(frdp_core PUBLIC muparser::muparser)

@@ -1,0 +1,119 @@
+// The parsed form of a model file, shared by the reader (reader.cpp), the expression
+// checker (expression_check.cpp) and the model (file_model.cpp). Internal to models/:
+// the public interface is models/file_model.h.
+//
+// Two stages. ParseModelFile reads the file and checks everything that does not depend on
+// parameter values: the keys, the names, every expression (syntax, known symbols, arity,
+// one value each), an equation per state, the drift-free axes. FileModel's constructor
+// then evaluates what does depend on them (boxes, action grids, dt, γ, shapes), since
+// --set may change parameters, and compiles the expressions with the parameters as
+// muparser constants (the optimizer folds them).
+#pragma once
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "model/params.h"
+
+namespace toml {
+inline namespace v3 {
+class table;
+}
+}  // namespace toml
+
+namespace frdp::models {
+
+// One expression as written in the file.
+struct Expr {
+  std::string text;
+  std::string where;  // "path:line"
+  std::string what;   // "[dynamics] dv", for messages
+};
+
+// A number, or an expression of parameters only (box bounds, action grids, shapes).
+struct Scalar {
+  double number = 0;
+  bool is_expr = false;
+  Expr expr;
+};
+
+struct StateDef {
+  std::string name, unit, where;
+  Scalar lo, hi;
+  bool periodic = false;
+};
+
+struct InputDef {
+  std::string name, unit, where;
+  Scalar lo, hi, levels;
+  std::vector<Scalar> values;  // non-empty: an explicit list instead of lo/hi/levels
+};
+
+enum class CondKind { kExpr, kBox, kEllipse };
+
+// One [[constraint]] or [[goal]] entry.
+struct Condition {
+  std::string name;   // for legends
+  std::string where;  // "path:line" of the entry
+  std::string key;    // "h", "where", "inside_box", ...
+  CondKind kind = CondKind::kExpr;
+  bool inside = true;
+  Expr expr;              // kExpr
+  std::vector<int> axes;  // kBox, kEllipse: state indices
+  std::vector<Scalar> a;  // box: lo; ellipse: center
+  std::vector<Scalar> b;  // box: hi; ellipse: radius per axis
+};
+
+struct ModelFileDef {
+  std::string path, text, name, description, default_grid;
+  ParamSet defaults;  // gamma, dt, then [params] in file order
+  std::vector<StateDef> states;
+  std::vector<InputDef> inputs;
+  std::vector<Expr> rhs;  // one per state, in state order
+  std::vector<Condition> constraints, goal;
+  Expr reward, reward_in_goal;
+  std::vector<double> fr_levels;
+  std::vector<int> drift_free;  // sorted state indices
+  std::unique_ptr<toml::table> grid;
+};
+namespace file_model {
+
+constexpr int kMaxStates = 16;       // successors.cpp keeps points in std::array<double, 16>
+constexpr int kMaxConstraints = 32;  // ContinuousModel::Violates keeps h in std::array<.., 32>
+constexpr std::int64_t kMaxActions = 100000;
+
+inline std::string Join(const std::vector<std::string>& v, const std::string& sep = ", ") {
+  std::string s;
+  for (const auto& e : v) s += (s.empty() ? "" : sep) + e;
+  return s;
+}
+
+inline bool IsIdentifier(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+inline std::string Quote(const Expr& e) {
+  return Str(e.where, ": ", e.what, " = \"", e.text, "\"");
+}
+
+inline bool Contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+/// Every parameter, state and input has a distinct name that is an identifier and does
+/// not hide the constant pi (unless it is a parameter). Throws UserError.
+void CheckNames(const ModelFileDef& d);
+/// Compiles every expression of `d` against the symbols its context allows and returns, per state
+/// equation, the variables it uses. Throws UserError.
+std::vector<std::vector<std::string>> CheckExpressions(const ModelFileDef& d);
+
+}  // namespace file_model
+}  // namespace frdp::models
