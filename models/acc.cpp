@@ -25,7 +25,8 @@ class Acc final : public ContinuousModel {
     FRDP_THROW_UNLESS(gamma() > 0 && gamma() < 1,
                       Str("acc: gamma must be in (0, 1), got ", gamma()));
     for (std::int64_t a = 0; a < na; ++a)
-      actions_.push_back({u_max * static_cast<double>(2 * a - (na - 1)) / static_cast<double>(na - 1)});
+      actions_.push_back(
+          {u_max * static_cast<double>(2 * a - (na - 1)) / static_cast<double>(na - 1)});
     ds_max_ = p.Double("ds_max");
     goal_ds_ = p.Double("goal_ds");
     goal_dv_ = p.Double("goal_dv");
@@ -44,7 +45,7 @@ class Acc final : public ContinuousModel {
   std::vector<double> default_levels() const override { return {0.1, 0.2, 0.3}; }
   std::string default_grid() const override { return "acc-coarse"; }
 
-  void Rhs(const double* x, const double* u, double* xdot) const override {
+  void Rhs(const double* x, const double* u, double* xdot, ModelWorkspace*) const override {
     xdot[0] = x[1];
     xdot[1] = -u[0];
   }
@@ -52,15 +53,18 @@ class Acc final : public ContinuousModel {
   std::vector<std::string> constraint_names() const override {
     return {"|ds| <= " + Short(ds_max_)};
   }
-  void Constraints(const double* x, double* h) const override { h[0] = std::abs(x[0]) - ds_max_; }
-  bool InGoal(const double* x) const override {
+  void Constraints(const double* x, double* h, ModelWorkspace*) const override {
+    h[0] = std::abs(x[0]) - ds_max_;
+  }
+  bool InGoal(const double* x, ModelWorkspace*) const override {
     return std::abs(x[0]) <= goal_ds_ && std::abs(x[1]) <= goal_dv_;
   }
-  double Reward(const double* x, const double* u) const override {
-    if (InGoal(x)) return goal_reward_;
+  double Reward(const double* x, const double* u, ModelWorkspace* ws) const override {
+    if (InGoal(x, ws)) return goal_reward_;
     return -w_ds_ * x[0] * x[0] - w_dv_ * x[1] * x[1] - w_u_ * u[0] * u[0];
   }
   std::vector<int> drift_free_axes() const override { return {0}; }
+  ExactReference exact_reference() const override { return ExactReference::kAccBraking; }
 
  private:
   double ds_max_, goal_ds_, goal_dv_, w_ds_, w_dv_, w_u_, goal_reward_;

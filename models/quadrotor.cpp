@@ -94,8 +94,8 @@ class Quadrotor final : public ContinuousModel {
                                  : "planar quadrotor tracking a circle of given radius";
   }
   std::vector<StateAxis> state() const override {
-    std::vector<StateAxis> s = {{"x", "m", -0.8, 0.8},       {"z", "m", -0.5, 0.5},
-                                {"xdot", "m/s", -1, 1},      {"zdot", "m/s", -1, 1},
+    std::vector<StateAxis> s = {{"x", "m", -0.8, 0.8},         {"z", "m", -0.5, 0.5},
+                                {"xdot", "m/s", -1, 1},        {"zdot", "m/s", -1, 1},
                                 {"theta", "rad", -0.25, 0.25}, {"thetadot", "rad/s", -1.5, 1.5}};
     if (task_ == Task::kTrackCircle) s.push_back({"phase", "rad", 0, 2 * std::numbers::pi, true});
     return s;
@@ -106,7 +106,7 @@ class Quadrotor final : public ContinuousModel {
     return task_ == Task::kHover ? "quad-hover-coarse" : "quad-track-coarse";
   }
 
-  void Rhs(const double* x, const double* u, double* xdot) const override {
+  void Rhs(const double* x, const double* u, double* xdot, ModelWorkspace*) const override {
     const double thrust = u[0] + u[1];
     xdot[0] = x[2];
     xdot[1] = x[3];
@@ -121,21 +121,21 @@ class Quadrotor final : public ContinuousModel {
     return {"|z| <= " + Short(z_max_), "|theta| <= " + Short(theta_max_),
             "|p - p_ref| <= " + Short(err_max_)};
   }
-  void Constraints(const double* x, double* h) const override {
+  void Constraints(const double* x, double* h, ModelWorkspace*) const override {
     double xr, zr;
     Reference(x, &xr, &zr);
     h[0] = std::abs(x[1]) - z_max_;
     h[1] = std::abs(x[4]) - theta_max_;
     h[2] = std::hypot(x[0] - xr, x[1] - zr) - err_max_;
   }
-  bool InGoal(const double* x) const override {
+  bool InGoal(const double* x, ModelWorkspace*) const override {
     double xr, zr;
     Reference(x, &xr, &zr);
     const double ex = x[0] - xr, ez = x[1] - zr;
     return ex * ex + ez * ez <= goal_r2_;
   }
-  double Reward(const double* x, const double* u) const override {
-    if (InGoal(x)) return goal_reward_;
+  double Reward(const double* x, const double* u, ModelWorkspace* ws) const override {
+    if (InGoal(x, ws)) return goal_reward_;
     double xr, zr;
     Reference(x, &xr, &zr);
     const double ex = x[0] - xr, ez = x[1] - zr;

@@ -160,13 +160,14 @@ std::string FHeatmapSvg(const FHeatmapInput& in) {
     };
     for (auto& r : hf) setup(r);
     setup(gf);
+    const std::unique_ptr<ModelWorkspace> ws = c->NewWorkspace();
     for (int i = 0; i < R; ++i)
       for (int j = 0; j < R; ++j) {
         x[in.slice.x_axis] = f.x_lo + (f.x_hi - f.x_lo) * i / (R - 1);
         x[in.slice.y_axis] = f.y_lo + (f.y_hi - f.y_lo) * j / (R - 1);
-        c->Constraints(x.data(), h.data());
+        c->Constraints(x.data(), h.data(), ws.get());
         for (int k = 0; k < c->num_constraints(); ++k) hf[k].v[size_t(i) * R + j] = -h[k];
-        gf.v[size_t(i) * R + j] = c->InGoal(x.data()) ? 1.0 : -1.0;
+        gf.v[size_t(i) * R + j] = c->InGoal(x.data(), ws.get()) ? 1.0 : -1.0;
       }
     for (int k = 0; k < c->num_constraints(); ++k) {
       auto lines = LevelCurves(hf[k], 0.0);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "common/error.h"
 #include "dynamics/successors.h"
@@ -114,20 +115,88 @@ TEST(FileModel, AccFileFunctionsMatchTheBuiltInPointwise) {
   const auto& b = dynamic_cast<const ContinuousModel&>(*file);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ds(-12, 12), dv(-6, 6), u(-1, 1);
+  const auto wa = a.NewWorkspace(), wb = b.NewWorkspace();
+  EXPECT_EQ(wa, nullptr);  // the built-in needs no scratch
+  ASSERT_NE(wb, nullptr);
   for (int t = 0; t < 2000; ++t) {
     const double x[2] = {t % 7 == 0 ? 0.1 : ds(rng), t % 11 == 0 ? -0.1 : dv(rng)},
                  uu[1] = {u(rng)};
     double fa[2], fb[2], ha[1], hb[1];
-    a.Rhs(x, uu, fa);
-    b.Rhs(x, uu, fb);
-    a.Constraints(x, ha);
-    b.Constraints(x, hb);
+    a.Rhs(x, uu, fa, wa.get());
+    b.Rhs(x, uu, fb, wb.get());
+    a.Constraints(x, ha, wa.get());
+    b.Constraints(x, hb, wb.get());
     ASSERT_EQ(fa[0], fb[0]);
     ASSERT_EQ(fa[1], fb[1]);
     ASSERT_EQ(ha[0], hb[0]);
-    ASSERT_EQ(a.InGoal(x), b.InGoal(x)) << x[0] << ", " << x[1];
-    ASSERT_DOUBLE_EQ(a.Reward(x, uu), b.Reward(x, uu));
+    ASSERT_EQ(a.InGoal(x, wa.get()), b.InGoal(x, wb.get())) << x[0] << ", " << x[1];
+    ASSERT_DOUBLE_EQ(a.Reward(x, uu, wa.get()), b.Reward(x, uu, wb.get()));
   }
+}
+
+// Everything an evaluation writes lives in the caller's workspace, so interleaving calls at
+// different points, in different orders, on two threads gives the values a fresh workspace
+// gives each call alone.
+TEST(FileModel, WorkspacesGiveTheSameValuesForInterleavedCallsOnTwoThreads) {
+  std::string t = kToy;
+  t += "[[constraint]]\nh = \"q*q - 0.8\"\n[[goal]]\nwhere = \"q >= -0.05\"\n";
+  t.insert(t.find("[params]"), "reward = \"-p*p - u*u\"\nreward_in_goal = \"2 + q\"\n");
+  const auto file = models::ParseModelFile(t, "toy.toml");
+  const auto m = file->entry().make(file->entry().defaults());
+  const auto& c = dynamic_cast<const ContinuousModel&>(*m);
+  const int N = 3000, A = c.num_actions();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> coord(-1, 1);
+  std::vector<std::array<double, 2>> x(N);
+  for (auto& p : x) p = {coord(rng), coord(rng)};
+  x[7] = {0.05, 0.0};  // in the goal
+  // Per point: f for every action, h, the goal, r for every action.
+  const int W = 2 * A + 2 + 1 + A;
+  const auto values = [&](int i, ModelWorkspace* ws, double* out) {
+    for (int a = 0; a < A; ++a) c.Rhs(x[i].data(), c.actions()[a].data(), out + 2 * a, ws);
+    c.Constraints(x[i].data(), out + 2 * A, ws);
+    out[2 * A + 2] = c.InGoal(x[i].data(), ws);
+    for (int a = 0; a < A; ++a)
+      out[2 * A + 3 + a] = c.Reward(x[i].data(), c.actions()[a].data(), ws);
+  };
+  std::vector<double> fresh(static_cast<size_t>(N) * W);
+  for (int i = 0; i < N; ++i) values(i, c.NewWorkspace().get(), &fresh[i * W]);
+  EXPECT_EQ(fresh[7 * W + 2 * A + 2], 1.0);
+  // Thread k visits the points in its own order and asks about a neighbour in between.
+  std::vector<double> got[2] = {std::vector<double>(fresh.size()),
+                                std::vector<double>(fresh.size())};
+  std::vector<double> rewards[2] = {std::vector<double>(N * A), std::vector<double>(N * A)};
+  const auto run = [&](int k) {
+    const auto ws = c.NewWorkspace();
+    double h[2], f[2];
+    for (int j = 0; j < N; ++j) {
+      const int i = k == 0 ? j : N - 1 - j, other = (i * 7 + 3) % N;
+      values(i, ws.get(), &got[k][i * W]);
+      c.Constraints(x[other].data(), h, ws.get());
+      c.Rhs(x[other].data(), c.actions()[0].data(), f, ws.get());
+      c.Rewards(x[i].data(), &rewards[k][i * A], ws.get());
+      (void)c.InGoal(x[other].data(), ws.get());
+    }
+  };
+  std::thread t0(run, 0), t1(run, 1);
+  t0.join();
+  t1.join();
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(got[k], fresh) << "thread " << k;
+    for (int i = 0; i < N; ++i)
+      for (int a = 0; a < A; ++a)
+        ASSERT_EQ(rewards[k][i * A + a], fresh[i * W + 2 * A + 3 + a]) << "Rewards, point " << i;
+  }
+}
+
+// ACC's exact verification is a property of the built-in's type, not of the name "acc".
+TEST(FileModel, AModelFileNamedAccDeclaresNoExactReference) {
+  const auto builtin = MakeModel("acc", FindModel("acc").defaults());
+  const auto file = MakeFromFile(Example("acc.toml"));
+  ASSERT_EQ(file->name(), "acc");
+  EXPECT_EQ(dynamic_cast<const ContinuousModel&>(*builtin).exact_reference(),
+            ExactReference::kAccBraking);
+  EXPECT_EQ(dynamic_cast<const ContinuousModel&>(*file).exact_reference(), ExactReference::kNone);
 }
 
 TEST(FileModel, ParametersAreOverridableLikeABuiltInModel) {
@@ -163,10 +232,11 @@ TEST(FileModel, UnicycleHasAPeriodicHeadingAndDriftFreePosition) {
   EXPECT_EQ(c.num_constraints(), 3);
   EXPECT_EQ(c.constraint_names()[0], "wall A");
   const double in_wall[3] = {2.3, 3, 0}, free[3] = {1, 1, 0}, goal[3] = {9, 9, 1};
-  EXPECT_TRUE(c.Violates(in_wall));
-  EXPECT_FALSE(c.Violates(free));
-  EXPECT_TRUE(c.InGoal(goal));
-  EXPECT_FALSE(c.InGoal(free));
+  const auto ws = c.NewWorkspace();
+  EXPECT_TRUE(c.Violates(in_wall, ws.get()));
+  EXPECT_FALSE(c.Violates(free, ws.get()));
+  EXPECT_TRUE(c.InGoal(goal, ws.get()));
+  EXPECT_FALSE(c.InGoal(free, ws.get()));
   ASSERT_NE(file->grid(), nullptr);
   const Grid g = GridFromToml(*file->grid(), c, "unicycle-coarse", "unicycle.toml [grid]");
   EXPECT_EQ(g.size(), 51 * 51 * 32);
@@ -187,7 +257,7 @@ TEST(FileModel, InputsFormTheProductOfTheirGridsFirstInputSlowest) {
   const auto& c = dynamic_cast<const ContinuousModel&>(*m);
   const double x[2] = {0.5, 0.25}, u[2] = {1, 2};
   double f[2];
-  c.Rhs(x, u, f);
+  c.Rhs(x, u, f, c.NewWorkspace().get());
   EXPECT_EQ(f[0], 0.25);
   EXPECT_EQ(f[1], 4.0);
   EXPECT_EQ(c.drift_free_axes(), (std::vector<int>{0}));
@@ -204,22 +274,23 @@ TEST(FileModel, ShapesFollowTheirDocumentedSemantics) {
   const auto& c = dynamic_cast<const ContinuousModel&>(*m);
   double h[2];
   const double centre[2] = {0.5, 0.5}, rim[2] = {0.75, 0.5}, away[2] = {-0.5, -0.5};
-  c.Constraints(centre, h);
+  const auto ws = c.NewWorkspace();
+  c.Constraints(centre, h, ws.get());
   EXPECT_DOUBLE_EQ(h[1], 1.0);  // h = 1 - |x - c|^2 / r^2
-  c.Constraints(rim, h);
+  c.Constraints(rim, h, ws.get());
   EXPECT_DOUBLE_EQ(h[1], 0.0);  // the rim is safe: the obstacle is the open disc
-  EXPECT_FALSE(c.Violates(rim));
-  EXPECT_TRUE(c.Violates(centre));
+  EXPECT_FALSE(c.Violates(rim, ws.get()));
+  EXPECT_TRUE(c.Violates(centre, ws.get()));
   EXPECT_EQ(c.constraint_names()[0], "abs(p) - 0.9 <= 0");
   EXPECT_EQ(c.constraint_names()[1], "rock");
   // The goal is the intersection of its entries: the box on p and q >= 0.
   const double g1[2] = {0.1, 0.0}, g2[2] = {0.05, -0.01}, g3[2] = {0.11, 0.5};
-  EXPECT_TRUE(c.InGoal(g1));
-  EXPECT_FALSE(c.InGoal(g2));
-  EXPECT_FALSE(c.InGoal(g3));
-  EXPECT_FALSE(c.InGoal(away));
-  EXPECT_EQ(c.Reward(g1, centre), 1.0);  // reward_in_goal defaults to 1, reward to 0
-  EXPECT_EQ(c.Reward(away, centre), 0.0);
+  EXPECT_TRUE(c.InGoal(g1, ws.get()));
+  EXPECT_FALSE(c.InGoal(g2, ws.get()));
+  EXPECT_FALSE(c.InGoal(g3, ws.get()));
+  EXPECT_FALSE(c.InGoal(away, ws.get()));
+  EXPECT_EQ(c.Reward(g1, centre, ws.get()), 1.0);  // reward_in_goal defaults to 1, reward to 0
+  EXPECT_EQ(c.Reward(away, centre, ws.get()), 0.0);
 }
 
 TEST(FileModel, EvaluationIsThreadSafe) {
@@ -227,15 +298,21 @@ TEST(FileModel, EvaluationIsThreadSafe) {
   const auto& c = dynamic_cast<const ContinuousModel&>(*m);
   const int N = 20000;
   std::vector<double> serial(N), parallel(N);
-  auto f = [&](int i) {
+  auto f = [&](int i, ModelWorkspace* ws) {
     const double x[3] = {0.1 + 1e-4 * i, 0.2, -3 + 3e-4 * i}, u[1] = {1.0};
     double xdot[3];
-    c.Rhs(x, u, xdot);
-    return xdot[0] + 10 * xdot[1] + 100 * xdot[2] + c.Reward(x, u) + c.Violates(x) + c.InGoal(x);
+    c.Rhs(x, u, xdot, ws);
+    return xdot[0] + 10 * xdot[1] + 100 * xdot[2] + c.Reward(x, u, ws) + c.Violates(x, ws) +
+           c.InGoal(x, ws);
   };
-  for (int i = 0; i < N; ++i) serial[i] = f(i);
-#pragma omp parallel for schedule(dynamic, 16)
-  for (int i = 0; i < N; ++i) parallel[i] = f(i);
+  const auto ws = c.NewWorkspace();
+  for (int i = 0; i < N; ++i) serial[i] = f(i, ws.get());
+#pragma omp parallel
+  {
+    const auto thread_ws = c.NewWorkspace();
+#pragma omp for schedule(dynamic, 16)
+    for (int i = 0; i < N; ++i) parallel[i] = f(i, thread_ws.get());
+  }
   EXPECT_EQ(serial, parallel);
 }
 

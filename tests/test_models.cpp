@@ -30,7 +30,8 @@ class ContinuousModelContract : public ::testing::TestWithParam<std::string> {
   }
   std::vector<double> RandomState(std::mt19937& rng) const {
     std::vector<double> x;
-    for (const StateAxis& a : m_->state()) x.push_back(std::uniform_real_distribution<double>(a.lo, a.hi)(rng));
+    for (const StateAxis& a : m_->state())
+      x.push_back(std::uniform_real_distribution<double>(a.lo, a.hi)(rng));
     return x;
   }
   std::shared_ptr<const models::ModelFile> file_;
@@ -42,15 +43,16 @@ TEST_P(ContinuousModelContract, FunctionsAreFiniteOverTheBox) {
   std::mt19937 rng(11);
   const int n = m_->state_dim();
   std::vector<double> xdot(n), h(m_->num_constraints());
+  const auto ws = m_->NewWorkspace();
   for (int trial = 0; trial < 500; ++trial) {
     const auto x = RandomState(rng);
     for (const auto& u : m_->actions()) {
       ASSERT_EQ(u.size(), m_->action_names().size());
-      m_->Rhs(x.data(), u.data(), xdot.data());
+      m_->Rhs(x.data(), u.data(), xdot.data(), ws.get());
       for (double v : xdot) ASSERT_TRUE(std::isfinite(v));
-      ASSERT_TRUE(std::isfinite(m_->Reward(x.data(), u.data())));
+      ASSERT_TRUE(std::isfinite(m_->Reward(x.data(), u.data(), ws.get())));
     }
-    m_->Constraints(x.data(), h.data());
+    m_->Constraints(x.data(), h.data(), ws.get());
     for (double v : h) ASSERT_TRUE(std::isfinite(v));
   }
 }
@@ -59,13 +61,14 @@ TEST_P(ContinuousModelContract, DriftFreeAxesDoNotEnterTheRightHandSide) {
   std::mt19937 rng(12);
   const int n = m_->state_dim();
   std::vector<double> f0(n), f1(n);
+  const auto ws = m_->NewWorkspace();
   for (int d : m_->drift_free_axes()) {
     for (int trial = 0; trial < 200; ++trial) {
       auto x = RandomState(rng);
       const auto& u = m_->actions()[trial % m_->num_actions()];
-      m_->Rhs(x.data(), u.data(), f0.data());
+      m_->Rhs(x.data(), u.data(), f0.data(), ws.get());
       x[d] += std::uniform_real_distribution<double>(-3, 3)(rng);
-      m_->Rhs(x.data(), u.data(), f1.data());
+      m_->Rhs(x.data(), u.data(), f1.data(), ws.get());
       for (int k = 0; k < n; ++k) ASSERT_EQ(f0[k], f1[k]) << "axis " << d << " enters f_" << k;
     }
   }
@@ -143,7 +146,7 @@ TEST(Models, QuadrotorHoverThrustBalancesGravity) {
   const double x[6] = {0, 0, 0, 0, 0, 0};
   const double u[2] = {t0, t0};
   double xdot[6];
-  q.Rhs(x, u, xdot);
+  q.Rhs(x, u, xdot, q.NewWorkspace().get());
   EXPECT_NEAR(xdot[3], 0.0, 1e-12);  // z'' = 2 T0 / m - g0 = 0
   EXPECT_NEAR(xdot[5], 0.0, 1e-12);
   EXPECT_EQ(q.num_actions(), 15);

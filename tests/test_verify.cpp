@@ -437,6 +437,22 @@ TEST_F(VerifyCommand, PassesOnAnAccCoarseRunAndTouchesOnlyVerifyJson) {
   fs::remove_all(dir);
 }
 
+// ACC's exact checks belong to the built-in model's type: the same dynamics as a model
+// file named "acc" (models/examples/acc.toml) declare no exact reference and get none.
+TEST_F(VerifyCommand, GivesTheAccExactChecksToTheBuiltInAccOnlyNotToAModelFileNamedAcc) {
+  const std::string dir = TempDir("acc-file");
+  SolveOnce(std::string(FRDP_SOURCE_DIR) + "/models/examples/acc.toml --grid acc-coarse", dir);
+  std::string out;
+  ASSERT_EQ(RunFrdp("verify " + dir + " -q --no-simulate", &out), 0) << out;
+  const auto v = ReadJson(dir + "/verify.json");
+  EXPECT_EQ(v.at("model"), "acc");
+  nlohmann::json c;
+  EXPECT_FALSE(FindCheck(v, "acc_braking", &c));
+  EXPECT_FALSE(FindCheck(v, "acc_level_sets", &c));
+  ASSERT_TRUE(FindCheck(v, "certified_fraction", &c));  // the generic checks still run
+  fs::remove_all(dir);
+}
+
 TEST_F(VerifyCommand, SimulatesAccCoarseWithoutSuccessesFromExactlyInfeasibleStates) {
   // Whatever the grid claims, no action sequence saves a start outside the exact
   // discrete-time braking condition; the simulation must agree.

@@ -576,7 +576,10 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
     rep.Add({"simulation_fr", "not_applicable", "tabular model: no continuous-time dynamics",
              json::object()});
   }
-  if (in.model->name() == "acc") VerifyAcc(in, opt, F, b_s, sim.get(), rep, sum);
+  // Closed-form checks belong to the model's type: a model file named "acc" declares none.
+  const auto* cont = dynamic_cast<const ContinuousModel*>(in.model);
+  if (cont && cont->exact_reference() == ExactReference::kAccBraking)
+    VerifyAcc(in, opt, F, b_s, sim.get(), rep, sum);
   if (in.model->kind() == Model::Kind::kTabular) {
     if (sem == Semantics::kExpected && !Fpi.empty()) {
       VerifyExact(in, opt, F, Fpi, b_s, rep, sum);

@@ -22,9 +22,11 @@
 //   simulation_*        continuous models: closed-loop SUNDIALS simulation (simulate.h):
 //                       claimed FR reach the goal ≥ min_success; claimed infeasible reach
 //                       it ≤ 1 - min_success; the boundary band is reported.
-//   acc_braking         ACC: grid FR region vs the discrete-time braking condition; every
-//                       disagreeing node within band_cells cells of the exact boundary.
-//   acc_level_sets      ACC: {F ≥ γ^N} vs exact minimum step counts (acc_exact.h); the grid
+//   acc_braking         models declaring ExactReference::kAccBraking (the built-in acc; a
+//                       model file declares none): grid FR region vs the discrete-time
+//                       braking condition; every disagreeing node within band_cells cells
+//                       of the exact boundary.
+//   acc_level_sets      the same models: {F ≥ γ^N} vs exact minimum step counts (acc_exact.h); the grid
 //                       may not claim N steps where N + slack steps are impossible.
 //   exact_rational      tabular, expected semantics: exact F* (GMP) vs F, ≤ b_s + ε/(1-γ).
 #pragma once

@@ -50,18 +50,18 @@ namespace {
 enum class SampleClass { kClaimedFr, kClaimedInfeasible, kBoundary };
 
 // Value of a successor as the grid sees it (SPEC §2): exact g and c at x', else F(x').
-double SuccessorValue(const ContinuousModel& model, const Grid& grid, const double* F, double* x,
-                      Outcome* terminal) {
+double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                      const double* F, double* x, Outcome* terminal) {
   if (grid.OutsideFace(x) >= 0) {
     *terminal = Outcome::kLeftBox;
     return -1;
   }
   grid.Wrap(x);
-  if (model.Violates(x)) {
+  if (model.Violates(x, ws)) {
     *terminal = Outcome::kViolation;
     return -1;
   }
-  if (model.InGoal(x)) {
+  if (model.InGoal(x, ws)) {
     *terminal = Outcome::kGoal;
     return 1;
   }
@@ -81,7 +81,8 @@ std::int64_t NearestNode(const Grid& grid, const double* x) {
 
 Trajectory Simulate(const ContinuousModel& model, const Grid& grid, const double* F,
                     const std::vector<std::int32_t>& policy, SimPolicy sp, FlowIntegrator& flow,
-                    const double* x0, double claimed, int horizon, std::int64_t* integrations) {
+                    ModelWorkspace* ws, const double* x0, double claimed, int horizon,
+                    std::int64_t* integrations) {
   const int n = grid.dim(), A = model.num_actions();
   const double dt = model.dt();
   Trajectory tr;
@@ -97,7 +98,7 @@ Trajectory Simulate(const ContinuousModel& model, const Grid& grid, const double
         flow.Step(x.data(), model.actions()[a].data(), dt, trial.data());
         ++*integrations;
         Outcome t;
-        const double v = SuccessorValue(model, grid, F, trial.data(), &t);
+        const double v = SuccessorValue(model, ws, grid, F, trial.data(), &t);
         if (v > vbest) {
           vbest = v;
           best = trial;
@@ -111,7 +112,7 @@ Trajectory Simulate(const ContinuousModel& model, const Grid& grid, const double
       const int a = std::max(0, policy[node]);  // terminal nodes carry -1; any action
       flow.Step(x.data(), model.actions()[a].data(), dt, trial.data());
       ++*integrations;
-      SuccessorValue(model, grid, F, trial.data(), &term);
+      SuccessorValue(model, ws, grid, F, trial.data(), &term);
       x = trial;
     }
     tr.steps = step + 1;
@@ -167,10 +168,11 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
       if (static_cast<int>(pending[c].size()) < want[c]) return false;
     return true;
   };
+  const std::unique_ptr<ModelWorkspace> ws = model.NewWorkspace();
   while (!full() && draws < opt.max_draws) {
     ++draws;
     for (int d = 0; d < n; ++d) x[d] = coord[d](rng);
-    if (model.Violates(x.data()) || model.InGoal(x.data())) continue;
+    if (model.Violates(x.data(), ws.get()) || model.InGoal(x.data(), ws.get())) continue;
     grid.Stencil(x.data(), idx.data(), w.data());
     double f = 0;
     bool any_fr = false, any_not = false;
@@ -212,10 +214,11 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
 #pragma omp parallel reduction(+ : integrations)
     {
       FlowIntegrator flow(model, opt.integrator);
+      const std::unique_ptr<ModelWorkspace> thread_ws = model.NewWorkspace();
 #pragma omp for schedule(dynamic, 1)
       for (std::int64_t s = 0; s < static_cast<std::int64_t>(P.size()); ++s)
-        cr.runs[s] = Simulate(model, grid, F.data(), policy, opt.policy, flow, P[s].x.data(),
-                              P[s].f, cr.horizon, &integrations);
+        cr.runs[s] = Simulate(model, grid, F.data(), policy, opt.policy, flow, thread_ws.get(),
+                              P[s].x.data(), P[s].f, cr.horizon, &integrations);
     }
     for (const Trajectory& t : cr.runs) {
       cr.reached += t.outcome == Outcome::kGoal;

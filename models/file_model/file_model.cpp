@@ -11,18 +11,15 @@
 // goal is the intersection of its entries.
 #include "models/file_model.h"
 
-#include <muParser.h>
-#include <omp.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <bit>
 #include <cmath>
 #include <limits>
 
 #include "common/error.h"
+#include "models/file_model/expression_evaluator.h"
 #include "models/file_model/model_file_def.h"
 
 namespace frdp::models {
@@ -30,81 +27,11 @@ namespace {
 
 using namespace file_model;
 
-// ------------------------------------------------------------------ the model
-
-// Copies n doubles; the few of a state or an action inline (a memmove call would cost more
-// than the copy, and these run several times per (node, action) pair).
-[[gnu::always_inline]] inline void CopyShort(const double* from, int n, double* to) {
-  switch (n) {
-    case 4:
-      to[3] = from[3];
-      [[fallthrough]];
-    case 3:
-      to[2] = from[2];
-      [[fallthrough]];
-    case 2:
-      to[1] = from[1];
-      [[fallthrough]];
-    case 1:
-      to[0] = from[0];
-      [[fallthrough]];
-    case 0:
-      return;
-    default:
-      std::copy(from, from + n, to);
-  }
-}
-
-// x[0..n) and y[0..n) have the same bits (the memo's key: a pure function of the same
-// bits gives the same value; == would confuse -0 with 0).
-[[gnu::always_inline]] inline bool EqualShort(const double* x, int n, const double* y) {
-  const auto same = [&](int k) {
-    return std::bit_cast<std::uint64_t>(x[k]) == std::bit_cast<std::uint64_t>(y[k]);
-  };
-  switch (n) {
-    case 1:
-      return same(0);
-    case 2:
-      return same(0) && same(1);
-    case 3:
-      return same(0) && same(1) && same(2);
-    default:
-      for (int k = 0; k < n; ++k)
-        if (!same(k)) return false;
-      return true;
-  }
-}
-
-// Parameters as muparser constants.
-using Constants = std::vector<std::pair<std::string, double>>;
-
-Constants ConstantsOf(const ParamSet& p) {
-  Constants c;
-  for (const Param& q : p.all()) {
-    if (const double* v = std::get_if<double>(&q.value)) c.emplace_back(q.name, *v);
-    if (const std::int64_t* v = std::get_if<std::int64_t>(&q.value))
-      c.emplace_back(q.name, static_cast<double>(*v));
-  }
-  return c;
-}
-
-void Define(mu::Parser& p, const Constants& constants) {
-  bool has_pi = false;
-  for (const auto& [name, v] : constants) {
-    p.DefineConst(name, v);
-    has_pi |= name == "pi";
-  }
-  if (!has_pi) p.DefineConst("pi", M_PI);
-}
-
-std::atomic<std::uint64_t> g_next_model_id{1};
-
 class FileModel final : public ContinuousModel {
  public:
   FileModel(std::shared_ptr<const ModelFile> file, const ParamSet& params)
       : ContinuousModel(file->name(), params),
         file_(std::move(file)),
-        id_(g_next_model_id++),
         constants_(ConstantsOf(params)) {
     const ModelFileDef& d = file_->def();
     n_ = static_cast<int>(d.states.size());
@@ -155,21 +82,21 @@ class FileModel final : public ContinuousModel {
         }
       actions_ = std::move(next);
     }
-    // Constraints and the goal: expressions go to one muparser program each, shapes are
-    // evaluated here.
+    // Constraints and the goal: the expressions of each form one muparser program, shapes
+    // are evaluated here.
     FRDP_THROW_UNLESS(
         static_cast<int>(d.constraints.size()) <= kMaxConstraints,
         Str(d.path, ": ", d.constraints.size(), " constraints; at most ", kMaxConstraints));
-    // h and g expressions form one program, evaluated once per point: the successor
-    // builder asks Violates(x') and then InGoal(x') of the same successor.
-    std::vector<Expr> state_exprs;
-    constraints_ = Prepare(d.constraints, false, &state_exprs);
-    goal_ = Prepare(d.goal, true, &state_exprs);
-    state_program_ = Program(state_exprs);
-    num_state_results_ = static_cast<int>(state_exprs.size());
-    rhs_program_ = Program(d.rhs);
-    reward_program_ = d.reward.text;
-    reward_goal_program_ = d.reward_in_goal.text;
+    std::vector<Expr> h_exprs, g_exprs;
+    constraints_ = Prepare(d.constraints, false, &h_exprs);
+    goal_ = Prepare(d.goal, true, &g_exprs);
+    programs_.rhs = ProgramOf(d.rhs);
+    programs_.constraints = ProgramOf(h_exprs);
+    programs_.goal = ProgramOf(g_exprs);
+    programs_.num_constraints = static_cast<int>(h_exprs.size());
+    programs_.num_goal = static_cast<int>(g_exprs.size());
+    programs_.reward = d.reward.text;
+    programs_.reward_in_goal = d.reward_in_goal.text;
   }
 
   std::string description() const override {
@@ -188,38 +115,42 @@ class FileModel final : public ContinuousModel {
     return names;
   }
 
-  void Rhs(const double* x, const double* u, double* xdot) const override {
-    Evaluator& ev = Local();
-    Load(ev, x, u);
-    int k = 0;
-    const double* r = ev.rhs.Eval(k);
-    CopyShort(r, n_, xdot);
+  std::unique_ptr<ModelWorkspace> NewWorkspace() const override {
+    return std::make_unique<ExpressionWorkspace>(file_->def(), constants_, programs_);
   }
 
-  void Constraints(const double* x, double* h) const override {
-    const double* r = num_state_results_ ? StateValues(Local(), x) : nullptr;
+  void Rhs(const double* x, const double* u, double* xdot, ModelWorkspace* ws) const override {
+    Of(ws).Rhs(x, u, xdot);
+  }
+
+  void Constraints(const double* x, double* h, ModelWorkspace* ws) const override {
+    const double* r = programs_.num_constraints ? Of(ws).Constraints(x) : nullptr;
     for (size_t i = 0; i < constraints_.size(); ++i) {
       const Native& c = constraints_[i];
       h[i] = c.slot >= 0 ? r[c.slot] : (c.inside ? Shape(c, x) : -Shape(c, x));
     }
   }
 
-  bool InGoal(const double* x) const override {
+  bool InGoal(const double* x, ModelWorkspace* ws) const override {
     if (goal_.empty()) return false;
     for (const Native& c : goal_)
       if (c.slot < 0 && !(c.inside ? Shape(c, x) <= 0 : Shape(c, x) >= 0)) return false;
-    if (!goal_has_expr_) return true;
-    const double* r = StateValues(Local(), x);
+    if (!programs_.num_goal) return true;
+    const double* r = Of(ws).Goal(x);
     for (const Native& c : goal_)
       if (c.slot >= 0 && !(r[c.slot] != 0 && !std::isnan(r[c.slot]))) return false;
     return true;
   }
 
-  double Reward(const double* x, const double* u) const override {
-    const bool goal = InGoal(x);
-    Evaluator& ev = Local();
-    Load(ev, x, u);
-    return goal ? ev.reward_goal.Eval() : ev.reward.Eval();
+  double Reward(const double* x, const double* u, ModelWorkspace* ws) const override {
+    return Of(ws).Reward(x, u, InGoal(x, ws));
+  }
+
+  // g(x) once for all actions.
+  void Rewards(const double* x, double* r, ModelWorkspace* ws) const override {
+    const bool goal = InGoal(x, ws);
+    ExpressionWorkspace& w = Of(ws);
+    for (int a = 0; a < num_actions(); ++a) r[a] = w.Reward(x, actions_[a].data(), goal);
   }
 
   const ModelFile& file() const { return *file_; }
@@ -251,13 +182,8 @@ class FileModel final : public ContinuousModel {
     return s;
   }
 
-  static std::string Program(const std::vector<Expr>& exprs) {
-    std::string p;
-    for (const Expr& e : exprs) p += (p.empty() ? "(" : ",(") + e.text + ")";
-    return p;
-  }
-
-  // Shapes with their numbers; expressions appended to `exprs`, their slot in its results.
+  // Shapes with their numbers; expressions appended to `exprs`, their slot in its program's
+  // results.
   std::vector<Native> Prepare(const std::vector<Condition>& conds, bool goal,
                               std::vector<Expr>* exprs) {
     std::vector<Native> out;
@@ -267,7 +193,6 @@ class FileModel final : public ContinuousModel {
       if (c.kind == CondKind::kExpr) {
         n.slot = static_cast<int>(exprs->size());
         exprs->push_back(c.expr);
-        if (goal) goal_has_expr_ = true;
       } else {
         n.box = c.kind == CondKind::kBox;
         n.axes = c.axes;
@@ -295,127 +220,22 @@ class FileModel final : public ContinuousModel {
     return out;
   }
 
-  // The value of a number or a parameter expression under this model's parameters.
-  double Value(const Scalar& s) const {
-    if (!s.is_expr) return s.number;
-    mu::Parser p;
-    Define(p, constants_);
-    p.SetExpr(s.expr.text);
-    const double v = p.Eval();
-    FRDP_THROW_UNLESS(std::isfinite(v),
-                      Str(Quote(s.expr), " evaluates to ", v, " with the parameters given"));
-    return v;
-  }
+  double Value(const Scalar& s) const { return file_model::Value(s, constants_); }
 
-  // One thread's compiled programs; variables are bound to `vars` = [x, u].
-  struct Evaluator {
-    explicit Evaluator(const FileModel& m) : vars(m.n_ + m.m_, 0.0) {
-      const ModelFileDef& d = m.file_->def();
-      const auto setup = [&](mu::Parser& p, const std::string& program) {
-        for (int k = 0; k < m.n_; ++k) p.DefineVar(d.states[k].name, &vars[k]);
-        for (int k = 0; k < m.m_; ++k) p.DefineVar(d.inputs[k].name, &vars[m.n_ + k]);
-        Define(p, m.constants_);
-        p.SetExpr(program);
-        int results = 0;
-        p.Eval(results);  // compiles to bytecode
-      };
-      setup(rhs, m.rhs_program_);
-      if (m.num_state_results_) setup(state, m.state_program_);
-      for (Memo& s : memo) s.r.resize(m.num_state_results_);
-      setup(reward, m.reward_program_);
-      setup(reward_goal, m.reward_goal_program_);
-    }
-    Evaluator(const Evaluator&) = delete;
-    Evaluator& operator=(const Evaluator&) = delete;
-    std::vector<double> vars;
-    mu::Parser rhs, state, reward, reward_goal;
-    // The last two points the state program ran at, and its results there: the successor
-    // builder alternates r(x, u_a) (which asks g(x)) with h(x'_a) and g(x'_a).
-    struct Memo {
-      std::array<double, kMaxStates> x{};
-      std::vector<double> r;
-      bool valid = false;
-    };
-    std::array<Memo, 2> memo;
-    int recent = 0;  // the slot used last
-  };
-
-  // The h and g expressions' values at x, from the memo if x is one of the last two points.
-  const double* StateValues(Evaluator& ev, const double* x) const {
-    for (int s = 0; s < 2; ++s) {
-      Evaluator::Memo& m = ev.memo[s];
-      if (m.valid && EqualShort(x, n_, m.x.data())) {
-        ev.recent = s;
-        return m.r.data();
-      }
-    }
-    ev.recent = 1 - ev.recent;
-    Evaluator::Memo& m = ev.memo[ev.recent];
-    Load(ev, x, nullptr);
-    int k = 0;
-    const double* r = ev.state.Eval(k);
-    CopyShort(r, num_state_results_, m.r.data());
-    CopyShort(x, n_, m.x.data());
-    m.valid = true;
-    return m.r.data();
-  }
-
-  void Load(Evaluator& ev, const double* x, const double* u) const {
-    CopyShort(x, n_, ev.vars.data());
-    if (u) CopyShort(u, m_, ev.vars.data() + n_);
-  }
-
-  // This thread's evaluator for this model, built on first use. Keyed by a model id, not
-  // the address, so a new model at a freed address never sees an old model's programs.
-  Evaluator& Local() const {
-    // The fast path is a trivially constructible thread_local (no TLS guard); the owning
-    // list is touched only when a thread switches models.
-    struct Last {
-      std::uint64_t id;
-      Evaluator* ev;
-    };
-    thread_local Last last{0, nullptr};
-    if (last.id == id_) return *last.ev;
-    thread_local std::vector<std::pair<std::uint64_t, std::unique_ptr<Evaluator>>> all;
-    Evaluator* e = nullptr;
-    for (auto& [id, ev] : all)
-      if (id == id_) e = ev.get();
-    if (!e) {
-      // Bounded: evicting a live model's evaluator only costs a rebuild on its next use.
-      if (all.size() >= 8) all.erase(all.begin());
-      all.emplace_back(id_, std::make_unique<Evaluator>(*this));
-      e = all.back().second.get();
-    }
-    last = {id_, e};
-    return *e;
+  // The workspace a caller passes is one this model made (NewWorkspace).
+  static ExpressionWorkspace& Of(ModelWorkspace* ws) {
+    FRDP_ASSERT(ws != nullptr);
+    return *static_cast<ExpressionWorkspace*>(ws);
   }
 
   std::shared_ptr<const ModelFile> file_;
-  std::uint64_t id_;
   Constants constants_;
   int n_ = 0, m_ = 0;
   std::vector<StateAxis> state_;
   std::vector<std::string> input_names_;
   std::vector<Native> constraints_, goal_;
-  std::string rhs_program_, state_program_, reward_program_, reward_goal_program_;
-  int num_state_results_ = 0;
-  bool goal_has_expr_ = false;
+  Programs programs_;
 };
-
-// The value of one expression at (x, u), for diagnosing a non-finite value.
-double EvalOne(const Expr& e, const ModelFileDef& d, const Constants& c, const double* x,
-               const double* u) {
-  std::vector<double> vars(d.states.size() + d.inputs.size(), 0.0);
-  std::copy(x, x + d.states.size(), vars.begin());
-  if (u) std::copy(u, u + d.inputs.size(), vars.begin() + d.states.size());
-  mu::Parser p;
-  for (size_t k = 0; k < d.states.size(); ++k) p.DefineVar(d.states[k].name, &vars[k]);
-  for (size_t k = 0; k < d.inputs.size(); ++k)
-    p.DefineVar(d.inputs[k].name, &vars[d.states.size() + k]);
-  Define(p, c);
-  p.SetExpr(e.text);
-  return p.Eval();
-}
 
 void FileModel::CheckAtNodes(const Grid& grid) const {
   const ModelFileDef& d = file_->def();
@@ -424,30 +244,34 @@ void FileModel::CheckAtNodes(const Grid& grid) const {
   std::vector<bool> drift_free(n_, false);
   for (int k : d.drift_free) drift_free[k] = true;
   std::int64_t bad = N;  // first node with a non-finite value
-#pragma omp parallel for schedule(static) reduction(min : bad)
-  for (std::int64_t i = 0; i < N; ++i) {
-    std::array<double, kMaxStates> x, f;
-    std::array<double, kMaxConstraints> h;
-    std::array<int, kMaxStates> multi;
-    grid.Point(i, x.data());
-    grid.Multi(i, multi.data());
-    bool ok = true;
-    Constraints(x.data(), h.data());
-    for (int c = 0; c < num_constraints(); ++c) ok &= std::isfinite(h[c]);
-    if (num_state_results_) {
-      const double* r = StateValues(Local(), x.data());
-      for (int j = 0; j < num_state_results_; ++j) ok &= std::isfinite(r[j]);
-    }
-    bool sub = true;  // f is integrated on the nodes whose drift-free coordinates are first
-    for (int k = 0; k < n_; ++k) sub &= !drift_free[k] || multi[k] == 0;
-    for (int a = 0; a < A && ok; ++a) {
-      if (sub) {
-        Rhs(x.data(), actions_[a].data(), f.data());
-        for (int k = 0; k < n_; ++k) ok &= std::isfinite(f[k]);
+#pragma omp parallel reduction(min : bad)
+  {
+    const std::unique_ptr<ModelWorkspace> ws = NewWorkspace();
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < N; ++i) {
+      std::array<double, kMaxStates> x, f;
+      std::array<double, kMaxConstraints> h;
+      std::array<int, kMaxStates> multi;
+      grid.Point(i, x.data());
+      grid.Multi(i, multi.data());
+      bool ok = true;
+      Constraints(x.data(), h.data(), ws.get());
+      for (int c = 0; c < num_constraints(); ++c) ok &= std::isfinite(h[c]);
+      if (programs_.num_goal) {
+        const double* r = Of(ws.get()).Goal(x.data());
+        for (int j = 0; j < programs_.num_goal; ++j) ok &= std::isfinite(r[j]);
       }
-      ok &= std::isfinite(Reward(x.data(), actions_[a].data()));
+      bool sub = true;  // f is integrated on the nodes whose drift-free coordinates are first
+      for (int k = 0; k < n_; ++k) sub &= !drift_free[k] || multi[k] == 0;
+      for (int a = 0; a < A && ok; ++a) {
+        if (sub) {
+          Rhs(x.data(), actions_[a].data(), f.data(), ws.get());
+          for (int k = 0; k < n_; ++k) ok &= std::isfinite(f[k]);
+        }
+        ok &= std::isfinite(Reward(x.data(), actions_[a].data(), ws.get()));
+      }
+      if (!ok) bad = std::min(bad, i);
     }
-    if (!ok) bad = std::min(bad, i);
   }
   if (bad == N) return;
 
@@ -471,7 +295,7 @@ void FileModel::CheckAtNodes(const Grid& grid) const {
         const double v = EvalOne(c.expr, d, constants_, x.data(), nullptr);
         if (!std::isfinite(v)) fail(c.expr, v, nullptr);
       }
-  const bool goal = InGoal(x.data());
+  const bool goal = InGoal(x.data(), NewWorkspace().get());
   for (const auto& u : actions_) {
     for (const Expr& e : d.rhs) {
       const double v = EvalOne(e, d, constants_, x.data(), u.data());

@@ -100,9 +100,10 @@ std::vector<double> ConstraintAtNodes(const Problem& p, const SuccessorTable& t)
   }
   const ContinuousModel& m = *p.continuous();
   std::vector<double> x(p.grid.dim()), hi(m.num_constraints());
+  const std::unique_ptr<ModelWorkspace> ws = m.NewWorkspace();
   for (std::int64_t i = 0; i < t.num_nodes; ++i) {
     p.grid.Point(i, x.data());
-    m.Constraints(x.data(), hi.data());
+    m.Constraints(x.data(), hi.data(), ws.get());
     h[i] = *std::max_element(hi.begin(), hi.end());
   }
   return h;

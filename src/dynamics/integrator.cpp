@@ -16,23 +16,25 @@ struct FlowIntegrator::Impl {
   IntegratorOptions options;
   int n;
   const double* u = nullptr;
+  std::unique_ptr<ModelWorkspace> ws;  // the model's scratch for f, this integrator's own
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   void* mem = nullptr;
 
   static int Rhs(realtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<Impl*>(user);
-    self->model->Rhs(N_VGetArrayPointer(y), self->u, N_VGetArrayPointer(ydot));
+    self->model->Rhs(N_VGetArrayPointer(y), self->u, N_VGetArrayPointer(ydot), self->ws.get());
     return 0;
   }
 };
 
 FlowIntegrator::FlowIntegrator(const ContinuousModel& model, IntegratorOptions options)
     : impl_(std::make_unique<Impl>()) {
-  FRDP_THROW_UNLESS(options.rtol > 0 && options.atol > 0,
-                    Str("integrator tolerances must be > 0, got rtol=", options.rtol,
-                        " atol=", options.atol));
+  FRDP_THROW_UNLESS(
+      options.rtol > 0 && options.atol > 0,
+      Str("integrator tolerances must be > 0, got rtol=", options.rtol, " atol=", options.atol));
   impl_->model = &model;
+  impl_->ws = model.NewWorkspace();
   impl_->options = options;
   impl_->n = model.state_dim();
   FRDP_ASSERT(SUNContext_Create(nullptr, &impl_->ctx) == 0);

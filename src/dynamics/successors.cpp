@@ -222,13 +222,17 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   const auto& actions = model.actions();
 
   // Node kinds, with violation winning over the goal: g := g (1 + c).
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    std::array<double, 16> x;
-    grid.Point(i, x.data());
-    t.kind[i] = model.Violates(x.data())  ? NodeKind::kViolation
-                : model.InGoal(x.data()) ? NodeKind::kGoal
-                                         : NodeKind::kFree;
+#pragma omp parallel
+  {
+    const std::unique_ptr<ModelWorkspace> ws = model.NewWorkspace();
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+      std::array<double, 16> x;
+      grid.Point(i, x.data());
+      t.kind[i] = model.Violates(x.data(), ws.get())  ? NodeKind::kViolation
+                  : model.InGoal(x.data(), ws.get()) ? NodeKind::kGoal
+                                                     : NodeKind::kFree;
+    }
   }
   for (std::int64_t i = 0; i < t.num_nodes; ++i)
     if (t.kind[i] == NodeKind::kFree) t.free_nodes.push_back(i);
@@ -381,6 +385,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
   progress.Begin("successor stencils", static_cast<long long>(t.free_nodes.size()));
 #pragma omp parallel
   {
+    const std::unique_ptr<ModelWorkspace> ws = model.NewWorkspace();
     std::array<double, 16> x, xn;
     std::array<int, 16> multi;
     std::vector<std::int64_t> my_faces(nfaces, 0);
@@ -394,8 +399,8 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
         x[d] = grid.axis(d).node(multi[d]);
         s += sub_stride[d] * multi[d];
       }
+      if (options.rewards) model.Rewards(x.data(), &t.reward[i * A], ws.get());
       for (int a = 0; a < A; ++a) {
-        if (options.rewards) t.reward[i * A + a] = model.Reward(x.data(), actions[a].data());
         const double* off = &offset[(s * A + a) * n];
         for (int d = 0; d < n; ++d) xn[d] = x[d] + off[d];
         std::uint8_t cls = 0;
@@ -406,9 +411,9 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
           cls = 2;
         } else {
           grid.Wrap(xn.data());
-          if (model.Violates(xn.data())) {
+          if (model.Violates(xn.data(), ws.get())) {
             cls = 2;
-          } else if (model.InGoal(xn.data())) {
+          } else if (model.InGoal(xn.data(), ws.get())) {
             cls = 1;
           }
         }

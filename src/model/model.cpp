@@ -6,13 +6,17 @@
 
 namespace frdp {
 
-bool ContinuousModel::Violates(const double* x) const {
+bool ContinuousModel::Violates(const double* x, ModelWorkspace* ws) const {
   std::array<double, 32> h;
   FRDP_ASSERT(num_constraints() <= static_cast<int>(h.size()));
-  Constraints(x, h.data());
+  Constraints(x, h.data(), ws);
   for (int i = 0; i < num_constraints(); ++i)
     if (!(h[i] <= 0)) return true;  // NaN counts as a violation
   return false;
+}
+
+void ContinuousModel::Rewards(const double* x, double* r, ModelWorkspace* ws) const {
+  for (int a = 0; a < num_actions(); ++a) r[a] = Reward(x, actions_[a].data(), ws);
 }
 
 std::vector<std::string> ContinuousModel::constraint_names() const {
