@@ -1,7 +1,7 @@
-// Models as data (issue 8): a TOML model file defines a ContinuousModel without
-// recompiling. A file model is one more implementation of the model interface; the
-// solver, the successor builder, the figures and reloading from result.json treat it like
-// a built-in model. The format is documented in models/examples/README.md:
+// Models as data: a TOML model file defines a ContinuousModel without recompiling. A file model is
+// one more implementation of the model interface; the solver, the successor builder, the figures
+// and reloading from result.json treat it like a built-in model. The format is documented in
+// models/examples/README.md:
 //
 //   name = "acc"
 //   dt = 0.1                                 # s, zero-order hold
@@ -33,9 +33,12 @@
 //   inside_box = { ds = [-0.1, 0.1], dv = [-0.1, 0.1] }
 //   reward = "-0.001*ds^2 - 0.01*dv^2 - u^2" # r(x, u); reward_in_goal (default 1) in the goal
 //
-// Expressions are compiled once by muparser. Each thread evaluates with its own parser
-// instances (muparser evaluators keep their stack inside the parser object), so Rhs,
-// Constraints, InGoal and Reward are safe to call from several OpenMP threads at once.
+// Expressions are checked once when the file is read and compiled by muparser into each
+// workspace the model makes (NewWorkspace): muparser keeps its evaluation stack inside the
+// parser object, so each thread evaluates with its own workspace, and the model itself is
+// immutable. The parts live in models/file_model/: reader.cpp (TOML to the parsed form,
+// model_file_def.h), expression_check.cpp (symbols, arity, one value each),
+// expression_evaluator.cpp (the muparser workspace) and file_model.cpp (the model).
 #pragma once
 
 #include <memory>
@@ -43,18 +46,12 @@
 #include <vector>
 
 #include "grid/grid.h"
-#include "model/model.h"
+#include "model/model.h"  // also forward-declares toml::table (model/params.h)
 #include "model/registry.h"
-
-namespace toml {
-inline namespace v3 {
-class table;
-}
-}  // namespace toml
 
 namespace frdp::models {
 
-struct ModelFileDef;  // the parsed file, file_model.cpp
+struct ModelFileDef;  // the parsed file, file_model/model_file_def.h
 
 /// A model file, parsed and checked: every expression compiles, every symbol is known,
 /// every state has an equation. What depends on parameter values (boxes, action grids,

@@ -1,4 +1,4 @@
-// Models as data (issue 8): a TOML model file is one more ContinuousModel. The ACC written
+// Models as data: a TOML model file is one more ContinuousModel. The ACC written
 // as a file gives the built-in ACC's F*, the format's features do what the README says, and
 // every bad input is refused with the file, the line and the offending text.
 #include <gtest/gtest.h>

@@ -119,18 +119,19 @@ void ExpressionWorkspace::Rhs(const double* x, const double* u, double* xdot) {
   CopyShort(rhs_.Eval(k), n_, xdot);
 }
 
-const double* ExpressionWorkspace::Constraints(const double* x) {
-  FRDP_ASSERT(has_constraints_);
+const double* ExpressionWorkspace::StateProgram(mu::Parser& p, bool compiled, const double* x) {
+  FRDP_ASSERT(compiled);
   Load(x, nullptr);
   int k = 0;
-  return constraints_.Eval(k);
+  return p.Eval(k);
+}
+
+const double* ExpressionWorkspace::Constraints(const double* x) {
+  return StateProgram(constraints_, has_constraints_, x);
 }
 
 const double* ExpressionWorkspace::Goal(const double* x) {
-  FRDP_ASSERT(has_goal_);
-  Load(x, nullptr);
-  int k = 0;
-  return goal_.Eval(k);
+  return StateProgram(goal_, has_goal_, x);
 }
 
 double ExpressionWorkspace::Reward(const double* x, const double* u, bool in_goal) {

@@ -60,6 +60,8 @@ class ExpressionWorkspace final : public ModelWorkspace {
 
  private:
   void Load(const double* x, const double* u);
+  // The results of a program of the state only at x; `compiled` says it has expressions.
+  const double* StateProgram(mu::Parser& p, bool compiled, const double* x);
 
   int n_, m_;
   std::vector<double> vars_;  // [x, u], bound to every parser's variables

@@ -18,13 +18,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "model/params.h"
-
-namespace toml {
-inline namespace v3 {
-class table;
-}
-}  // namespace toml
+#include "model/params.h"  // also forward-declares toml::table
 
 namespace frdp::models {
 

@@ -111,7 +111,7 @@ class ContinuousModel : public Model {
   virtual std::vector<std::string> constraint_names() const;
   /// g(x) ∈ {0, 1}.
   virtual bool InGoal(const double* x, ModelWorkspace* ws) const = 0;
-  /// r(x, u), per step (in the goal the models use r = 1).
+  /// r(x, u), per step (in the goal a constant, 1 by default: goal_reward, reward_in_goal).
   virtual double Reward(const double* x, const double* u, ModelWorkspace* ws) const = 0;
   /// r(x, u_a) for every action a into r[0..num_actions()); the default calls Reward.
   virtual void Rewards(const double* x, double* r, ModelWorkspace* ws) const;
