@@ -26,8 +26,9 @@
 //                       model file declares none): grid FR region vs the discrete-time
 //                       braking condition; every disagreeing node within band_cells cells
 //                       of the exact boundary.
-//   acc_level_sets      the same models: {F ≥ γ^N} vs exact minimum step counts (acc_exact.h); the grid
-//                       may not claim N steps where N + slack steps are impossible.
+//   acc_level_sets      the same models: {F ≥ γ^N} vs exact minimum step counts
+//                       (acc_exact.h); the grid may not claim N steps where N + slack steps
+//                       are impossible.
 //   exact_rational      tabular, expected semantics: exact F* (GMP) vs F, ≤ b_s + ε/(1-γ).
 #pragma once
 

@@ -229,7 +229,7 @@ SuccessorTable BuildSuccessors(const ContinuousModel& model, const Grid& grid,
     for (std::int64_t i = 0; i < t.num_nodes; ++i) {
       std::array<double, 16> x;
       grid.Point(i, x.data());
-      t.kind[i] = model.Violates(x.data(), ws.get())  ? NodeKind::kViolation
+      t.kind[i] = model.Violates(x.data(), ws.get()) ? NodeKind::kViolation
                   : model.InGoal(x.data(), ws.get()) ? NodeKind::kGoal
                                                      : NodeKind::kFree;
     }
