@@ -1,6 +1,7 @@
 // A ContinuousModel defined by a TOML model file (see file_model.h and
-// models/examples/README.md for the format; the file is read by reader.cpp and its
-// expressions checked by expression_check.cpp).
+// models/examples/README.md for the format; the file is read by reader.cpp, its
+// expressions checked by expression_check.cpp and evaluated in the workspace of
+// expression_evaluator.cpp).
 //
 // Semantics of the shorthands (s(x) ≤ 0 ⇔ x in the closed shape):
 //   box      s(x) = max_k max(lo_k - x_k, x_k - hi_k)
