@@ -37,7 +37,7 @@ struct AccCoarse {
     std::vector<std::vector<double>> out;
     for (int draws = 0; static_cast<int>(out.size()) < count && draws < 10000000; ++draws) {
       std::vector<double> x = {ds(rng), dv(rng)};
-      if (acc.Violates(x.data()) || acc.InGoal(x.data())) continue;
+      if (acc.Violates(x.data(), nullptr) || acc.InGoal(x.data(), nullptr)) continue;
       if (grid.Interpolate(x.data(), solution.F.data()) >= -solution.summary.bound) continue;
       const double m = AccBrakingMargin(x[0], x[1], p);
       const bool feasible = AccFeasibleDiscrete(x[0], x[1], p);
@@ -66,7 +66,7 @@ TEST(WitnessSearch, FindsWitnessesWhereTheCoarseGridWronglyClaimsInfeasible) {
     if (!w.found) continue;
     std::vector<double> end;
     ASSERT_TRUE(ReplayWitness(f.acc, f.grid, w.x0.data(), w.actions, {}, &end));
-    EXPECT_TRUE(f.acc.InGoal(end.data()));
+    EXPECT_TRUE(f.acc.InGoal(end.data(), nullptr));
     // No sequence reaches the goal faster than the exact minimum step count.
     EXPECT_GE(static_cast<int>(w.actions.size()), AccMinSteps(w.x0[0], w.x0[1], p, 2000));
   }

@@ -26,10 +26,13 @@
 //                       safe goal-reaching trajectory of the sampled-time system: the
 //                       simulation's own, or one found by the witness search, witness.h)
 //                       ≤ max_witness.
-//   acc_braking         ACC: grid FR region vs the discrete-time braking condition; every
-//                       disagreeing node within band_cells cells of the exact boundary.
-//   acc_level_sets      ACC: {F ≥ γ^N} vs exact minimum step counts (acc_exact.h); the grid
-//                       may not claim N steps where N + slack steps are impossible.
+//   acc_braking         models declaring ExactReference::kAccBraking (the built-in acc; a
+//                       model file declares none): grid FR region vs the discrete-time
+//                       braking condition; every disagreeing node within band_cells cells
+//                       of the exact boundary.
+//   acc_level_sets      the same models: {F ≥ γ^N} vs exact minimum step counts
+//                       (acc_exact.h); the grid may not claim N steps where N + slack steps
+//                       are impossible.
 //   exact_rational      tabular, expected semantics: exact F* (GMP) vs F, ≤ b_s + ε/(1-γ).
 #pragma once
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -28,11 +29,11 @@ enum class Fate { kGoal, kDropped, kAlive };
 
 // Where a sample lands: out of the box or violating (dropped), in the goal, or alive.
 // Periodic coordinates are wrapped in place.
-Fate Classify(const ContinuousModel& model, const Grid& grid, double* x) {
+Fate Classify(const ContinuousModel& model, const Grid& grid, double* x, ModelWorkspace* ws) {
   if (grid.OutsideFace(x) >= 0) return Fate::kDropped;
   grid.Wrap(x);
-  if (model.Violates(x)) return Fate::kDropped;
-  return model.InGoal(x) ? Fate::kGoal : Fate::kAlive;
+  if (model.Violates(x, ws)) return Fate::kDropped;
+  return model.InGoal(x, ws) ? Fate::kGoal : Fate::kAlive;
 }
 
 // The grid cell of a point (its nearest node), the beam's diversity key.
@@ -51,7 +52,7 @@ std::int64_t CellKey(const Grid& grid, const double* x) {
 
 Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const double* F,
                       const double* x0, const WitnessOptions& o, std::uint64_t seed,
-                      FlowIntegrator& flow) {
+                      FlowIntegrator& flow, ModelWorkspace* ws) {
   const int n = grid.dim(), A = model.num_actions();
   const double dt = model.dt();
   Witness w;
@@ -85,7 +86,7 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
         if (w.integrations >= o.budget) break;
         flow.Step(&beam[b * n], model.actions()[a].data(), dt, x1.data());
         ++w.integrations;
-        const Fate fate = Classify(model, grid, x1.data());
+        const Fate fate = Classify(model, grid, x1.data(), ws);
         if (fate == Fate::kDropped) continue;
         if (fate == Fate::kGoal) {
           w.actions = {a};
@@ -140,12 +141,13 @@ bool ReplayWitness(const ContinuousModel& model, const Grid& grid, const double*
                    std::vector<double>* x_end) {
   const int n = grid.dim();
   FlowIntegrator flow(model, integrator);
+  const std::unique_ptr<ModelWorkspace> ws = model.NewWorkspace();
   std::vector<double> x(x0, x0 + n), x1(n);
-  if (grid.OutsideFace(x.data()) >= 0 || model.Violates(x.data())) return false;
+  if (grid.OutsideFace(x.data()) >= 0 || model.Violates(x.data(), ws.get())) return false;
   for (std::size_t k = 0; k < actions.size(); ++k) {
     if (actions[k] < 0 || actions[k] >= model.num_actions()) return false;
     flow.Step(x.data(), model.actions()[actions[k]].data(), model.dt(), x1.data());
-    const Fate fate = Classify(model, grid, x1.data());
+    const Fate fate = Classify(model, grid, x1.data(), ws.get());
     x.swap(x1);
     if (fate == Fate::kDropped) return false;
     if (fate == Fate::kGoal) {
@@ -196,9 +198,11 @@ WitnessSearch SearchWitnesses(const ContinuousModel& model, const Grid& grid,
 #pragma omp parallel reduction(+ : integrations, found)
   {
     FlowIntegrator flow(model, o.integrator);
+    const std::unique_ptr<ModelWorkspace> ws = model.NewWorkspace();
 #pragma omp for schedule(dynamic, 1)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(starts.size()); ++i) {
-      Witness w = SearchWitness(model, grid, F.data(), starts[i].data(), o, o.seed + i, flow);
+      Witness w =
+          SearchWitness(model, grid, F.data(), starts[i].data(), o, o.seed + i, flow, ws.get());
       // A witness counts only if a fresh integrator at 100x tighter tolerances reproduces it.
       if (w.found && !ReplayWitness(model, grid, w.x0.data(), w.actions, tight)) w.found = false;
       integrations += w.integrations;

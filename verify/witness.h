@@ -50,10 +50,11 @@ struct Witness {
 };
 
 /// Searches one start state x0 (grid.dim() entries, inside the box). `F` has grid.size()
-/// node values (the claim being tested guides the search; it does not decide it).
+/// node values (the claim being tested guides the search; it does not decide it). `flow`
+/// and `ws` (the model's workspace, may be null) belong to the calling thread.
 Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const double* F,
                       const double* x0, const WitnessOptions& options, std::uint64_t seed,
-                      FlowIntegrator& flow);
+                      FlowIntegrator& flow, ModelWorkspace* ws);
 
 /// Replays `actions` from x0 with a fresh integrator: true iff every sample stays in the box
 /// (periodic axes wrapped), none violates, and the last one, only the last, is in the goal.
