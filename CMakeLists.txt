@@ -36,6 +36,7 @@ add_subdirectory(src)
 add_subdirectory(models)
 add_subdirectory(plots)
 add_subdirectory(verify)
+add_subdirectory(src/analysis)
 add_subdirectory(src/cli)
 
 if(FRDP_BUILD_TESTS)

@@ -1,5 +1,5 @@
-# frdp_core: grid → model → dynamics → solve → regions, plus io. The built-in models
-# (models/) are compiled into it too, so the registry can name them.
+# frdp_core: grid → model → dynamics → solve → regions → frpi, baselines, learn, plus io.
+# The built-in models (models/) are compiled into it too, so the registry can name them.
 add_library(frdp_core STATIC
   common/error.cpp
   common/memory.cpp
@@ -15,11 +15,16 @@ add_library(frdp_core STATIC
   solve/column_sweep.cpp
   solve/column_kernel_generic.cpp
   regions/regions.cpp
+  regions/set_comparison.cpp
   io/npy.cpp
   io/run_dir.cpp
-  frpi/evaluation.cpp
+  frpi/fr_region_identification.cpp
+  frpi/region_wise_improvement.cpp
+  frpi/feasible_reachable_bellman.cpp
   frpi/frpi.cpp
-  frpi/baselines.cpp
+  baselines/constraint_decay.cpp
+  baselines/discounted_hj.cpp
+  baselines/penalty_value.cpp
   learn/learners.cpp
 )
 # The column sweep's kernel once per instruction set, chosen at run time

@@ -26,7 +26,5 @@ add_frdp_test(test_check SOURCES test_check.cpp LIBS frdp_check nlohmann_json::n
 add_dependencies(test_check frdp)
 add_frdp_test(test_verify SOURCES test_verify.cpp LIBS frdp_verify frdp_core)
 add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frdp_core LABELS long)
-add_frdp_test(test_frpi SOURCES test_frpi.cpp ${PROJECT_SOURCE_DIR}/src/cli/problem.cpp
-  LIBS frdp_core CLI11::CLI11)
-target_include_directories(test_frpi PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_frdp_test(test_frpi SOURCES test_frpi.cpp LIBS frdp_analysis)
 add_frdp_test(test_file_model SOURCES test_file_model.cpp LIBS frdp_core)

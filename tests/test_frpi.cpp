@@ -8,13 +8,15 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <ostream>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "baselines/constraint_decay.h"
+#include "baselines/discounted_hj.h"
 #include "cli/problem.h"
-#include "frpi/baselines.h"
+#include "frpi/feasible_reachable_bellman.h"
 #include "frpi/frpi.h"
 #include "io/npy.h"
 #include "learn/learners.h"
@@ -112,7 +114,7 @@ TEST(FeasibleReachableBellman, OnAChainEqualsTheClosedForm) {
   std::vector<double> F = t.InitialValues();
   for (int i = 0; i < n; ++i) F[i] = std::pow(gamma, n - i);
   SolverOptions so;
-  SweepSummary s;
+  SolveSummary s;
   const auto V = SolveFeasibleReachableBellman(t, gamma, F, 0, v_goal, 0, so, &s);
   ASSERT_EQ(s.termination, Termination::kConverged);
   for (int i = 0; i < n; ++i) {
@@ -128,11 +130,11 @@ TEST(ConstraintDecay, OnAChainWithoutGoalIsGammaToTheStepsToViolation) {
   SuccessorTable t = Chain(n);
   for (int i = 0; i < n; ++i) t.idx[t.Entry(i, 1)] = t.idx[t.Entry(i, 0)];
   SolverOptions so;
-  const BaselineSolution g = SolveConstraintDecay(t, gamma, so, nullptr);
-  for (int i = 0; i < n; ++i) EXPECT_NEAR(g.X[i], std::pow(gamma, i + 1), g.summary.bound + 1e-15);
+  const FrSolution g = SolveConstraintDecay(t, gamma, so, nullptr);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(g.F[i], std::pow(gamma, i + 1), g.summary.bound + 1e-15);
   // With the goal reachable, G = 0: violation can be avoided forever.
-  const BaselineSolution g2 = SolveConstraintDecay(Chain(n), gamma, so, nullptr);
-  for (int i = 0; i < n; ++i) EXPECT_NEAR(g2.X[i], 0.0, g2.summary.bound + 1e-15);
+  const FrSolution g2 = SolveConstraintDecay(Chain(n), gamma, so, nullptr);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(g2.F[i], 0.0, g2.summary.bound + 1e-15);
 }
 
 TEST(DiscountedHj, OnAChainWithoutGoalMatchesTheClosedForm) {
@@ -144,9 +146,9 @@ TEST(DiscountedHj, OnAChainWithoutGoalMatchesTheClosedForm) {
   for (int i = 0; i < n; ++i) t.idx[t.Entry(i, 1)] = t.idx[t.Entry(i, 0)];
   std::vector<double> h(n, -1.0);
   SolverOptions so;
-  const BaselineSolution v = SolveDiscountedHj(t, gamma, h, so);
+  const FrSolution v = SolveDiscountedHj(t, gamma, h, so);
   for (int i = 0; i < n; ++i)
-    EXPECT_NEAR(v.X[i], -1 + 2 * std::pow(gamma, i + 1), v.summary.bound + 1e-15) << i;
+    EXPECT_NEAR(v.F[i], -1 + 2 * std::pow(gamma, i + 1), v.summary.bound + 1e-15) << i;
 }
 
 struct Case {
@@ -161,7 +163,7 @@ void PrintTo(const Case& c, std::ostream* os) {
 // How far FRPI's V may be from V* of eq. 8 given both bounds: a policy greedy within
 // v_tie = 2γ b_V (+ rounding) of an evaluation within b_V is within (v_tie + 2γ b_V)/(1-γ)
 // of optimal, and V* itself is within its bound.
-double VTolerance(double gamma, const SweepSummary& vs, const FrpiResult& r) {
+double VTolerance(double gamma, const SolveSummary& vs, const FrpiResult& r) {
   double vmax = 1;
   for (double v : r.V) vmax = std::max(vmax, std::abs(v));
   return vs.bound + r.V_bound + (4 * gamma * r.V_bound + 2e-12 * vmax) / (1 - gamma);
@@ -189,10 +191,9 @@ class FrozenLakeFrpi : public ::testing::TestWithParam<Case> {
   }
   /// r's region is F*'s, and its V is V* of eq. 8 on it within the bounds.
   void ExpectStarsRegionAndVStar(const FrpiResult& r) const {
-    SweepSummary vs;
-    const auto v_star = SolveFeasibleReachableBellman(t(), gamma(), star().F,
-                                                      star().summary.bound, 0, 0,
-                                                      problem_->solver, &vs);
+    SolveSummary vs;
+    const auto v_star = SolveFeasibleReachableBellman(t(), gamma(), star().F, star().summary.bound,
+                                                      0, 0, problem_->solver, &vs);
     const double tolV = VTolerance(gamma(), vs, r);
     for (std::int64_t i = 0; i < t().num_nodes; ++i) {
       EXPECT_EQ(Classify(r.F[i], r.F_bound), Classify(star().F[i], star().summary.bound))
@@ -325,7 +326,6 @@ TEST(FrpiCommand, RefusesTruncatedEvaluationWithADirectSolveOrNegativeSweeps) {
   fs::remove_all(dir);
 }
 
-
 // ACC on acc-coarse, built and solved for F* once for the tests below.
 class AccFrpi : public ::testing::Test {
  protected:
@@ -349,9 +349,9 @@ class AccFrpi : public ::testing::Test {
   double gamma() const { return problem_->model->gamma(); }
   double GoalReward() const { return problem_->model->params().Double("goal_reward"); }
   /// V* of eq. 8 on F*'s region for this goal value; `*vs` receives its sweep summary.
-  std::vector<double> VStar(double goal_value, SweepSummary* vs) const {
-    return SolveFeasibleReachableBellman(t(), gamma(), star().F, star().summary.bound,
-                                         goal_value, 0, problem_->solver, vs);
+  std::vector<double> VStar(double goal_value, SolveSummary* vs) const {
+    return SolveFeasibleReachableBellman(t(), gamma(), star().F, star().summary.bound, goal_value,
+                                         0, problem_->solver, vs);
   }
 
  private:
@@ -374,7 +374,7 @@ TEST_F(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
   o.goal_value = 10 * GoalReward() / (1 - gamma());
   const FrpiResult r = RunFrpi(t(), gamma(), o, quiet);
   ASSERT_EQ(r.termination, Termination::kConverged);
-  SweepSummary vs;
+  SolveSummary vs;
   const auto v_star = VStar(o.goal_value, &vs);
   std::int64_t mismatches = 0;
   double dV = 0;
@@ -400,7 +400,7 @@ TEST_F(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNo
   o.goal_value = GoalReward() / (1 - gamma());
   const FrpiResult r = RunFrpi(t(), gamma(), o, quiet);
   ASSERT_EQ(r.termination, Termination::kConverged);
-  SweepSummary vs;
+  SolveSummary vs;
   const auto v_star = VStar(o.goal_value, &vs);
   const auto pol8 =
       FeasibleReachableBellmanPolicy(t(), gamma(), star().F, v_star, star().summary.bound);
@@ -443,7 +443,7 @@ TEST_F(AccFrpi, TruncatedEvaluationEndsAtTheSameOptimum) {
   const FrpiResult r = RunFrpi(t(), gamma(), o, quiet);
   ASSERT_EQ(r.termination, Termination::kConverged);
   ASSERT_TRUE(r.trace.back().evaluation_converged());
-  SweepSummary vs;
+  SolveSummary vs;
   const auto v_star = VStar(o.goal_value, &vs);
   const auto pol8 =
       FeasibleReachableBellmanPolicy(t(), gamma(), star().F, v_star, star().summary.bound);

@@ -15,6 +15,7 @@
 
 #include "common/error.h"
 #include "dynamics/successors.h"
+#include "frpi/fr_region_identification.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
@@ -45,6 +46,16 @@ FrSolution Solve(const SuccessorTable& t, double gamma, Method method = Method::
   o.method = method;
   o.semantics = sem;
   return SolveRiskyBellman(t, gamma, o, quiet);
+}
+
+// F^π by Alg. 1's direct sparse solve (frpi/fr_region_identification.h).
+std::vector<double> DirectFr(const SuccessorTable& t, double gamma,
+                             const std::vector<std::int32_t>& policy) {
+  EvaluationOptions direct;
+  direct.evaluation = Evaluation::kDirect;
+  std::vector<double> F;
+  EvaluatePolicy(FrSystem(t, gamma, policy), direct, F);
+  return F;
 }
 
 std::vector<std::string> ReadMap(const std::string& name) {
@@ -613,11 +624,15 @@ TEST(FrOperator, DirectUmfpackSolveMatchesIterationWithinTheBound) {
   for (const Model* m : {acc.get(), lake.get()}) {
     const SuccessorTable t = TableOf(*m, &g);
     const FrSolution star = Solve(t, m->gamma());
-    Progress quiet(false);
-    const FrSolution it = EvaluatePolicy(t, m->gamma(), star.policy, {}, quiet);
-    const std::vector<double> direct = EvaluatePolicyDirect(t, m->gamma(), star.policy);
+    EvaluationOptions iterative;
+    iterative.evaluation = Evaluation::kIterative;
+    iterative.parallel_blocks = true;
+    std::vector<double> it;
+    const SolveSummary it_summary =
+        EvaluatePolicy(FrSystem(t, m->gamma(), star.policy), iterative, it);
+    const std::vector<double> direct = DirectFr(t, m->gamma(), star.policy);
     for (std::int64_t i = 0; i < t.num_nodes; ++i)
-      ASSERT_NEAR(direct[i], it.F[i], it.summary.bound + 1e-11) << m->name() << " node " << i;
+      ASSERT_NEAR(direct[i], it[i], it_summary.bound + 1e-11) << m->name() << " node " << i;
     // The greedy policy of F* is optimal: F^π = F* within both bounds.
     for (std::int64_t i = 0; i < t.num_nodes; ++i)
       ASSERT_NEAR(direct[i], star.F[i], star.summary.bound / (1 - m->gamma()) + 1e-9) << i;
@@ -789,8 +804,8 @@ TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) 
     ASSERT_NEAR(se.F[i], si.F[i], se.summary.bound + si.summary.bound + 1e-12);
   // The direct sparse solve of F^π (built from PairStencil) agrees too: Q differs by at most
   // the bound above per step, so F^π by that over 1 - γ.
-  const std::vector<double> de = EvaluatePolicyDirect(te, model->gamma(), se.policy);
-  const std::vector<double> di = EvaluatePolicyDirect(ti, model->gamma(), se.policy);
+  const std::vector<double> de = DirectFr(te, model->gamma(), se.policy);
+  const std::vector<double> di = DirectFr(ti, model->gamma(), se.policy);
   for (std::int64_t i = 0; i < te.num_nodes; ++i)
     ASSERT_NEAR(de[i], di[i], (ti.K * 2e-10 + 1e-12) / (1 - model->gamma())) << i;
 }

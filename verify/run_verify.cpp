@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/progress.h"
+#include "frpi/fr_region_identification.h"
 #include "regions/regions.h"
 #include "solve/solver.h"
 #include "verify/acc_exact.h"
@@ -168,25 +169,21 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
                 {"worst_node", NodeJson(grid, gr.worst_node)}}));
   if (gr.bad_index > 0) return;  // the policy checks below need valid actions
 
-  // self_consistency: F^π by a method other than the solver's (direct sparse LU for the
-  // expected semantics on up to kDirectSolveMaxFreeNodes free nodes — beyond that the LU's
-  // fill-in on 6-D stencils exhausts memory; otherwise FR-operator iteration, see below).
+  // self_consistency: F^π by a method other than the solver's (frpi/fr_region_identification.h:
+  // the direct sparse LU for the expected semantics on up to kDirectSolveMaxFreeNodes free
+  // nodes, beyond which the LU's fill-in on 6-D stencils exhausts memory; otherwise
+  // FR-operator iteration in parallel blocks). Sure semantics (small tabular models): Jacobi
+  // to 1e-13. Large expected-semantics runs: block Gauss–Seidel to 1e-10 (Jacobi would need
+  // ~ln(1e-13)/ln(gamma) sweeps); the tolerance below uses the measured residual r_pi of the
+  // result either way.
+  EvaluationOptions eo;
+  eo.solver.semantics = sem;
+  eo.solver.tol = sem == Semantics::kSure ? 1e-13 : 1e-10;
+  eo.solver.method = sem == Semantics::kSure ? Method::kJacobi : Method::kGaussSeidel;
+  eo.parallel_blocks = true;
+  eo.keep_lu_solution = true;
   std::vector<double> Fpi;
-  const bool direct = sem == Semantics::kExpected &&
-                      static_cast<std::int64_t>(t.free_nodes.size()) <= kDirectSolveMaxFreeNodes;
-  if (direct) {
-    Fpi = EvaluatePolicyDirect(t, gamma, policy);
-  } else {
-    // Sure semantics (small tabular models): Jacobi to 1e-13. Large expected-semantics runs:
-    // block Gauss–Seidel on D^pi to 1e-10 (Jacobi would need ~ln(1e-13)/ln(gamma) sweeps);
-    // the tolerance below uses the measured residual r_pi of the result either way.
-    SolverOptions so;
-    so.semantics = sem;
-    so.tol = sem == Semantics::kSure ? 1e-13 : 1e-10;
-    so.method = sem == Semantics::kSure ? Method::kJacobi : Method::kGaussSeidel;
-    Progress quiet(false);
-    Fpi = EvaluatePolicy(t, gamma, policy, so, quiet).F;
-  }
+  const bool direct = EvaluatePolicy(FrSystem(t, gamma, policy), eo, Fpi).direct;
   std::vector<double> DFpi;
   const double r_pi = ApplyFrOperator(t, gamma, policy, Fpi, DFpi, sem);
   double dist = 0, fpi_abs = 0;

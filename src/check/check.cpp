@@ -342,7 +342,7 @@ LearnedPoints LoadLearnedCsv(const std::string& path, const Truth& truth,
 // ---------------------------------------------------------------------------------------------
 // Comparison.
 
-Agreement Classify(bool truth_in, bool truth_infeasible, bool learned_in) {
+Agreement ClassifyAgreement(bool truth_in, bool truth_infeasible, bool learned_in) {
   if (learned_in) {
     if (truth_in) return Agreement::kBothIn;
     return truth_infeasible ? Agreement::kUnsafe : Agreement::kOverclaim;
@@ -370,7 +370,7 @@ Counts CompareNodes(const Truth& truth, const std::vector<double>& learned, cons
   for (size_t i = 0; i < learned.size(); ++i) {
     const bool t = truth.InRegion(truth.F[i]), inf = truth.Infeasible(truth.F[i]);
     const bool l = rule.Contains(learned[i]);
-    const Agreement a = Classify(t, inf, l);
+    const Agreement a = ClassifyAgreement(t, inf, l);
     c.Add(a, t, inf, l);
     if (classes) (*classes)[i] = a;
   }
@@ -392,7 +392,7 @@ Counts ComparePoints(const Truth& truth, const LearnedPoints& points, const Lear
     }
     const bool t = truth.InRegion(f), inf = truth.Infeasible(f);
     const bool l = rule.Contains(points.values[k]);
-    c.Add(Classify(t, inf, l), t, inf, l);
+    c.Add(ClassifyAgreement(t, inf, l), t, inf, l);
   }
   return c;
 }
@@ -510,7 +510,7 @@ SliceResult CompareSlice(const Truth& truth, const std::vector<double>& learned,
       const bool t = truth.InRegion(truth.F[i]), l = rule.Contains(learned[i]);
       r.truth_field.v[k] = CurveValue(t, truth.F[i]);
       r.learned_field.v[k] = CurveValue(l, rule.Margin(learned[i]));
-      r.classes[k] = Classify(t, truth.Infeasible(truth.F[i]), l);
+      r.classes[k] = ClassifyAgreement(t, truth.Infeasible(truth.F[i]), l);
     }
   }
   r.truth_curves = plots::LevelCurves(r.truth_field, 0.0);

@@ -30,6 +30,7 @@
 #include "common/enum_names.h"
 #include "grid/grid.h"
 #include "plots/field.h"
+#include "regions/set_comparison.h"
 
 namespace frdp {
 class Model;
@@ -125,13 +126,13 @@ enum class Agreement : std::int8_t {
   kUnsafe = 3,    // in L, truly infeasible (I)
   kOverclaim = 4  // in L, neither in T nor in I (e.g. feasible-unreachable for --truth-set fr)
 };
-Agreement Classify(bool truth_in, bool truth_infeasible, bool learned_in);
+Agreement ClassifyAgreement(bool truth_in, bool truth_infeasible, bool learned_in);
 
 struct Counts {
   std::int64_t total = 0, truth = 0, infeasible = 0, learned = 0, intersection = 0, unite = 0,
                unsafe = 0, missed = 0, overclaim = 0;
   void Add(Agreement a, bool truth_in, bool truth_infeasible, bool learned_in);
-  double Iou() const { return unite == 0 ? 1.0 : double(intersection) / double(unite); }
+  double Iou() const { return IntersectionOverUnion(intersection, unite); }
   double UnsafeInclusion() const { return learned == 0 ? 0.0 : double(unsafe) / double(learned); }
   double MissedFraction() const { return truth == 0 ? 0.0 : double(missed) / double(truth); }
 };

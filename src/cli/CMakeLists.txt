@@ -1,7 +1,6 @@
 # The frdp command line: one file per subcommand group.
 add_executable(frdp
   main.cpp
-  problem.cpp
   cmd_solve.cpp
   cmd_list.cpp
   cmd_plot.cpp
@@ -9,7 +8,8 @@ add_executable(frdp
   cmd_verify.cpp
   figures.cpp
   cmd_frpi.cpp
+  cmd_learn.cpp
 )
 target_include_directories(frdp PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(frdp PRIVATE frdp_core frdp_plots frdp_check frdp_verify CLI11::CLI11)
+target_link_libraries(frdp PRIVATE frdp_analysis frdp_core frdp_plots frdp_check frdp_verify CLI11::CLI11)
 set_target_properties(frdp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

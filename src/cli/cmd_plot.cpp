@@ -2,17 +2,17 @@
 // convergence), written into RUN/figures/ or --out.
 #include <algorithm>
 #include <cstdio>
-#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 
+#include "baselines/constraint_decay.h"
 #include "cli/commands.h"
 #include "cli/figures.h"
 #include "common/error.h"
-#include "io/run_dir.h"
-#include "frpi/baselines.h"
 #include "io/npy.h"
+#include "io/run_dir.h"
 
 namespace frdp::cli {
 namespace {

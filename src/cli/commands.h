@@ -11,6 +11,7 @@ void AddListCommands(CLI::App& app, int* exit_code);
 void AddPlotCommand(CLI::App& app, int* exit_code);
 void AddCheckCommand(CLI::App& app, int* exit_code);
 void AddVerifyCommand(CLI::App& app, int* exit_code);
-void AddFrpiCommands(CLI::App& app, int* exit_code);  // frpi, learn
+void AddFrpiCommand(CLI::App& app, int* exit_code);
+void AddLearnCommand(CLI::App& app, int* exit_code);
 
 }  // namespace frdp::cli

@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   frdp::cli::AddPlotCommand(app, &exit_code);
   frdp::cli::AddCheckCommand(app, &exit_code);
   frdp::cli::AddVerifyCommand(app, &exit_code);
-  frdp::cli::AddFrpiCommands(app, &exit_code);
+  frdp::cli::AddFrpiCommand(app, &exit_code);
+  frdp::cli::AddLearnCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "common/error.h"
+#include "frpi/region_wise_improvement.h"
 
 namespace frdp {
 
@@ -36,38 +37,15 @@ bool FrpiOptions::IsValid(std::string* why) const {
   return true;
 }
 
-RegionChange CompareRegions(const std::vector<std::int8_t>& before,
-                            const std::vector<std::int8_t>& after, std::size_t max_listed) {
-  FRDP_ASSERT(before.size() == after.size());
-  constexpr auto kFr = static_cast<std::int8_t>(RegionLabel::kFr);
-  RegionChange c;
-  for (std::size_t i = 0; i < before.size(); ++i) {
-    const bool was = before[i] == kFr, is = after[i] == kFr;
-    if (!was && is) ++c.gained;
-    if (was && !is) {
-      ++c.lost;
-      if (c.lost_nodes.size() < max_listed) c.lost_nodes.push_back(static_cast<std::int64_t>(i));
-    }
-  }
-  return c;
+EvaluationOptions FrpiOptions::evaluation_options() const {
+  EvaluationOptions e;
+  e.evaluation = evaluation_sweeps > 0 ? Evaluation::kIterative : evaluation;
+  e.solver = solver;
+  e.direct_max_free_nodes = direct_max_free_nodes;
+  return e;
 }
 
 namespace {
-
-bool UseDirect(const SuccessorTable& t, const FrpiOptions& o) {
-  if (o.evaluation == Evaluation::kDirect) return true;
-  if (o.evaluation_sweeps > 0) return false;
-  if (o.evaluation == Evaluation::kIterative) return false;
-  return static_cast<std::int64_t>(t.free_nodes.size()) <= o.direct_max_free_nodes;
-}
-
-SweepSummary Solve(const PolicySystem& sys, const SolverOptions& so, bool direct,
-                   std::vector<double>& X, const SweepObserver& observer) {
-  if (!direct) return IterateSystem(sys, so, X, observer);
-  SweepSummary s = SolveSystemDirect(sys, X);
-  if (observer) observer(X);
-  return s;
-}
 
 std::vector<std::int32_t> InitialPolicy(const SuccessorTable& t, const FrpiOptions& o) {
   if (o.initial_policy.empty()) return std::vector<std::int32_t>(t.num_nodes, t.num_actions / 2);
@@ -94,12 +72,12 @@ PolicyEvaluation EvaluatePolicyFrAndValue(const SuccessorTable& t, double gamma,
                                           const FrpiOptions& o) {
   std::string why;
   FRDP_THROW_UNLESS(o.IsValid(&why), "FRPI options: " + why);
-  const bool direct = UseDirect(t, o);
+  const EvaluationOptions eo = o.evaluation_options();
   PolicyEvaluation e;
   const std::vector<double> r = PolicyReward(t, policy);
   const PolicySystem vsys{&t, gamma, &policy, &r, o.goal_value, o.violation_value};
-  e.v_eval = Solve(vsys, o.solver, direct, e.V, nullptr);
-  e.f_eval = Solve(FrSystem(t, gamma, policy), o.solver, direct, e.F, nullptr);
+  e.v_eval = EvaluatePolicy(vsys, eo, e.V);
+  e.f_eval = EvaluatePolicy(FrSystem(t, gamma, policy), eo, e.F);
   return e;
 }
 
@@ -112,14 +90,16 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
     FRDP_THROW_UNLESS(s >= 0 && s < t.num_nodes,
                       Str("initial state ", s, " is not a node in [0, ", t.num_nodes, ")"));
   const auto start = std::chrono::steady_clock::now();
-  const bool direct = UseDirect(t, o);
+  const EvaluationOptions full = o.evaluation_options();
   const bool truncated = o.evaluation_sweeps > 0;
   // Truncated phase: capped sweeps per evaluation until an evaluation first converges (the
   // policy has then been stable for a while); from there on full evaluation, i.e. exact
-  // FRPI, which cannot cycle on evaluation noise (truncated estimates can: measured on
-  // acc-medium, 6 near-tied nodes flipping with period 7).
-  SolverOptions capped = o.solver;
-  if (truncated) capped.max_sweeps = std::min<std::int64_t>(capped.max_sweeps, o.evaluation_sweeps);
+  // FRPI, which cannot cycle on evaluation noise (truncated estimates can: near-tied nodes
+  // may flip periodically, src/frpi/README.md).
+  EvaluationOptions capped = full;
+  if (truncated)
+    capped.solver.max_sweeps =
+        std::min<std::int64_t>(capped.solver.max_sweeps, o.evaluation_sweeps);
   bool truncating = truncated;
   const double target_bound = gamma / (1 - gamma) * o.solver.tol;
   FrpiResult res;
@@ -137,22 +117,24 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
     // 1. Policy evaluation: V^π = r_π + γ P_π V^π.
     const std::vector<double> r = PolicyReward(t, policy);
     const PolicySystem vsys{&t, gamma, &policy, &r, o.goal_value, o.violation_value};
-    const SolverOptions& eval_opt = truncating ? capped : o.solver;
-    it.v_eval = Solve(vsys, eval_opt, direct, V, nullptr);
+    const EvaluationOptions& eval_opt = truncating ? capped : full;
+    it.v_eval = EvaluatePolicy(vsys, eval_opt, V);
     sweeps += it.v_eval.sweeps;
     // 2. FR region identification: F^π = D^π F^π (Alg. 1).
     std::int64_t f_sweeps = 0;
     SweepObserver observer;
     if (o.region_observer)
       observer = [&](const std::vector<double>& X) { o.region_observer(sweeps + ++f_sweeps, X); };
-    it.f_eval = Solve(FrSystem(t, gamma, policy), eval_opt, direct, F, observer);
+    it.f_eval = EvaluatePolicy(FrSystem(t, gamma, policy), eval_opt, F, observer);
     sweeps += it.f_eval.sweeps;
     // Truncated evaluations are not certified: their regions and ties use the bound the
     // converged answer will have (the stopping test below waits for convergence).
     const double bF = it.f_eval.termination == Termination::kConverged
-                          ? it.f_eval.bound : std::min(it.f_eval.bound, target_bound);
+                          ? it.f_eval.bound
+                          : std::min(it.f_eval.bound, target_bound);
     const double bV = it.v_eval.termination == Termination::kConverged
-                          ? it.v_eval.bound : std::min(it.v_eval.bound, target_bound);
+                          ? it.v_eval.bound
+                          : std::min(it.v_eval.bound, target_bound);
     // Region labels at the certified tolerance, and Theorem 5.5's check.
     labels.resize(n);
     for (std::int64_t i = 0; i < n; ++i) {

@@ -1,13 +1,13 @@
 // Feasible Reachable Policy Iteration (paper Alg. 2) on a successor table.
 //
 // Each iteration k, for the current policy π_k:
-//   1. policy evaluation    V^π  = r_π + γ P_π V^π         (frpi/evaluation.h conventions),
+//   1. policy evaluation    V^π  = r_π + γ P_π V^π   (frpi/fr_region_identification.h),
 //   2. FR region identification F^π = D^π F^π  (paper eq. 4, Alg. 1), region {F^π > b_F},
-//   3. region-wise improvement (RegionWiseGreedy): in-region argmax r + γ E V^π(x') subject
-//      to E[F^π(x')] > b_F, out-of-region argmax E[F^π(x')],
+//   3. region-wise improvement (frpi/region_wise_improvement.h): in-region argmax
+//      r + γ E V^π(x') subject to E[F^π(x')] > b_F, out-of-region argmax E[F^π(x')],
 // until no node changes its action. Theorem 5.5 says {F^{π_{k+1}} > 0} ⊇ {F^{π_k} > 0};
-// every iteration's region is compared with the previous one (CompareRegions) and the
-// nodes that left it, if any, are listed in the trace.
+// every iteration's region is compared with the previous one (regions/set_comparison.h,
+// CompareRegions) and the nodes that left it, if any, are listed in the trace.
 //
 //   FrpiOptions opt;                                   // GS sweeps, tol 1e-9, auto direct
 //   FrpiResult r = RunFrpi(table, gamma, opt, progress);
@@ -22,26 +22,17 @@
 #include "common/enum_names.h"
 #include "common/progress.h"
 #include "dynamics/successors.h"
-#include "frpi/evaluation.h"
+#include "frpi/fr_region_identification.h"
 #include "regions/regions.h"
+#include "regions/set_comparison.h"
 #include "solve/solver.h"
 
 namespace frdp {
 
-enum class Evaluation { kAuto, kIterative, kDirect };
-template <>
-struct EnumNames<Evaluation> {
-  static constexpr std::string_view kWhat = "evaluation";
-  static constexpr EnumName<Evaluation> kTable[] = {
-      {Evaluation::kAuto, "auto"},
-      {Evaluation::kIterative, "iterative"},
-      {Evaluation::kDirect, "direct"}};
-};
-
 struct FrpiOptions {
   SolverOptions solver;  // iterative evaluations: method, tol, max_sweeps
   Evaluation evaluation = Evaluation::kAuto;
-  std::int64_t direct_max_free_nodes = kDefaultDirectMaxFreeNodes;  // auto: direct if ≤
+  std::int64_t direct_max_free_nodes = kDirectSolveMaxFreeNodes;  // auto: direct if ≤
   int max_iterations = 1000;
   /// Truncated evaluation (modified policy iteration, as the paper's FRPI evaluates
   /// partially): > 0 caps the V^π and F^π sweeps per iteration at this many (plus the
@@ -61,52 +52,17 @@ struct FrpiOptions {
   /// F sweeps and one pass per improvement) and the current F estimate.
   std::function<void(std::int64_t, const std::vector<double>&)> region_observer;
   bool IsValid(std::string* why) const;
-};
-
-/// How a region {F > tol} changed from one iteration to the next.
-struct RegionChange {
-  std::int64_t gained = 0, lost = 0;
-  std::vector<std::int64_t> lost_nodes;  // the first max_listed nodes that left the FR region
-  bool shrank() const { return lost > 0; }
-};
-/// Compares two label arrays (RegionLabel values: 1 FR, 0, -1): a node with label 1 in
-/// `before` and not in `after` was lost. Sizes must match.
-RegionChange CompareRegions(const std::vector<std::int8_t>& before,
-                            const std::vector<std::int8_t>& after, std::size_t max_listed = 100);
-
-/// The sweep from which a region estimate stays within `agreement` (symmetric difference /
-/// final size; the paper's "within 1%" is 0.01) of the final region. Estimates may be
-/// observed at some sweeps only (FRPI: its F^pi sweeps, not the V^pi sweeps and improvement
-/// passes in between), so the answer is the first observed sweep after the last one outside.
-struct RegionTracker {
-  std::vector<bool> final_region;
-  double agreement = 0.01;
-  std::int64_t final_size = 0, first_within = -1, stay_from = -1;
-  RegionTracker(std::vector<bool> final, double agreement_fraction)
-      : final_region(std::move(final)), agreement(agreement_fraction) {
-    for (bool b : final_region) final_size += b;
-  }
-  template <typename InRegion>
-  void Observe(std::int64_t sweep, InRegion in) {
-    std::int64_t sym = 0;
-    for (std::size_t i = 0; i < final_region.size(); ++i) sym += in(i) != final_region[i];
-    if (static_cast<double>(sym) > agreement * static_cast<double>(final_size)) {
-      stay_from = -1;
-    } else {
-      if (first_within < 0) first_within = sweep;
-      if (stay_from < 0) stay_from = sweep;
-    }
-  }
-  /// -1 if the last observation was outside.
-  std::int64_t SweepsToRegion() const { return stay_from; }
+  /// How V^π and F^π are solved: full evaluation (evaluation_sweeps = 0) as `evaluation`,
+  /// truncated evaluation iteratively.
+  EvaluationOptions evaluation_options() const;
 };
 
 struct FrpiIteration {
   int iteration = 0;
   std::int64_t policy_changes = 0;  // nodes whose action the improvement before it changed
   std::int64_t fr = 0, feasible = 0, infeasible = 0, unreachable = 0;
-  double v_initial = 0;  // mean V^π over the initial states (NaN if none)
-  SweepSummary v_eval, f_eval;  // termination kMaxSweeps: truncated (evaluation_sweeps)
+  double v_initial = 0;         // mean V^π over the initial states (NaN if none)
+  SolveSummary v_eval, f_eval;  // termination kMaxSweeps: truncated (evaluation_sweeps)
   std::int64_t cumulative_sweeps = 0;
   RegionChange change;  // against the previous iteration (none for the first)
   /// Both evaluations reached the tolerance (always, unless truncated or at max_sweeps);
@@ -136,7 +92,7 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& opt
 /// V^π and F^π of one policy by the same evaluations FRPI uses.
 struct PolicyEvaluation {
   std::vector<double> F, V;
-  SweepSummary f_eval, v_eval;
+  SolveSummary f_eval, v_eval;
 };
 PolicyEvaluation EvaluatePolicyFrAndValue(const SuccessorTable& t, double gamma,
                                           const std::vector<std::int32_t>& policy,

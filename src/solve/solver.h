@@ -1,10 +1,10 @@
-// Fixed-point solvers for F* (risky Bellman, paper eq. 9) and F^π (FR region
-// identification, paper Alg. 1) on a successor table.
+// The fixed-point solver for F* (risky Bellman, paper eq. 9) on a successor table, and the
+// options and summary every certified solve in frdp shares (F^π and V^π of Alg. 1 and 2 in
+// frpi/fr_region_identification.h, eq. 8's V*, the baselines).
 //
 // Jacobi: F_{k+1} = D F_k. Gauss–Seidel: the same update in place, node by node, in 16
-// contiguous blocks of the free nodes that run in parallel (within a block in place, across
-// blocks from the previous sweep; the block count does not depend on the thread count, so
-// results are bitwise identical for any number of threads; small problems use one block).
+// contiguous blocks of the free nodes that run in parallel (solve/sweep_loop.h,
+// BlockGaussSeidel: bitwise identical results for any number of threads).
 // On translation-invariant tables SolveRiskyBellman uses the vectorised column sweep by
 // default (solve/column_sweep.h; SolverOptions::kernel), whose Gauss–Seidel orders the
 // updates by sub-node columns, symmetric; same stopping rule and certificate.
@@ -43,7 +43,7 @@ struct EnumNames<Method> {
 // How D* sweeps are computed. Scalar: node by node in node order (operators.h). Columns:
 // the vectorised column sweep on translation-invariant tables (column_sweep.h), whose
 // Gauss–Seidel orders the updates by sub-node column. Auto: columns where it applies.
-// Policy evaluation (D^π) always uses the scalar path.
+// Policy evaluation (D^π, frpi/fr_region_identification.h) always uses the scalar path.
 enum class SweepKernel { kAuto, kScalar, kColumns };
 template <>
 struct EnumNames<SweepKernel> {
@@ -74,16 +74,20 @@ struct EnumNames<Termination> {
       {Termination::kMaxSweeps, "max_sweeps"}};
 };
 
+/// How a certified solve ended (Ceres' Solver::Summary): of F*, F^π, V^π, V* or a baseline.
 struct SolveSummary {
   Termination termination = Termination::kMaxSweeps;
   std::int64_t sweeps = 0;       // operator applications, including the certifying ones
-  double residual = 0;           // r = ‖F - D F‖∞ of the last sweep before the returned array
-  double bound = 0;              // γ/(1-γ) r: ‖returned F - fixed point‖∞ ≤ bound
+  double residual = 0;           // r = ‖X - T X‖∞ of the last sweep before the returned array
+  double bound = 0;              // γ/(1-γ) r: ‖returned X - fixed point‖∞ ≤ bound
+  bool direct = false;           // a direct sparse solve (then sweeps = 1 certifying application)
   double seconds = 0;
-  std::string kernel;            // "scalar" or "columns/<simd level>"
-  std::vector<double> history;   // per-sweep change ‖F_{k+1} - F_k‖∞
+  std::string kernel;           // SolveRiskyBellman: "scalar" or "columns/<simd level>"
+  std::vector<double> history;  // SolveRiskyBellman: per-sweep change ‖F_{k+1} - F_k‖∞
 };
 
+/// The fixed point of one certified operator with its greedy policy: F* (eq. 9), or a
+/// baseline's certificate (G, V_h, V_p in baselines/) in F.
 struct FrSolution {
   std::vector<double> F;               // num_nodes + 2 values (sinks last)
   std::vector<std::int32_t> policy;    // greedy action per node, -1 on terminal nodes
@@ -93,23 +97,5 @@ struct FrSolution {
 /// F* by risky-Bellman iteration; policy is greedy with respect to the returned F.
 FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const SolverOptions& options,
                              Progress& progress);
-/// F^π by FR-operator iteration (Alg. 1); `policy` has num_nodes entries.
-FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
-                          const std::vector<std::int32_t>& policy, const SolverOptions& options,
-                          Progress& progress);
-/// Above this many free nodes a sparse LU of the policy system is not attempted by default:
-/// its fill-in on 6-D simplex stencils grows past the machine's memory.
-inline constexpr std::int64_t kDirectSolveMaxFreeNodes = 200000;
-
-/// Solves X_i = b_i + γ Σ_k w_k X[idx_k] (the stencil of (i, π(i))) on the free nodes by
-/// one sparse LU (UMFPACK); terminal nodes and sinks keep the values X holds on entry
-/// (num_nodes + 2 entries). `b` (num_nodes entries) may be null for b = 0.
-void SolvePolicyLinearSystem(const SuccessorTable& t, double gamma,
-                             const std::vector<std::int32_t>& policy, const std::vector<double>* b,
-                             std::vector<double>& X);
-/// F^π by a direct sparse solve of (I - γ P_π) F = γ b_π over the free nodes (UMFPACK), b_π
-/// the sinks' contribution (expected semantics only). Returns num_nodes + 2 values.
-std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,
-                                         const std::vector<std::int32_t>& policy);
 
 }  // namespace frdp

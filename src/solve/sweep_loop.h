@@ -1,5 +1,6 @@
 // The certified fixed-point loop every iterative solve in frdp runs (F*, F^π and V^π, eq. 8's
-// V*, the baselines' certificates), and its node-order building blocks.
+// V*, the baselines' certificates), and its node-order building blocks: serial and block
+// Gauss–Seidel sweeps over the free nodes, and terminal values.
 //
 // The operator T is a γ-contraction. Jacobi applies it and stops at ‖T X - X‖∞ ≤ tol.
 // Gauss–Seidel sweeps in place; whenever a sweep changes X by at most a threshold (tol at
@@ -14,16 +15,21 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
 
+#include "common/progress.h"
 #include "dynamics/successors.h"
 #include "solve/operators.h"
 #include "solve/solver.h"
 
 namespace frdp {
+
+/// Called after every sweep with the current iterate (num_nodes + 2 values).
+using SweepObserver = std::function<void(const std::vector<double>& X)>;
 
 struct SweepLoopHooks {
   /// After each loop step's main sweep (GS or Jacobi, not the certifying applications),
@@ -34,10 +40,10 @@ struct SweepLoopHooks {
 };
 
 /// `gs(X)`: one Gauss–Seidel sweep in place, returns its change. `jacobi(X, out)`: out = T X,
-/// returns ‖out - X‖∞. `Summary` has termination, sweeps and residual (SolveSummary,
-/// SweepSummary); they are set here, the bound is the caller's.
-template <typename Summary, typename GsSweep, typename JacobiApply>
-void CertifiedSweepLoop(const SolverOptions& opt, Summary& sum, std::vector<double>& X,
+/// returns ‖out - X‖∞. Sets the summary's termination, sweeps and residual; the bound is the
+/// caller's.
+template <typename GsSweep, typename JacobiApply>
+void CertifiedSweepLoop(const SolverOptions& opt, SolveSummary& sum, std::vector<double>& X,
                         std::vector<double>& next, GsSweep&& gs, JacobiApply&& jacobi,
                         const SweepLoopHooks& hooks = {}) {
   auto certify = [&]() {
@@ -85,8 +91,8 @@ double GaussSeidelOnFreeNodes(const SuccessorTable& t, std::vector<double>& X,
 
 /// The loop on a per-node update over the free nodes: serial Gauss–Seidel or parallel
 /// Jacobi as opt.method.
-template <typename Summary, typename Update>
-void CertifiedNodeSweeps(const SuccessorTable& t, const SolverOptions& opt, Summary& sum,
+template <typename Update>
+void CertifiedNodeSweeps(const SuccessorTable& t, const SolverOptions& opt, SolveSummary& sum,
                          std::vector<double>& X, const Update& update,
                          const SweepLoopHooks& hooks = {}) {
   std::vector<double> next;
@@ -97,5 +103,106 @@ void CertifiedNodeSweeps(const SuccessorTable& t, const SolverOptions& opt, Summ
       },
       hooks);
 }
+
+/// The certified fixed point of a γ-contraction given by a per-node update: the loop above
+/// on X (a warm start, updated in place) with the bound γ/(1-γ)·r and the run time filled
+/// in; `observer` (may be empty) sees every operator application.
+template <typename Update>
+SolveSummary CertifiedFixedPoint(const SuccessorTable& t, double gamma, const SolverOptions& opt,
+                                 std::vector<double>& X, const Update& update,
+                                 const SweepObserver& observer = {}) {
+  const auto start = std::chrono::steady_clock::now();
+  SolveSummary s;
+  SweepLoopHooks hooks;
+  hooks.on_values = observer;
+  CertifiedNodeSweeps(t, opt, s, X, update, hooks);
+  s.bound = gamma / (1 - gamma) * s.residual;
+  s.seconds = SecondsSince(start);
+  return s;
+}
+
+/// num_nodes + 2 values: `goal` on goal nodes and the goal sink, `violation` on violating
+/// nodes and the violation sink, 0 on free nodes.
+inline std::vector<double> TerminalValues(const SuccessorTable& t, double goal, double violation) {
+  std::vector<double> X(t.num_nodes + 2, 0.0);
+  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    if (t.kind[i] == NodeKind::kGoal) X[i] = goal;
+    if (t.kind[i] == NodeKind::kViolation) X[i] = violation;
+  }
+  X[t.goal_sink()] = goal;
+  X[t.violation_sink()] = violation;
+  return X;
+}
+
+/// Block Gauss–Seidel over the free nodes: they are cut into kBlocks contiguous blocks (a
+/// number that does not depend on the thread count, so results are identical for any number
+/// of threads). Within a block the update is in place, node by node; values of other blocks
+/// are read from the previous sweep. Blocks run in parallel. Tables with fewer than
+/// kBlocks · kMinNodesPerBlock free nodes, or `parallel` false, use one block: plain serial
+/// Gauss–Seidel in node order.
+class BlockGaussSeidel {
+ public:
+  static constexpr int kBlocks = 16;
+  static constexpr std::int64_t kMinNodesPerBlock = 1024;
+
+  explicit BlockGaussSeidel(const SuccessorTable& t, bool parallel = true) : t_(t) {
+    const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+    blocks_ = parallel && nf >= kBlocks * kMinNodesPerBlock ? kBlocks : 1;
+    // Chunk b of the free-node list covers nodes [node_lo_[b], node_lo_[b+1]).
+    chunk_.resize(blocks_ + 1);
+    node_lo_.resize(blocks_ + 1);
+    for (int b = 0; b <= blocks_; ++b) {
+      chunk_[b] = nf * b / blocks_;
+      node_lo_[b] = b == blocks_ ? t.num_nodes + 2 : (nf ? t.free_nodes[chunk_[b]] : 0);
+    }
+    if (blocks_ == 1) node_lo_[0] = 0;
+  }
+  int blocks() const { return blocks_; }
+
+  /// One sweep F[i] ← value(read, i), `read(j)` giving the value of node or sink j; returns
+  /// the sweep's change ‖F_new - F_old‖∞.
+  template <typename NodeValue>
+  double operator()(std::vector<double>& F, const NodeValue& value) {
+    double change = 0;
+    const SuccessorTable& t = t_;
+    if (blocks_ == 1) {  // in place; the same arithmetic as the snapshot version
+      const double* X = F.data();
+      const auto read = [X](std::int32_t j) { return X[j]; };
+      for (std::int64_t i : t.free_nodes) {
+        const double v = value(read, i);
+        change = std::max(change, std::abs(v - F[i]));
+        F[i] = v;
+      }
+      return change;
+    }
+    previous_ = F;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : change)
+    for (int b = 0; b < blocks_; ++b) {
+      const Reader read{F.data(), previous_.data(), node_lo_[b], node_lo_[b + 1]};
+      for (std::int64_t k = chunk_[b]; k < chunk_[b + 1]; ++k) {
+        const std::int64_t i = t.free_nodes[k];
+        const double v = value(read, i);
+        change = std::max(change, std::abs(v - previous_[i]));
+        F[i] = v;
+      }
+    }
+    return change;
+  }
+
+ private:
+  // Node j from the in-place array if j is in the current block, else from the snapshot.
+  struct Reader {
+    const double* current;
+    const double* previous;
+    std::int64_t lo, hi;
+    double operator()(std::int32_t j) const {
+      return (j >= lo && j < hi) ? current[j] : previous[j];
+    }
+  };
+  const SuccessorTable& t_;
+  int blocks_ = 1;
+  std::vector<std::int64_t> chunk_, node_lo_;
+  std::vector<double> previous_;
+};
 
 }  // namespace frdp
