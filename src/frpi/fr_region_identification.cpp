@@ -97,6 +97,34 @@ void SolveLinearSystem(const PolicySystem& sys, std::vector<double>& X) {
   for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes[k]] = x[k];
 }
 
+// The certified loop (solve/sweep_loop.h) on T X = b + γ Q_X(x, π(x)) from the warm start X,
+// the semantics a constant so that Q's inner loop is the same as the F* solver's.
+template <Semantics kSem>
+SolveSummary Iterate(const PolicySystem& sys, const EvaluationOptions& o, std::vector<double>& X,
+                     const SweepObserver& observer) {
+  std::string why;
+  FRDP_THROW_UNLESS(o.solver.IsValid(&why), "solver options: " + why);
+  const SuccessorTable& t = *sys.table;
+  ResetTerminals(sys, X);
+  BlockGaussSeidel gs(t, o.parallel_blocks);
+  std::vector<double> next;
+  SweepLoopHooks hooks;
+  hooks.on_values = observer;
+  SolveSummary s;
+  CertifiedSweepLoop(
+      o.solver, s, X, next,
+      [&](std::vector<double>& Y) {
+        return gs(Y,
+                  [&](const auto& read, std::int64_t i) { return sys.ApplyRead(read, i, kSem); });
+      },
+      [&](const std::vector<double>& Y, std::vector<double>& out) {
+        return ApplyOnFreeNodes(
+            t, Y, out, [&](const double* Z, std::int64_t i) { return sys.Apply(Z, i, kSem); });
+      },
+      hooks);
+  return s;
+}
+
 }  // namespace
 
 SolveSummary EvaluatePolicy(const PolicySystem& sys, const EvaluationOptions& o,
@@ -109,9 +137,9 @@ SolveSummary EvaluatePolicy(const PolicySystem& sys, const EvaluationOptions& o,
                     "policy evaluation of V and FRPI use expected semantics only (the sure "
                     "semantics is not a linear system); drop --semantics sure");
   const auto start = std::chrono::steady_clock::now();
-  const auto apply = [&](const double* Y, std::int64_t i) { return sys.Apply(Y, i, sem); };
   SolveSummary s;
   if (direct) {
+    const auto apply = [&](const double* Y, std::int64_t i) { return sys.Apply(Y, i); };
     X = sys.TerminalValues();
     SolveLinearSystem(sys, X);
     std::vector<double> next;
@@ -119,34 +147,15 @@ SolveSummary EvaluatePolicy(const PolicySystem& sys, const EvaluationOptions& o,
     s.sweeps = 1;
     s.direct = true;
     s.termination = Termination::kConverged;
-    if (o.keep_lu_solution) {
-      s.bound = s.residual / (1 - sys.gamma);
-      s.seconds = SecondsSince(start);
-      if (observer) observer(X);
-      return s;
-    }
-    X.swap(next);
+    if (!o.keep_lu_solution) X.swap(next);
     if (observer) observer(X);
   } else {
-    std::string why;
-    FRDP_THROW_UNLESS(o.solver.IsValid(&why), "solver options: " + why);
-    ResetTerminals(sys, X);
-    BlockGaussSeidel gs(t, o.parallel_blocks);
-    std::vector<double> next;
-    SweepLoopHooks hooks;
-    hooks.on_values = observer;
-    CertifiedSweepLoop(
-        o.solver, s, X, next,
-        [&](std::vector<double>& Y) {
-          return gs(Y,
-                    [&](const auto& read, std::int64_t i) { return sys.ApplyRead(read, i, sem); });
-        },
-        [&](const std::vector<double>& Y, std::vector<double>& out) {
-          return ApplyOnFreeNodes(t, Y, out, apply);
-        },
-        hooks);
+    s = sem == Semantics::kExpected ? Iterate<Semantics::kExpected>(sys, o, X, observer)
+                                    : Iterate<Semantics::kSure>(sys, o, X, observer);
   }
-  s.bound = sys.gamma / (1 - sys.gamma) * s.residual;
+  // ‖T X - X*‖ ≤ γ/(1-γ) r for the returned T X; the LU solution X itself: ‖X - X*‖ ≤ r/(1-γ).
+  const bool lu_solution = direct && o.keep_lu_solution;
+  s.bound = lu_solution ? s.residual / (1 - sys.gamma) : sys.gamma / (1 - sys.gamma) * s.residual;
   s.seconds = SecondsSince(start);
   return s;
 }
