@@ -158,9 +158,8 @@ void CompareWithEq8(const Problem& p, FrpiReport& r) {
   // V* of eq. 8 on {F* > 0}.
   r.v_star = SolveFeasibleReachableBellman(t, gamma, r.star.F, bF_star, opt.goal_value,
                                            opt.violation_value, p.solver, &r.v_star_summary);
-  const std::vector<std::int8_t> star_labels = Labels(r.star.F, n, bF_star);
   for (std::int64_t i = 0; i < n; ++i) {
-    r.label_mismatches += r.labels[i] != star_labels[i];
+    r.label_mismatches += r.labels[i] != r.star_labels[i];
     if (r.fr[i] && r.star_fr[i])
       r.max_abs_dV_on_fr = std::max(r.max_abs_dV_on_fr, std::abs(r.frpi.V[i] - r.v_star[i]));
     r.max_abs_dF = std::max(r.max_abs_dF, std::abs(r.frpi.F[i] - r.star.F[i]));
@@ -229,19 +228,18 @@ FrpiReport RunFrpiAnalysis(const Problem& p, const FrpiRequest& req, Progress& p
 
   // F* (eq. 9) and the maximum FR region, the reference for everything below.
   r.star = SolveRiskyBellman(t, gamma, p.solver, progress);
-  const std::vector<std::int8_t> star_labels = Labels(r.star.F, n, r.star.summary.bound);
-  r.star_fr.resize(n);
+  r.star_labels = Labels(r.star.F, n, r.star.summary.bound);
+  r.star_fr = FrMask(r.star_labels);
   r.star_feasible.resize(n);
-  for (std::int64_t i = 0; i < n; ++i) {
-    r.star_fr[i] = star_labels[i] == 1;
-    r.star_feasible[i] = star_labels[i] >= 0;
-  }
+  for (std::int64_t i = 0; i < n; ++i) r.star_feasible[i] = r.star_labels[i] >= 0;
   // The initial distribution.
-  if (p.tabular()) opt.initial_states = p.tabular()->initial_states();
-  const bool model_start = !opt.initial_states.empty();
+  std::vector<std::int64_t> init;
+  if (p.tabular()) init = p.tabular()->initial_states();
+  const bool model_start = !init.empty();
   if (!model_start)
     for (std::int64_t i : t.free_nodes)
-      if (r.star_fr[i]) opt.initial_states.push_back(i);
+      if (r.star_fr[i]) init.push_back(i);
+  opt.initial_states = init;
   r.initial_definition = model_start
                              ? "the model's start states (FrozenLake S), uniform"
                              : "uniform over the free nodes of the maximum FR region {F* > bound}";

@@ -69,8 +69,9 @@ struct FrpiReport {
   FrpiOptions options;     // as run: goal value, initial states and policy filled in
   int initial_action = 0;  // the initial policy's action everywhere
   std::string initial_definition;
-  FrSolution star;  // F* (eq. 9)
-  std::vector<bool> star_fr, star_feasible;
+  FrSolution star;                           // F* (eq. 9)
+  std::vector<std::int8_t> star_labels;      // RegionLabel of F* at its bound
+  std::vector<bool> star_fr, star_feasible;  // the maximum FR and feasible regions
   std::optional<EvaluatedPolicy> evaluated;  // set by --evaluate; then nothing below is
 
   FrpiResult frpi;
