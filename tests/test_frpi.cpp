@@ -65,6 +65,20 @@ TEST(CompareRegions, ListsTheNodesThatLeftTheFrRegion) {
   EXPECT_FALSE(CompareRegions(after, after).shrank());
 }
 
+TEST(CompareSets, CountsIouAndSymmetricDifferenceAgainstTheReference) {
+  // A = {0, 1, 2}, B = {1, 2, 3, 4}: |A ∩ B| = 2, |A ∪ B| = 5, |A Δ B| = 3, |A \ B| = 1.
+  const std::vector<bool> a{true, true, true, false, false, false},
+      b{false, true, true, true, true, false};
+  const SetComparison c = CompareSets(a, b);
+  EXPECT_EQ(c.count, 3);
+  EXPECT_EQ(c.reference_count, 4);
+  EXPECT_EQ(c.SymmetricDifference(), 3);
+  EXPECT_EQ(c.OutsideReference(), 1);
+  EXPECT_EQ(c.MissedReference(), 2);
+  EXPECT_DOUBLE_EQ(c.Iou(), 2.0 / 5.0);
+  EXPECT_EQ(CompareSets({false, false}, {false, false}).Iou(), 1.0);  // both empty
+}
+
 // Observations at sweeps 3 (2 of 4 nodes wrong), 5 (right), 8 (1 wrong), 10, 12 (right):
 // first within at 5, stays within from 10 (not 9: sweep 9 was never observed).
 TEST(RegionTracker, StaysWithinFromTheFirstObservationAfterTheLastOneOutside) {
