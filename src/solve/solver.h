@@ -77,10 +77,10 @@ struct EnumNames<Termination> {
 /// How a certified solve ended (Ceres' Solver::Summary): of F*, F^π, V^π, V* or a baseline.
 struct SolveSummary {
   Termination termination = Termination::kMaxSweeps;
-  std::int64_t sweeps = 0;       // operator applications, including the certifying ones
-  double residual = 0;           // r = ‖X - T X‖∞ of the last sweep before the returned array
-  double bound = 0;              // γ/(1-γ) r: ‖returned X - fixed point‖∞ ≤ bound
-  bool direct = false;           // a direct sparse solve (then sweeps = 1 certifying application)
+  std::int64_t sweeps = 0;  // operator applications, including the certifying ones
+  double residual = 0;      // r = ‖X - T X‖∞ of the last sweep before the returned array
+  double bound = 0;         // ‖returned X - fixed point‖∞ ≤ bound (γ/(1-γ) r after T)
+  bool direct = false;      // a direct sparse solve (then sweeps = 1 certifying application)
   double seconds = 0;
   std::string kernel;           // SolveRiskyBellman: "scalar" or "columns/<simd level>"
   std::vector<double> history;  // SolveRiskyBellman: per-sweep change ‖F_{k+1} - F_k‖∞
@@ -89,8 +89,8 @@ struct SolveSummary {
 /// The fixed point of one certified operator with its greedy policy: F* (eq. 9), or a
 /// baseline's certificate (G, V_h, V_p in baselines/) in F.
 struct FrSolution {
-  std::vector<double> F;               // num_nodes + 2 values (sinks last)
-  std::vector<std::int32_t> policy;    // greedy action per node, -1 on terminal nodes
+  std::vector<double> F;             // num_nodes + 2 values (sinks last)
+  std::vector<std::int32_t> policy;  // greedy action per node, -1 on terminal nodes
   SolveSummary summary;
 };
 
