@@ -1,10 +1,13 @@
-# frdp_analysis: one pipeline per command (solve, check, verify, plot), each returning a
-# report; the command line (src/cli/) only parses flags, calls them and prints.
+# frdp_analysis: one pipeline per command (solve, frpi, learn, check, verify, plot), each
+# returning a report struct that a writer turns into a run directory; the command line
+# (src/cli/) only parses flags, calls them and prints.
 add_library(frdp_analysis STATIC
   problem.cpp
   run_record.cpp
   figures.cpp
   solve_run.cpp
+  frpi_run.cpp
+  learn_run.cpp
   check_run.cpp
   verify_run.cpp
   plot_run.cpp

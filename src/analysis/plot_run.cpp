@@ -7,7 +7,7 @@
 
 #include "analysis/figures.h"
 #include "common/error.h"
-#include "frpi/baselines.h"
+#include "baselines/constraint_decay.h"
 #include "io/npy.h"
 #include "io/run_dir.h"
 
