@@ -77,9 +77,11 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
         my_worst = i;
       }
     }
+    // The largest residual, ties to the smallest node index: the same node for any thread
+    // count and schedule.
 #pragma omp critical
-    if (my > res || worst < 0) {
-      res = std::max(res, my);
+    if (my_worst >= 0 && (worst < 0 || my > res || (my == res && my_worst < worst))) {
+      res = my;
       worst = my_worst;
     }
   }
