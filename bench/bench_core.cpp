@@ -11,7 +11,7 @@
 #include "model/registry.h"
 #include "models/file_model.h"
 #include "solve/column_sweep.h"
-#include "solve/operators.h"
+#include "solve/risky_bellman.h"
 
 namespace frdp {
 namespace {
@@ -27,7 +27,7 @@ void BM_AccSuccessors(benchmark::State& state) {
   Progress quiet(false);
   for (auto _ : state) {
     SuccessorTable t = BuildSuccessors(acc, g, {}, quiet);
-    benchmark::DoNotOptimize(t.idx.data());
+    benchmark::DoNotOptimize(t);
   }
   state.SetItemsProcessed(state.iterations() * g.size() * acc.num_actions());
 }
@@ -46,7 +46,7 @@ void BM_QuadHoverSuccessors(benchmark::State& state) {
   Progress quiet(false);
   for (auto _ : state) {
     SuccessorTable t = BuildSuccessors(quad, g, {}, quiet);
-    benchmark::DoNotOptimize(t.idx.data());
+    benchmark::DoNotOptimize(t);
   }
   state.SetItemsProcessed(state.iterations() * g.size() * quad.num_actions());
   // Accuracy against a tight reference on a sample of (state, action) pairs.
@@ -85,7 +85,7 @@ void BM_AccFileSuccessors(benchmark::State& state) {
   Progress quiet(false);
   for (auto _ : state) {
     SuccessorTable t = BuildSuccessors(acc, g, {}, quiet);
-    benchmark::DoNotOptimize(t.idx.data());
+    benchmark::DoNotOptimize(t);
   }
   state.SetItemsProcessed(state.iterations() * g.size() * acc.num_actions());
 }
@@ -112,9 +112,10 @@ void BM_AccRiskyBellmanSweep(benchmark::State& state) {
     benchmark::DoNotOptimize(ApplyRiskyBellman(t, 0.99, F, out, Semantics::kExpected));
     F.swap(out);
   }
-  const double pairs = double(t.free_nodes.size()) * t.num_actions;
-  if (!t.invariant)
-    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * pairs * t.K * (4 + 8)));
+  const double pairs = double(t.free_nodes().size()) * t.num_actions();
+  if (!t.invariant())
+    state.SetBytesProcessed(
+        static_cast<std::int64_t>(state.iterations() * pairs * t.stencil_size() * (4 + 8)));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * pairs));
 }
 BENCHMARK(BM_AccRiskyBellmanSweep)
@@ -156,8 +157,8 @@ void BM_AccColumnSweep(benchmark::State& state) {
     }
   }
   state.SetLabel(ToString(cs.level()));
-  state.SetItemsProcessed(
-      static_cast<std::int64_t>(state.iterations() * double(t.free_nodes.size()) * t.num_actions));
+  state.SetItemsProcessed(static_cast<std::int64_t>(
+      state.iterations() * double(t.free_nodes().size()) * t.num_actions()));
 }
 BENCHMARK(BM_AccColumnSweep)
     ->Args({201, 0, 0})

@@ -10,7 +10,10 @@ add_library(frdp_core STATIC
   model/grid_spec.cpp
   dynamics/integrator.cpp
   dynamics/successors.cpp
-  solve/operators.cpp
+  dynamics/table_layout.cpp
+  solve/fr_operator.cpp
+  solve/risky_bellman.cpp
+  solve/memory_estimate.cpp
   solve/solver.cpp
   solve/column_sweep.cpp
   solve/column_kernel_generic.cpp

@@ -103,8 +103,9 @@ TEST(FileModel, AccWrittenAsAFileGivesTheBuiltInFStarOnAccCoarse) {
   double diff = 0;
   for (std::int64_t i = 0; i < grid.size(); ++i) diff = std::max(diff, std::abs(sa.F[i] - sb.F[i]));
   EXPECT_LE(diff, sa.summary.bound + sb.summary.bound);
-  for (std::int64_t i = 0; i < ta.num_nodes * ta.num_actions; ++i)
-    ASSERT_DOUBLE_EQ(ta.reward[i], tb.reward[i]) << "pair " << i;
+  for (std::int64_t i = 0; i < ta.num_nodes(); ++i)
+    for (int u = 0; u < ta.num_actions(); ++u)
+      ASSERT_DOUBLE_EQ(ta.reward(i, u), tb.reward(i, u)) << "pair " << i * ta.num_actions() + u;
 }
 
 TEST(FileModel, AccFileFunctionsMatchTheBuiltInPointwise) {

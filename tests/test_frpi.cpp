@@ -27,21 +27,16 @@ namespace {
 // right; stepping left of node 0 violates, stepping right of node n-1 reaches the goal.
 // Reward r(x, u) = -1 per step. Closed forms (d = n - i steps to the goal):
 //   F*(i) = γ^d,  V^π(i) = -(1 - γ^d)/(1 - γ) + γ^d v_goal under "always right".
-SuccessorTable Chain(int n) {
-  SuccessorTable t;
-  t.num_nodes = n;
-  t.num_actions = 2;
-  t.K = 1;
-  t.kind.assign(n, NodeKind::kFree);
-  for (int i = 0; i < n; ++i) t.free_nodes.push_back(i);
-  t.idx.resize(2 * n);
-  t.w.assign(2 * n, 1.0);
-  t.reward.assign(2 * n, -1.0);
+SuccessorTable Chain(int n, bool right_steps_left = false) {
+  const std::int32_t goal = n, violation = n + 1;  // the sinks
+  std::vector<std::int32_t> idx(2 * n);
   for (int i = 0; i < n; ++i) {
-    t.idx[t.Entry(i, 0)] = i == 0 ? t.violation_sink() : i - 1;
-    t.idx[t.Entry(i, 1)] = i == n - 1 ? t.goal_sink() : i + 1;
+    idx[2 * i] = i == 0 ? violation : i - 1;
+    idx[2 * i + 1] = right_steps_left ? idx[2 * i] : i == n - 1 ? goal : i + 1;
   }
-  return t;
+  return SuccessorTable::Explicit(std::vector<NodeKind>(n, NodeKind::kFree), 2, 1, std::move(idx),
+                                  std::vector<double>(2 * n, 1.0),
+                                  std::vector<double>(2 * n, -1.0));
 }
 
 FrpiOptions DirectOptions(double goal_value) {
@@ -125,8 +120,7 @@ TEST(ConstraintDecay, OnAChainWithoutGoalIsGammaToTheStepsToViolation) {
   // Every action steps left (both actions of the chain point left), so G(i) = γ^{i+1}.
   const int n = 6;
   const double gamma = 0.9;
-  SuccessorTable t = Chain(n);
-  for (int i = 0; i < n; ++i) t.idx[t.Entry(i, 1)] = t.idx[t.Entry(i, 0)];
+  const SuccessorTable t = Chain(n, /*right_steps_left=*/true);
   SolverOptions so;
   const BaselineSolution g = SolveConstraintDecay(t, gamma, so, nullptr);
   for (int i = 0; i < n; ++i) EXPECT_NEAR(g.X[i], std::pow(gamma, i + 1), g.summary.bound + 1e-15);
@@ -140,8 +134,7 @@ TEST(DiscountedHj, OnAChainWithoutGoalMatchesTheClosedForm) {
   // V_h(i) = (1-γ)(-1) + γ max{-1, V_h(i-1)} with V_h(-1) = 1, so V_h(i) = -1 + 2 γ^{i+1}.
   const int n = 6;
   const double gamma = 0.8;
-  SuccessorTable t = Chain(n);
-  for (int i = 0; i < n; ++i) t.idx[t.Entry(i, 1)] = t.idx[t.Entry(i, 0)];
+  const SuccessorTable t = Chain(n, /*right_steps_left=*/true);
   std::vector<double> h(n, -1.0);
   SolverOptions so;
   const BaselineSolution v = SolveDiscountedHj(t, gamma, h, so);
@@ -194,7 +187,7 @@ class FrozenLakeFrpi : public ::testing::TestWithParam<Case> {
                                                       star().summary.bound, 0, 0,
                                                       problem_->solver, &vs);
     const double tolV = VTolerance(gamma(), vs, r);
-    for (std::int64_t i = 0; i < t().num_nodes; ++i) {
+    for (std::int64_t i = 0; i < t().num_nodes(); ++i) {
       EXPECT_EQ(Classify(r.F[i], r.F_bound), Classify(star().F[i], star().summary.bound))
           << "state " << i;
       if (Classify(star().F[i], star().summary.bound) == RegionLabel::kFr) {
@@ -216,7 +209,7 @@ TEST_P(FrozenLakeFrpi, FinalRegionIsTheRiskyBellmanRegionAndVIsVStar) {
   ExpectStarsRegionAndVStar(r);
   // Without slipping V^π = F^π/γ on the region, so maximising V maximises F: F^π = F*.
   if (!GetParam().slippery) {
-    for (std::int64_t i = 0; i < t().num_nodes; ++i)
+    for (std::int64_t i = 0; i < t().num_nodes(); ++i)
       EXPECT_NEAR(r.F[i], star().F[i], r.F_bound + star().summary.bound) << "state " << i;
   }
   for (const FrpiIteration& it : r.trace) EXPECT_FALSE(it.change.shrank()) << it.iteration;
@@ -378,7 +371,7 @@ TEST_F(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
   const auto v_star = VStar(o.goal_value, &vs);
   std::int64_t mismatches = 0;
   double dV = 0;
-  for (std::int64_t i = 0; i < t().num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t().num_nodes(); ++i) {
     const RegionLabel want = Classify(star().F[i], star().summary.bound);
     mismatches += Classify(r.F[i], r.F_bound) != want;
     if (want == RegionLabel::kFr) dV = std::max(dV, std::abs(r.V[i] - v_star[i]));
@@ -409,7 +402,7 @@ TEST_F(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNo
   const PolicyEvaluation e8 = EvaluatePolicyFrAndValue(t(), gamma(), pol8_actions, o);
   std::int64_t missing = 0, outside_star = 0, region_diff = 0, missing_not_infeasible = 0;
   double dV = 0;
-  for (std::int64_t i = 0; i < t().num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t().num_nodes(); ++i) {
     const bool in_star = Classify(star().F[i], star().summary.bound) == RegionLabel::kFr;
     const bool in_frpi = Classify(r.F[i], r.F_bound) == RegionLabel::kFr;
     const bool in_8 = Classify(e8.F[i], e8.f_eval.bound) == RegionLabel::kFr;
@@ -449,7 +442,7 @@ TEST_F(AccFrpi, TruncatedEvaluationEndsAtTheSameOptimum) {
       FeasibleReachableBellmanPolicy(t(), gamma(), star().F, v_star, star().summary.bound);
   std::int64_t policy_diff = 0;
   double dV = 0;
-  for (std::int64_t i : t().free_nodes) {
+  for (std::int64_t i : t().free_nodes()) {
     policy_diff += r.policy[i] != pol8[i];
     if (Classify(r.F[i], r.F_bound) == RegionLabel::kFr)
       dV = std::max(dV, std::abs(r.V[i] - v_star[i]));

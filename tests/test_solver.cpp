@@ -20,6 +20,7 @@
 #include "models/file_model.h"
 #include "regions/regions.h"
 #include "solve/column_sweep.h"
+#include "solve/memory_estimate.h"
 #include "solve/solver.h"
 #include "solve/sweep_loop.h"
 
@@ -128,7 +129,7 @@ TEST_P(FrozenLakeMaps, SureSemanticsNeverExceedsExpectedAndEqualsItWithoutSlip) 
     const FrSolution e = Solve(t, model->gamma(), Method::kGaussSeidel, Semantics::kExpected);
     const FrSolution w = Solve(t, model->gamma(), Method::kGaussSeidel, Semantics::kSure);
     const double tol = e.summary.bound + w.summary.bound + 1e-15;
-    for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
       EXPECT_LE(w.F[i], e.F[i] + tol) << slip << " node " << i;
       if (std::string(slip) == "slippery=false") {
         EXPECT_NEAR(w.F[i], e.F[i], tol);
@@ -284,14 +285,14 @@ TEST(FrOperator, IsAGammaContractionOnRandomPairs) {
     const SuccessorTable t = TableOf(*m, &g);
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1, 1);
-    std::uniform_int_distribution<int> pick(0, t.num_actions - 1);
+    std::uniform_int_distribution<int> pick(0, t.num_actions() - 1);
     for (int trial = 0; trial < 5; ++trial) {
       std::vector<double> F1 = t.InitialValues(), F2 = F1, o1, o2;
-      for (std::int64_t i : t.free_nodes) {
+      for (std::int64_t i : t.free_nodes()) {
         F1[i] = u(rng);
         F2[i] = u(rng);
       }
-      std::vector<std::int32_t> pi(t.num_nodes);
+      std::vector<std::int32_t> pi(t.num_nodes());
       for (auto& a : pi) a = pick(rng);
       double d_in = 0;
       for (std::size_t i = 0; i < F1.size(); ++i) d_in = std::max(d_in, std::abs(F1[i] - F2[i]));
@@ -323,7 +324,7 @@ TEST(RiskyBellman, JacobiAndGaussSeidelAgreeWithinTheirBounds) {
   EXPECT_LE(j.summary.residual, 1e-9);
   EXPECT_LE(s.summary.residual, 1e-9);
   const double tol = j.summary.bound + s.summary.bound;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) ASSERT_NEAR(j.F[i], s.F[i], tol) << i;
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) ASSERT_NEAR(j.F[i], s.F[i], tol) << i;
 }
 
 // Both kernels (the scalar node-order path and the column sweep at every instruction set
@@ -414,7 +415,7 @@ struct StorageCase {
   std::string label;
   std::function<std::unique_ptr<Model>()> model;
   std::function<Grid(const Model&)> grid;
-  bool wraps;  // pairs of class kPairWraps expected
+  bool wraps;  // pairs of class PairClass::kWraps expected
 };
 
 std::ostream& operator<<(std::ostream& os, const StorageCase& c) { return os << c.label; }
@@ -486,38 +487,38 @@ TEST(ColumnSweep, OneJacobiApplicationMatchesTheScalarOperator) {
     const Grid g = c.grid(*model);
     const SuccessorTable t = TableOf(*model, &g);
     ASSERT_TRUE(ColumnSweep::Applies(t)) << c.label;
-    EXPECT_EQ(t.pairs_wrapping > 0, c.wraps) << c.label;
+    EXPECT_EQ(t.stats().pairs_wrapping > 0, c.wraps) << c.label;
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(-1, 1);
     std::vector<double> F = t.InitialValues();
-    for (std::int64_t i : t.free_nodes) F[i] = u(rng);
+    for (std::int64_t i : t.free_nodes()) F[i] = u(rng);
     for (Semantics sem : {Semantics::kExpected, Semantics::kSure}) {
       std::vector<double> scalar;
       const double scalar_change = ApplyRiskyBellman(t, model->gamma(), F, scalar, sem);
       for (SimdLevel l : {SimdLevel::kGeneric, SimdLevel::kAvx2, SimdLevel::kAvx512}) {
         if (!SimdLevelSupported(l)) continue;
         const ColumnSweep cs(t, sem, l);
-        EXPECT_EQ(cs.columns() * cs.rows(), t.num_nodes);
+        EXPECT_EQ(cs.columns() * cs.rows(), t.num_nodes());
         std::vector<double> Ft(cs.column_values()), Gt(cs.column_values());
-        std::vector<double> back(t.num_nodes + 2, 7.0), G(t.num_nodes + 2, 7.0);
+        std::vector<double> back(t.num_nodes() + 2, 7.0), G(t.num_nodes() + 2, 7.0);
         cs.ToColumns(F.data(), Ft.data());
         cs.FromColumns(Ft.data(), back.data());
-        for (std::int64_t i = 0; i < t.num_nodes; ++i) ASSERT_EQ(back[i], F[i]) << i;
+        for (std::int64_t i = 0; i < t.num_nodes(); ++i) ASSERT_EQ(back[i], F[i]) << i;
         const double change = cs.Jacobi(model->gamma(), Ft.data(), Gt.data());
         cs.FromColumns(Gt.data(), G.data());
         const std::string what = c.label + " " + ToString(sem) + " " + ToString(l);
         double worst = 0;
         std::int64_t moved = 0;
-        for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+        for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
           worst = std::max(worst, std::abs(G[i] - scalar[i]));
           moved += G[i] != F[i];
-          if (t.kind[i] != NodeKind::kFree) {
+          if (t.kind(i) != NodeKind::kFree) {
             ASSERT_EQ(G[i], F[i]) << what << " node " << i;
           }
         }
         EXPECT_LE(worst, 1e-14) << what;
         EXPECT_NEAR(change, scalar_change, 1e-14) << what;
-        EXPECT_GT(moved, static_cast<std::int64_t>(t.free_nodes.size()) / 2) << what;
+        EXPECT_GT(moved, static_cast<std::int64_t>(t.free_nodes().size()) / 2) << what;
       }
     }
   }
@@ -572,7 +573,7 @@ TEST(ColumnSweep, SolveReachesTheScalarFixedPointAndPolicy) {
         EXPECT_LE(c.summary.residual, o.tol) << what;
         const double tol = ref.summary.bound + c.summary.bound + 1e-12;
         double worst = 0;
-        for (std::int64_t i = 0; i < t.num_nodes + 2; ++i)
+        for (std::int64_t i = 0; i < t.num_nodes() + 2; ++i)
           worst = std::max(worst, std::abs(c.F[i] - ref.F[i]));
         EXPECT_LE(worst, tol) << what;
         // The column solution is a true near-fixed point of the scalar operator.
@@ -580,9 +581,9 @@ TEST(ColumnSweep, SolveReachesTheScalarFixedPointAndPolicy) {
         const double r = ApplyRiskyBellman(t, gamma, c.F, D, sem);
         EXPECT_LE(r, gamma * c.summary.residual + 1e-13) << what;
         std::int64_t clear = 0;
-        for (std::int64_t i : t.free_nodes) {
+        for (std::int64_t i : t.free_nodes()) {
           double best = -2, second = -2;
-          for (int a = 0; a < t.num_actions; ++a) {
+          for (int a = 0; a < t.num_actions(); ++a) {
             const double q = QValue(t, ref.F.data(), i, a, sem);
             if (q > best) {
               second = best;
@@ -599,7 +600,7 @@ TEST(ColumnSweep, SolveReachesTheScalarFixedPointAndPolicy) {
         // (Under sure semantics many actions tie exactly; only expected semantics has a
         // clear best action on most nodes.)
         if (sem == Semantics::kExpected) {
-          EXPECT_GT(clear, static_cast<std::int64_t>(t.free_nodes.size()) / 10) << what;
+          EXPECT_GT(clear, static_cast<std::int64_t>(t.free_nodes().size()) / 10) << what;
         }
       }
     }
@@ -616,10 +617,10 @@ TEST(FrOperator, DirectUmfpackSolveMatchesIterationWithinTheBound) {
     Progress quiet(false);
     const FrSolution it = EvaluatePolicy(t, m->gamma(), star.policy, {}, quiet);
     const std::vector<double> direct = EvaluatePolicyDirect(t, m->gamma(), star.policy);
-    for (std::int64_t i = 0; i < t.num_nodes; ++i)
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i)
       ASSERT_NEAR(direct[i], it.F[i], it.summary.bound + 1e-11) << m->name() << " node " << i;
     // The greedy policy of F* is optimal: F^π = F* within both bounds.
-    for (std::int64_t i = 0; i < t.num_nodes; ++i)
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i)
       ASSERT_NEAR(direct[i], star.F[i], star.summary.bound / (1 - m->gamma()) + 1e-9) << i;
   }
 }
@@ -638,7 +639,7 @@ TEST(RiskyBellman, AccFeasibleSetMatchesTheBrakingConditionUpToABandOfCells) {
   std::int64_t disagree = 0, feasible = 0;
   double worst = 0;
   double x[2];
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
     g.Point(i, x);
     const double stop = x[0] + x[1] * std::abs(x[1]) / 2;
     const bool exact = std::abs(x[0]) <= 10 && std::abs(stop) <= 10;
@@ -650,7 +651,7 @@ TEST(RiskyBellman, AccFeasibleSetMatchesTheBrakingConditionUpToABandOfCells) {
     }
   }
   EXPECT_LE(worst, band) << disagree << " disagreeing nodes";
-  EXPECT_GT(feasible, t.num_nodes / 2);
+  EXPECT_GT(feasible, t.num_nodes() / 2);
 }
 
 TEST(RiskyBellman, AccGoalIsReachableFromEveryFeasibleNode) {
@@ -659,9 +660,9 @@ TEST(RiskyBellman, AccGoalIsReachableFromEveryFeasibleNode) {
   const Grid g = LoadGrid("acc-coarse", *model);
   const SuccessorTable t = TableOf(*model, &g);
   const FrSolution s = Solve(t, model->gamma());
-  const RegionReport r = CountRegions(s.F, t.num_nodes, s.summary.bound, 1.0, {});
+  const RegionReport r = CountRegions(s.F, t.num_nodes(), s.summary.bound, 1.0, {});
   EXPECT_EQ(r.unreachable.count, 0);
-  EXPECT_EQ(r.fr.count + r.infeasible.count, t.num_nodes);
+  EXPECT_EQ(r.fr.count + r.infeasible.count, t.num_nodes());
 }
 
 TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
@@ -672,19 +673,19 @@ TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
   const Grid g = LoadGrid("acc-coarse", *model);
   const SuccessorTable t = TableOf(*model, &g);
   double x[2], node[2];
-  std::vector<std::int32_t> sidx(t.K);
-  std::vector<double> sw(t.K);
+  std::vector<std::int32_t> sidx(t.stencil_size());
+  std::vector<double> sw(t.stencil_size());
   std::int64_t interpolated = 0;
   double worst = 0;
-  for (std::int64_t i : t.free_nodes) {
+  for (std::int64_t i : t.free_nodes()) {
     g.Point(i, x);
-    for (int a = 0; a < t.num_actions; ++a) {
+    for (int a = 0; a < t.num_actions(); ++a) {
       const double u = model->actions()[a][0];
       const double s1 = x[0] + x[1] * 0.1 - u * 0.005, v1 = x[1] - u * 0.1;
       t.PairStencil(i, a, sidx.data(), sw.data());
-      if (sidx[0] >= t.num_nodes && sw[0] == 1.0) continue;  // sink
+      if (sidx[0] >= t.num_nodes() && sw[0] == 1.0) continue;  // sink
       double ps = 0, pv = 0;
-      for (int k = 0; k < t.K; ++k) {
+      for (int k = 0; k < t.stencil_size(); ++k) {
         g.Point(sidx[k], node);
         ps += sw[k] * node[0];
         pv += sw[k] * node[1];
@@ -700,11 +701,11 @@ TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
 // The absolute stencil as (node, weight) sorted by node, entries of one node summed.
 std::vector<std::pair<std::int32_t, double>> StencilOf(const SuccessorTable& t, std::int64_t i,
                                                        int a) {
-  std::vector<std::int32_t> idx(t.K);
-  std::vector<double> w(t.K);
+  std::vector<std::int32_t> idx(t.stencil_size());
+  std::vector<double> w(t.stencil_size());
   t.PairStencil(i, a, idx.data(), w.data());
   std::vector<std::pair<std::int32_t, double>> e;
-  for (int k = 0; k < t.K; ++k) e.emplace_back(idx[k], w[k]);
+  for (int k = 0; k < t.stencil_size(); ++k) e.emplace_back(idx[k], w[k]);
   std::sort(e.begin(), e.end());
   std::vector<std::pair<std::int32_t, double>> merged;
   for (const auto& [j, wj] : e) {
@@ -736,22 +737,22 @@ TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) 
   const SuccessorTable te = BuildSuccessors(c, g, o, quiet);
   o.storage = TableStorage::kInvariant;
   const SuccessorTable ti = BuildSuccessors(c, g, o, quiet);
-  ASSERT_TRUE(ti.invariant);
-  EXPECT_EQ(ti.invariant_fallbacks, 0);
-  EXPECT_EQ(ti.pairs_to_goal, te.pairs_to_goal);
-  EXPECT_EQ(ti.pairs_to_violation, te.pairs_to_violation);
-  EXPECT_EQ(ti.out_of_box_face, te.out_of_box_face);
+  ASSERT_TRUE(ti.invariant());
+  EXPECT_EQ(ti.stats().invariant_fallbacks, 0);
+  EXPECT_EQ(ti.stats().pairs_to_goal, te.stats().pairs_to_goal);
+  EXPECT_EQ(ti.stats().pairs_to_violation, te.stats().pairs_to_violation);
+  EXPECT_EQ(ti.stats().out_of_box_face, te.stats().out_of_box_face);
   if (GetParam().wraps) {
-    EXPECT_GT(ti.pairs_wrapping, 0);
+    EXPECT_GT(ti.stats().pairs_wrapping, 0);
   } else {
-    EXPECT_EQ(ti.pairs_wrapping, 0);
+    EXPECT_EQ(ti.stats().pairs_wrapping, 0);
   }
   // Snapping moves a fraction by < 1e-10, so a weight by < 2e-10.
   const double tol = 2e-10 + 1e-12;
   double worst_w = 0;
   std::int64_t mismatched = 0;
-  for (std::int64_t i : te.free_nodes) {
-    for (int a = 0; a < te.num_actions; ++a) {
+  for (std::int64_t i : te.free_nodes()) {
+    for (int a = 0; a < te.num_actions(); ++a) {
       const auto ex = StencilOf(te, i, a), in = StencilOf(ti, i, a);
       // Walk both sorted stencils; a node missing from one has weight 0 there.
       for (size_t p = 0, q = 0; p < ex.size() || q < in.size();) {
@@ -772,27 +773,27 @@ TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) 
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<double> F = te.InitialValues();
-  for (std::int64_t i : te.free_nodes) F[i] = u(rng);
+  for (std::int64_t i : te.free_nodes()) F[i] = u(rng);
   // Expected semantics: the same weights up to rounding. (Sure semantics takes the minimum
   // over the entries of positive weight, and the explicit table keeps weights of ~1e-14
   // that are rounding noise where the invariant one snaps a fraction of < 1e-10 to 0; the
   // two supports then differ, so it is compared on the solution below only.)
   double worst = 0;
-  for (std::int64_t i : te.free_nodes)
-    for (int a = 0; a < te.num_actions; ++a)
+  for (std::int64_t i : te.free_nodes())
+    for (int a = 0; a < te.num_actions(); ++a)
       worst = std::max(worst, std::abs(QValue(te, F.data(), i, a, Semantics::kExpected) -
                                        QValue(ti, F.data(), i, a, Semantics::kExpected)));
   // Snapping moves a weight by at most 1e-10 per entry, |F| <= 1.
-  EXPECT_LE(worst, ti.K * 2e-10 + 1e-12);
+  EXPECT_LE(worst, ti.stencil_size() * 2e-10 + 1e-12);
   const FrSolution se = Solve(te, model->gamma()), si = Solve(ti, model->gamma());
-  for (std::int64_t i = 0; i < te.num_nodes; ++i)
+  for (std::int64_t i = 0; i < te.num_nodes(); ++i)
     ASSERT_NEAR(se.F[i], si.F[i], se.summary.bound + si.summary.bound + 1e-12);
   // The direct sparse solve of F^π (built from PairStencil) agrees too: Q differs by at most
   // the bound above per step, so F^π by that over 1 - γ.
   const std::vector<double> de = EvaluatePolicyDirect(te, model->gamma(), se.policy);
   const std::vector<double> di = EvaluatePolicyDirect(ti, model->gamma(), se.policy);
-  for (std::int64_t i = 0; i < te.num_nodes; ++i)
-    ASSERT_NEAR(de[i], di[i], (ti.K * 2e-10 + 1e-12) / (1 - model->gamma())) << i;
+  for (std::int64_t i = 0; i < te.num_nodes(); ++i)
+    ASSERT_NEAR(de[i], di[i], (ti.stencil_size() * 2e-10 + 1e-12) / (1 - model->gamma())) << i;
 }
 
 INSTANTIATE_TEST_SUITE_P(Successors, InvariantStorage, ::testing::ValuesIn(StorageCases()),
@@ -814,7 +815,7 @@ TEST(Successors, InvariantStorageIsRefusedWithoutDriftFreeAxes) {
     EXPECT_NE(std::string(e.what()).find("does not admit invariant storage"), std::string::npos);
   }
   o.storage = TableStorage::kAuto;
-  EXPECT_FALSE(BuildSuccessors(c, g, o, quiet).invariant);
+  EXPECT_FALSE(BuildSuccessors(c, g, o, quiet).invariant());
 }
 
 TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
@@ -827,9 +828,8 @@ TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   const Grid g = LoadGrid("quad-track-coarse", *model);
   SuccessorOptions o;
   o.rewards = false;
-  bool invariant = false;
-  const double est = EstimateSolveBytes(c, g, o, &invariant);
-  EXPECT_TRUE(invariant);
+  const double est = EstimateSolveBytes(c, g, o);
+  EXPECT_TRUE(PlanTableLayout(c, g, o).invariant());
   const double pairs = double(g.size()) * c.num_actions();
   const std::int64_t sub = 5 * 5 * 5 * 5;
   EXPECT_DOUBLE_EQ(est, pairs + sub * c.num_actions() * g.stencil_size() * (12.0 + 4.0) +
@@ -841,23 +841,24 @@ TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   Progress quiet(false);
   o.storage = TableStorage::kAuto;
   const SuccessorTable t = BuildSuccessors(c, g, o, quiet);
-  EXPECT_TRUE(t.invariant);
-  EXPECT_EQ(t.sub_size, sub);
-  EXPECT_EQ(t.sub_div, 8);  // the phase axis (8 nodes) trails the sub-node axes
-  ASSERT_EQ(t.wrap_axes.size(), 1u);
-  EXPECT_EQ(t.wrap_axes[0].n, 8);
+  EXPECT_TRUE(t.invariant());
+  EXPECT_EQ(t.layout().sub_size, sub);
+  EXPECT_EQ(t.layout().sub_div, 8);  // the phase axis (8 nodes) trails the sub-node axes
+  ASSERT_EQ(t.layout().wrap_axes.size(), 1u);
+  EXPECT_EQ(t.layout().wrap_axes[0].n, 8);
   // ω·dt is 8/250 of a phase cell: a stencil wraps iff its node is on the last phase node.
   std::int64_t wrapping = 0, wrong = 0;
-  for (std::int64_t i : t.free_nodes) {
-    for (int a = 0; a < t.num_actions; ++a) {
-      const std::uint8_t cls = t.pair_class[i * t.num_actions + a];
-      wrapping += cls == kPairWraps;
-      wrong += (cls == kPairWraps) != (i % 8 == 7 && cls != kPairGoal && cls != kPairViolation);
+  for (std::int64_t i : t.free_nodes()) {
+    for (int a = 0; a < t.num_actions(); ++a) {
+      const PairClass cls = t.pair_class(i, a);
+      wrapping += cls == PairClass::kWraps;
+      wrong += (cls == PairClass::kWraps) !=
+               (i % 8 == 7 && cls != PairClass::kGoal && cls != PairClass::kViolation);
     }
   }
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(wrapping, 0);
-  EXPECT_EQ(t.pairs_wrapping, wrapping);
+  EXPECT_EQ(t.stats().pairs_wrapping, wrapping);
 }
 
 // The column plan describes quad-track's table (trailing periodic phase), but the default
@@ -870,8 +871,8 @@ TEST(ColumnSweep, CoversQuadTracksPhaseOnRequestAndFallsBackOnAScatteredLayout) 
     const auto model = Make("quad-track");
     const Grid g = LoadGrid("quad-track-coarse", *model);
     const SuccessorTable t = TableOf(*model, &g);
-    ASSERT_GT(t.sub_div, 1);
-    ASSERT_GT(t.pairs_wrapping, 0);
+    ASSERT_GT(t.layout().sub_div, 1);
+    ASSERT_GT(t.stats().pairs_wrapping, 0);
     EXPECT_TRUE(ColumnSweep::Applies(t));
     EXPECT_FALSE(ColumnSweep::PreferredByDefault(t));
     SolverOptions o;
@@ -884,8 +885,8 @@ TEST(ColumnSweep, CoversQuadTracksPhaseOnRequestAndFallsBackOnAScatteredLayout) 
   const auto model = file->entry().make(file->entry().defaults());
   const Grid g = UniformGrid(*model, {9, 12, 7}, Interpolation::kMultilinear);
   const SuccessorTable t = TableOf(*model, &g);
-  ASSERT_TRUE(t.invariant);
-  ASSERT_EQ(t.sub_div, 0);
+  ASSERT_TRUE(t.invariant());
+  ASSERT_EQ(t.layout().sub_div, 0);
   EXPECT_FALSE(ColumnSweep::Applies(t));
   SolverOptions o;
   const FrSolution a = SolveRiskyBellman(t, model->gamma(), o, quiet);
@@ -912,9 +913,8 @@ TEST(Successors, QuadTrackFineIsEstimatedWithinItsBudgetBeforeAllocation) {
   EXPECT_EQ(g.size(), 33LL * 21 * 9 * 9 * 9 * 7 * 64);
   SuccessorOptions o;
   o.rewards = false;
-  bool invariant = false;
-  EXPECT_LE(EstimateSolveBytes(c, g, o, &invariant), 14e9);
-  EXPECT_TRUE(invariant);
+  EXPECT_LE(EstimateSolveBytes(c, g, o), 14e9);
+  EXPECT_TRUE(PlanTableLayout(c, g, o).invariant());
   o.storage = TableStorage::kExplicit;
   EXPECT_GT(EstimateSolveBytes(c, g, o), 300e9);
 }
@@ -925,14 +925,14 @@ TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {
   const Grid g({{"ds", "m", -1, 1, 11, false}, {"dv", "m/s", 2, 3, 6, false}});
   const SuccessorTable t = TableOf(*model, &g);
   // Δv ≥ 2 > 0 moves Δs up: nodes near Δs = 1 leave through ds/hi, never ds/lo.
-  EXPECT_GT(t.out_of_box_face[1], 0);
-  EXPECT_EQ(t.out_of_box_face[0], 0);
+  EXPECT_GT(t.stats().out_of_box_face[1], 0);
+  EXPECT_EQ(t.stats().out_of_box_face[0], 0);
   // u = +1 lowers Δv by 0.1: from Δv = 2 it leaves through dv/lo.
-  EXPECT_GT(t.out_of_box_face[2], 0);
+  EXPECT_GT(t.stats().out_of_box_face[2], 0);
   std::int64_t faces = 0;
-  for (auto c : t.out_of_box_face) faces += c;
-  EXPECT_EQ(faces, t.out_of_box);
-  EXPECT_LE(t.out_of_box, t.pairs_to_violation);
+  for (auto c : t.stats().out_of_box_face) faces += c;
+  EXPECT_EQ(faces, t.stats().out_of_box);
+  EXPECT_LE(t.stats().out_of_box, t.stats().pairs_to_violation);
 }
 
 }  // namespace

@@ -33,19 +33,14 @@ namespace {
 // node `bad` moves to the violation sink; node `stay` loops on itself. F*(i) = γ^(n-i),
 // F*(bad) = -γ, F*(stay) = 0.
 SuccessorTable Chain(int n) {
-  SuccessorTable t;
-  t.num_nodes = n + 2;
-  t.num_actions = 1;
-  t.K = 1;
-  t.kind.assign(t.num_nodes, NodeKind::kFree);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) t.free_nodes.push_back(i);
-  t.idx.resize(t.num_nodes);
-  t.w.assign(t.num_nodes, 1.0);
-  t.reward.assign(t.num_nodes, 0.0);
-  for (int i = 0; i < n; ++i) t.idx[i] = i + 1 < n ? i + 1 : t.goal_sink();
-  t.idx[n] = t.violation_sink();
-  t.idx[n + 1] = n + 1;
-  return t;
+  const std::int32_t nodes = n + 2, goal = nodes, violation = nodes + 1;  // the sinks
+  std::vector<std::int32_t> idx(nodes);
+  for (int i = 0; i < n; ++i) idx[i] = i + 1 < n ? i + 1 : goal;
+  idx[n] = violation;
+  idx[n + 1] = n + 1;
+  return SuccessorTable::Explicit(std::vector<NodeKind>(nodes, NodeKind::kFree), 1, 1,
+                                  std::move(idx), std::vector<double>(nodes, 1.0),
+                                  std::vector<double>(nodes, 0.0));
 }
 
 double ChainExact(int n, double gamma, int i) {
@@ -157,13 +152,13 @@ TEST(RecomputeResidual, IsZeroUpToRoundingOnTheExactFixedPoint) {
   for (int i = 0; i < n + 2; ++i) F[i] = ChainExact(n, gamma, i);
   const ResidualResult r = RecomputeResidual(t, gamma, F, Semantics::kExpected);
   // pow and the repeated products differ by a few ulps per step.
-  EXPECT_LE(r.residual, 4 * n * RoundingEpsilon(t.K));
+  EXPECT_LE(r.residual, 4 * n * RoundingEpsilon(t.stencil_size()));
   EXPECT_EQ(r.terminal_mismatch, 0);
 }
 
 TEST(CheckContraction, RatiosNeverExceedGammaOnAChain) {
   const SuccessorTable t = Chain(15);
-  const std::vector<std::int32_t> pi(t.num_nodes, 0);
+  const std::vector<std::int32_t> pi(t.num_nodes(), 0);
   const ContractionResult c =
       CheckContraction(t, 0.9, t.InitialValues(), pi, Semantics::kExpected, 6, 3);
   EXPECT_EQ(c.pairs, 6);
@@ -296,15 +291,9 @@ TEST(SimplestRational, RecoversTheFractionsTheModelsMean) {
 TEST(SolveExact, GivesTheClosedFormOfAGeometricRetry) {
   // One free state: goal with probability 1/3, stay with 2/3. F = γ/3 + (2γ/3) F, so
   // F = γ / (3 - 2γ) = 0.99 / 1.02 = 33/34.
-  SuccessorTable t;
-  t.num_nodes = 1;
-  t.num_actions = 1;
-  t.K = 2;
-  t.kind = {NodeKind::kFree};
-  t.free_nodes = {0};
-  t.idx = {t.goal_sink(), 0};
-  t.w = {1.0 / 3.0, 2.0 / 3.0};
-  t.reward = {0};
+  const std::int32_t goal_sink = 1;  // one node: the goal sink is index 1
+  const SuccessorTable t = SuccessorTable::Explicit({NodeKind::kFree}, 1, 2, {goal_sink, 0},
+                                                    {1.0 / 3.0, 2.0 / 3.0}, {0});
   const ExactResult ex = SolveExact(t, 0.99, {0});
   EXPECT_EQ(ex.F_text[0], "33/34");
   EXPECT_DOUBLE_EQ(ex.F[0], 33.0 / 34.0);
@@ -330,13 +319,13 @@ TEST(SolveExact, NonSlipperyFrozenLakeIsGammaToTheShortestSafePathLength) {
   auto m = Lake(false);
   const auto& lake = dynamic_cast<const TabularModel&>(*m);
   const SuccessorTable t = BuildSuccessors(lake, {});
-  const ExactResult ex = SolveExact(t, lake.gamma(), std::vector<std::int32_t>(t.num_nodes, 0));
+  const ExactResult ex = SolveExact(t, lake.gamma(), std::vector<std::int32_t>(t.num_nodes(), 0));
   // Breadth-first search backwards from the goal through non-hole cells.
   const Grid g = lake.grid();
   const int rows = g.axis(0).n, cols = g.axis(1).n;
-  std::vector<int> dist(t.num_nodes, -1);
+  std::vector<int> dist(t.num_nodes(), -1);
   std::deque<std::int64_t> queue;
-  for (std::int64_t s = 0; s < t.num_nodes; ++s)
+  for (std::int64_t s = 0; s < t.num_nodes(); ++s)
     if (lake.InGoal(s)) {
       dist[s] = 0;
       queue.push_back(s);
@@ -344,7 +333,7 @@ TEST(SolveExact, NonSlipperyFrozenLakeIsGammaToTheShortestSafePathLength) {
   while (!queue.empty()) {
     const std::int64_t s = queue.front();
     queue.pop_front();
-    for (std::int64_t p = 0; p < t.num_nodes; ++p) {
+    for (std::int64_t p = 0; p < t.num_nodes(); ++p) {
       if (dist[p] >= 0 || lake.Violates(p) || lake.InGoal(p)) continue;
       for (int a = 0; a < 4; ++a)
         if (lake.Transitions(p, a)[0].next == s) {
@@ -359,12 +348,12 @@ TEST(SolveExact, NonSlipperyFrozenLakeIsGammaToTheShortestSafePathLength) {
   // Cells that cannot reach the goal: safe forever (F* = 0) iff they lie in the greatest set
   // S of safe cells with an action that stays in S; the others are forced into a hole
   // (F* < 0, and F* = γ max_a F*(next) holds exactly).
-  std::vector<bool> in_s(t.num_nodes);
-  for (std::int64_t s = 0; s < t.num_nodes; ++s)
+  std::vector<bool> in_s(t.num_nodes());
+  for (std::int64_t s = 0; s < t.num_nodes(); ++s)
     in_s[s] = dist[s] < 0 && !lake.Violates(s) && !lake.InGoal(s);
   for (bool changed = true; changed;) {
     changed = false;
-    for (std::int64_t s = 0; s < t.num_nodes; ++s) {
+    for (std::int64_t s = 0; s < t.num_nodes(); ++s) {
       if (!in_s[s]) continue;
       bool stays = false;
       for (int a = 0; a < 4; ++a) stays = stays || in_s[lake.Transitions(s, a)[0].next];
@@ -375,7 +364,7 @@ TEST(SolveExact, NonSlipperyFrozenLakeIsGammaToTheShortestSafePathLength) {
     }
   }
   int forced = 0;
-  for (std::int64_t s = 0; s < t.num_nodes; ++s) {
+  for (std::int64_t s = 0; s < t.num_nodes(); ++s) {
     if (lake.Violates(s) || lake.InGoal(s)) continue;
     if (dist[s] >= 0) {
       EXPECT_NEAR(ex.F[s], std::pow(0.99, dist[s]), 1e-15) << "state " << s;
@@ -399,9 +388,10 @@ TEST(SolveExact, AgreesWithTheFloatingPointSolutionOnSlipperyFrozenLakeTo1em12) 
   const FrSolution s = SolveRiskyBellman(t, lake.gamma(), so, quiet);
   const ExactResult ex = SolveExact(t, lake.gamma(), s.policy);
   double diff = 0;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) diff = std::max(diff, std::abs(s.F[i] - ex.F[i]));
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i)
+    diff = std::max(diff, std::abs(s.F[i] - ex.F[i]));
   EXPECT_LE(diff, 1e-12);
-  EXPECT_LE(diff, s.summary.bound + RoundingEpsilon(t.K) / (1 - lake.gamma()));
+  EXPECT_LE(diff, s.summary.bound + RoundingEpsilon(t.stencil_size()) / (1 - lake.gamma()));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -4,6 +4,8 @@
 #include <random>
 
 #include "common/error.h"
+#include "solve/fr_operator.h"
+#include "solve/risky_bellman.h"
 #include "verify/verify.h"
 
 namespace frdp::verify {
@@ -43,9 +45,9 @@ inline double Bellman(const SuccessorTable& t, double gamma, const double* F, st
 }
 
 void RequireValues(const SuccessorTable& t, const std::vector<double>& F, const char* what) {
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F.size()) == t.num_nodes + 2,
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F.size()) == t.num_nodes() + 2,
                     Str(what, ": value array has ", F.size(), " entries, expected ",
-                        t.num_nodes + 2, " (nodes + 2 sinks)"));
+                        t.num_nodes() + 2, " (nodes + 2 sinks)"));
 }
 
 }  // namespace
@@ -55,13 +57,13 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
                                  const std::vector<std::int32_t>* policy) {
   RequireValues(t, F, "residual");
   ResidualResult r;
-  const double eps = RoundingEpsilon(t.K);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+  const double eps = RoundingEpsilon(t.stencil_size());
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
     r.max_abs = std::max(r.max_abs, std::abs(F[i]));
-    if (t.kind[i] == NodeKind::kGoal && F[i] != 1.0) ++r.terminal_mismatch;
-    if (t.kind[i] == NodeKind::kViolation && F[i] != -1.0) ++r.terminal_mismatch;
+    if (t.kind(i) == NodeKind::kGoal && F[i] != 1.0) ++r.terminal_mismatch;
+    if (t.kind(i) == NodeKind::kViolation && F[i] != -1.0) ++r.terminal_mismatch;
   }
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
   double res = 0;
   std::int64_t worst = -1;
 #pragma omp parallel
@@ -70,7 +72,7 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
     std::int64_t my_worst = -1;
 #pragma omp for schedule(static) nowait
     for (std::int64_t k = 0; k < nf; ++k) {
-      const std::int64_t i = t.free_nodes[k];
+      const std::int64_t i = t.free_nodes()[k];
       const double d = std::abs(Bellman(t, gamma, F.data(), i, sem, policy) - F[i]);
       if (d > my || my_worst < 0) {
         my = std::max(my, d);
@@ -97,7 +99,7 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   RequireValues(t, F, "interval iteration");
   FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
   IntervalResult iv;
-  const double eps = RoundingEpsilon(t.K);
+  const double eps = RoundingEpsilon(t.stencil_size());
   const ResidualResult rr = RecomputeResidual(t, gamma, F, sem, policy);
   // β = (r⁺ + 3ε)/(1-γ) with r⁺ ≥ the exact residual: then D*L_0 - L_0 ≥ (1-γ)β - r ≥ 3ε, so
   // the numerical test fl(D*L_0) - ε ≥ L_0 below has a margin of ε (relative 1e-12 extra
@@ -106,17 +108,17 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   const std::vector<double> known = t.InitialValues();
   iv.L = known;
   iv.U = known;
-  for (std::int64_t i : t.free_nodes) {
+  for (std::int64_t i : t.free_nodes()) {
     iv.L[i] = std::max(-1.0, F[i] - iv.beta);
     iv.U[i] = std::min(1.0, F[i] + iv.beta);
   }
   // Clipping to [-1, 1] is sound: F* ∈ [-1, 1]. Verify D*L_0 ≥ L_0 and D*U_0 ≤ U_0 soundly:
   // fl(D*L_0) - ε ≥ L_0 and fl(D*U_0) + ε ≤ U_0.
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
   std::int64_t bad = 0;
 #pragma omp parallel for schedule(static) reduction(+ : bad)
   for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes[k];
+    const std::int64_t i = t.free_nodes()[k];
     if (Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps < iv.L[i]) ++bad;
     if (Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps > iv.U[i]) ++bad;
   }
@@ -130,7 +132,7 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   std::vector<double> L2, U2;
   auto width = [&]() {
     double w = 0;
-    for (std::int64_t i : t.free_nodes) w = std::max(w, iv.U[i] - iv.L[i]);
+    for (std::int64_t i : t.free_nodes()) w = std::max(w, iv.U[i] - iv.L[i]);
     return w;
   };
   iv.max_width = width();
@@ -141,7 +143,7 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
       double w = 0;
 #pragma omp parallel for schedule(static) reduction(max : w)
       for (std::int64_t k = 0; k < nf; ++k) {
-        const std::int64_t i = t.free_nodes[k];
+        const std::int64_t i = t.free_nodes()[k];
         L2[i] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps);
         U2[i] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps);
         w = std::max(w, U2[i] - L2[i]);
@@ -154,7 +156,7 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
       if (w > prev * (1 - 1e-3)) break;  // at the rounding floor: no more progress
     }
   }
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
     if (iv.L[i] > 0) {
       ++iv.certain_fr;
     } else if (iv.U[i] <= 0) {
@@ -167,7 +169,7 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   }
   if (!iv.bracket_verified) {
     // Nothing is certified.
-    iv.undecided = t.num_nodes;
+    iv.undecided = t.num_nodes();
     iv.certain_fr = iv.certain_not_fr = iv.certain_infeasible = 0;
   }
   return iv;
@@ -181,14 +183,14 @@ ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
   ContractionResult c;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const double eps = RoundingEpsilon(t.K);
+  const double eps = RoundingEpsilon(t.stencil_size());
   std::vector<double> F1, F2, D1, D2;
   for (int p = 0; p < pairs; ++p) {
     F1 = t.InitialValues();
     F2 = F1;
     // Even pairs: independent uniform values; odd pairs: F plus perturbations of size 10^-p.
     const double scale = std::pow(10.0, -(p / 2) - 1);
-    for (std::int64_t i : t.free_nodes) {
+    for (std::int64_t i : t.free_nodes()) {
       if (p % 2 == 0) {
         F1[i] = unit(rng);
         F2[i] = unit(rng);
@@ -198,7 +200,7 @@ ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
       }
     }
     double dist = 0;
-    for (std::int64_t i : t.free_nodes) dist = std::max(dist, std::abs(F1[i] - F2[i]));
+    for (std::int64_t i : t.free_nodes()) dist = std::max(dist, std::abs(F1[i] - F2[i]));
     if (dist == 0) continue;
     for (int op = 0; op < 2; ++op) {
       if (op == 0) {
@@ -209,7 +211,7 @@ ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
         ApplyFrOperator(t, gamma, policy, F2, D2, sem);
       }
       double dd = 0;
-      for (std::int64_t i = 0; i < t.num_nodes; ++i) dd = std::max(dd, std::abs(D1[i] - D2[i]));
+      for (std::int64_t i = 0; i < t.num_nodes(); ++i) dd = std::max(dd, std::abs(D1[i] - D2[i]));
       const double ratio = dd / dist;
       (op == 0 ? c.max_ratio_bellman : c.max_ratio_policy) =
           std::max(op == 0 ? c.max_ratio_bellman : c.max_ratio_policy, ratio);
@@ -226,10 +228,10 @@ InvarianceResult CheckInvariance(const SuccessorTable& t, const std::vector<doub
                                  double zero_tol) {
   RequireValues(t, Fpi, "invariance");
   InvarianceResult r;
-  const double eps = RoundingEpsilon(t.K);
-  std::vector<std::int32_t> sidx(t.K);
-  std::vector<double> sw(t.K);
-  for (std::int64_t i : t.free_nodes) {
+  const double eps = RoundingEpsilon(t.stencil_size());
+  std::vector<std::int32_t> sidx(t.stencil_size());
+  std::vector<double> sw(t.stencil_size());
+  for (std::int64_t i : t.free_nodes()) {
     if (!(Fpi[i] > zero_tol)) continue;
     ++r.region_nodes;
     const int a = policy[i];
@@ -240,11 +242,12 @@ InvarianceResult CheckInvariance(const SuccessorTable& t, const std::vector<doub
     }
     if (!(q > eps)) ++r.violations;
     t.PairStencil(i, a, sidx.data(), sw.data());
-    for (int k = 0; k < t.K; ++k) {
+    for (int k = 0; k < t.stencil_size(); ++k) {
       const std::int32_t j = sidx[k];
       if (sw[k] <= 0) continue;
-      const bool inside = j == t.goal_sink() ||
-                          (j < t.num_nodes && (t.kind[j] == NodeKind::kGoal || Fpi[j] > zero_tol));
+      const bool inside =
+          j == t.goal_sink() ||
+          (j < t.num_nodes() && (t.kind(j) == NodeKind::kGoal || Fpi[j] > zero_tol));
       if (!inside) {
         ++r.support_leaks;
         break;
@@ -258,10 +261,10 @@ GreedyResult CheckGreedy(const SuccessorTable& t, const std::vector<double>& F,
                          const std::vector<std::int32_t>& policy, Semantics sem) {
   RequireValues(t, F, "greedy");
   GreedyResult g;
-  const double eps = RoundingEpsilon(t.K);
-  for (std::int64_t i : t.free_nodes) {
+  const double eps = RoundingEpsilon(t.stencil_size());
+  for (std::int64_t i : t.free_nodes()) {
     const int a = policy[i];
-    if (a < 0 || a >= t.num_actions) {
+    if (a < 0 || a >= t.num_actions()) {
       ++g.bad_index;
       continue;
     }

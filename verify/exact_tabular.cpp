@@ -47,46 +47,54 @@ ExactResult SolveExact(const SuccessorTable& t, double gamma,
                        const std::vector<std::int32_t>& start_policy, int max_iterations) {
   const auto start = std::chrono::steady_clock::now();
   FRDP_THROW_UNLESS(
-      static_cast<std::int64_t>(start_policy.size()) == t.num_nodes,
-      Str("exact solve: policy has ", start_policy.size(), " entries, expected ", t.num_nodes));
-  FRDP_THROW_UNLESS(t.free_nodes.size() <= 20000,
-                    Str("exact solve: ", t.free_nodes.size(),
+      static_cast<std::int64_t>(start_policy.size()) == t.num_nodes(),
+      Str("exact solve: policy has ", start_policy.size(), " entries, expected ", t.num_nodes()));
+  FRDP_THROW_UNLESS(t.free_nodes().size() <= 20000,
+                    Str("exact solve: ", t.free_nodes().size(),
                         " free states is too many for rational elimination (limit 20000)"));
   ExactResult res;
   const mpq_class g = Rational(gamma, 1e-15);
   res.gamma_rational = g.get_str();
-  // Rational probabilities, per table entry.
+  // Rational probabilities, per stencil entry (pair (i, a), entry k at (i · A + a) · K + k).
+  FRDP_ASSERT(!t.invariant());
+  const int NA = t.num_actions(), K = t.stencil_size();
   std::map<double, mpq_class> conv;
-  std::vector<mpq_class> w(t.w.size());
-  for (size_t e = 0; e < t.w.size(); ++e) {
-    auto it = conv.find(t.w[e]);
-    if (it == conv.end()) it = conv.emplace(t.w[e], Rational(t.w[e], 1e-15)).first;
-    w[e] = it->second;
-    res.max_probability_conversion =
-        std::max(res.max_probability_conversion, std::abs(t.w[e] - it->second.get_d()));
+  std::vector<mpq_class> w(t.num_nodes() * NA * K);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
+    for (int a = 0; a < NA; ++a) {
+      const double* tw = t.View(i, a).w;
+      for (int k = 0; k < K; ++k) {
+        auto it = conv.find(tw[k]);
+        if (it == conv.end()) it = conv.emplace(tw[k], Rational(tw[k], 1e-15)).first;
+        w[(i * NA + a) * K + k] = it->second;
+        res.max_probability_conversion =
+            std::max(res.max_probability_conversion, std::abs(tw[k] - it->second.get_d()));
+      }
+    }
   }
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-  std::vector<std::int64_t> pos(t.num_nodes, -1);
-  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes[k]] = k;
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
+  std::vector<std::int64_t> pos(t.num_nodes(), -1);
+  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes()[k]] = k;
   // Values of terminal nodes and sinks (exact ±1).
   auto known = [&](std::int32_t j) -> mpq_class {
     if (j == t.goal_sink()) return 1;
     if (j == t.violation_sink()) return -1;
-    return t.kind[j] == NodeKind::kGoal ? 1 : t.kind[j] == NodeKind::kViolation ? -1 : 0;
+    return t.kind(j) == NodeKind::kGoal ? 1 : t.kind(j) == NodeKind::kViolation ? -1 : 0;
   };
-  std::vector<std::int32_t> pi(t.num_nodes, -1);
-  for (std::int64_t i : t.free_nodes)
-    pi[i] = (start_policy[i] >= 0 && start_policy[i] < t.num_actions) ? start_policy[i] : 0;
+  std::vector<std::int32_t> pi(t.num_nodes(), -1);
+  for (std::int64_t i : t.free_nodes())
+    pi[i] = (start_policy[i] >= 0 && start_policy[i] < t.num_actions()) ? start_policy[i] : 0;
 
-  std::vector<mpq_class> F(t.num_nodes + 2);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) F[i] = known(static_cast<std::int32_t>(i));
+  std::vector<mpq_class> F(t.num_nodes() + 2);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) F[i] = known(static_cast<std::int32_t>(i));
   F[t.goal_sink()] = 1;
   F[t.violation_sink()] = -1;
   auto q_value = [&](std::int64_t i, int a) {
     mpq_class q = 0;
-    const std::int64_t e = t.Entry(i, a);
-    for (int k = 0; k < t.K; ++k)
-      if (t.w[e + k] != 0) q += w[e + k] * F[t.idx[e + k]];
+    const StencilView v = t.View(i, a);
+    const std::int64_t e = (i * NA + a) * K;
+    for (int k = 0; k < K; ++k)
+      if (v.w[k] != 0) q += w[e + k] * F[v.idx[k]];
     return q;
   };
 
@@ -96,13 +104,14 @@ ExactResult SolveExact(const SuccessorTable& t, double gamma,
     std::vector<std::map<std::int64_t, mpq_class>> A(nf);
     std::vector<mpq_class> rhs(nf);
     for (std::int64_t r = 0; r < nf; ++r) {
-      const std::int64_t i = t.free_nodes[r];
+      const std::int64_t i = t.free_nodes()[r];
       A[r][r] += 1;
-      const std::int64_t e = t.Entry(i, pi[i]);
-      for (int k = 0; k < t.K; ++k) {
-        if (t.w[e + k] == 0) continue;
-        const std::int32_t j = t.idx[e + k];
-        if (j < t.num_nodes && pos[j] >= 0) {
+      const StencilView v = t.View(i, pi[i]);
+      const std::int64_t e = (i * NA + pi[i]) * K;
+      for (int k = 0; k < K; ++k) {
+        if (v.w[k] == 0) continue;
+        const std::int32_t j = v.idx[k];
+        if (j < t.num_nodes() && pos[j] >= 0) {
           A[r][pos[j]] -= g * w[e + k];
         } else {
           rhs[r] += g * w[e + k] * known(j);
@@ -129,14 +138,14 @@ ExactResult SolveExact(const SuccessorTable& t, double gamma,
         if (c > p) s -= v * x[c];
       x[p] = s / A[p][p];
     }
-    for (std::int64_t r = 0; r < nf; ++r) F[t.free_nodes[r]] = x[r];
+    for (std::int64_t r = 0; r < nf; ++r) F[t.free_nodes()[r]] = x[r];
     ++res.iterations;
     // Exact greedy improvement; ties keep the current action.
     std::int64_t changed = 0;
-    for (std::int64_t i : t.free_nodes) {
+    for (std::int64_t i : t.free_nodes()) {
       mpq_class best = q_value(i, pi[i]);
       int b = pi[i];
-      for (int a = 0; a < t.num_actions; ++a) {
+      for (int a = 0; a < t.num_actions(); ++a) {
         const mpq_class q = q_value(i, a);
         if (q > best) {
           best = q;
@@ -151,10 +160,10 @@ ExactResult SolveExact(const SuccessorTable& t, double gamma,
     if (res.iterations == 1) res.initial_not_greedy = changed;
     if (changed == 0) break;
   }
-  res.F.resize(t.num_nodes + 2);
-  res.F_text.resize(t.num_nodes);
-  for (std::int64_t i = 0; i < t.num_nodes + 2; ++i) res.F[i] = F[i].get_d();
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) res.F_text[i] = F[i].get_str();
+  res.F.resize(t.num_nodes() + 2);
+  res.F_text.resize(t.num_nodes());
+  for (std::int64_t i = 0; i < t.num_nodes() + 2; ++i) res.F[i] = F[i].get_d();
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) res.F_text[i] = F[i].get_str();
   res.policy = pi;
   res.seconds = SecondsSince(start);
   return res;

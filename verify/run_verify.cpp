@@ -59,7 +59,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   const SuccessorTable& t = *in.table;
   const Grid& grid = *in.grid;
   const double gamma = in.model->gamma();
-  const double eps = RoundingEpsilon(t.K);
+  const double eps = RoundingEpsilon(t.stencil_size());
   const double r_s = solver.value("residual", 0.0);
   const double b_s = solver.value("bound", 0.0);
   const double one_minus = 1 - gamma;
@@ -106,13 +106,13 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
                 {"sweeps", iv.sweeps},
                 {"final_width", iv.max_width},
                 {"rounding_eps", eps}}));
-  const double n = static_cast<double>(t.num_nodes);
-  const double certified = (t.num_nodes - iv.undecided) / n;
+  const double n = static_cast<double>(t.num_nodes());
+  const double certified = (t.num_nodes() - iv.undecided) / n;
   // The undecided band: its extent along each axis.
   json band = json::object();
   {
     std::vector<double> lo(grid.dim(), 1e300), hi(grid.dim(), -1e300), x(grid.dim());
-    for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
       if (!(iv.L[i] <= 0 && iv.U[i] > 0)) continue;
       grid.Point(i, x.data());
       for (int d = 0; d < grid.dim(); ++d) {
@@ -126,7 +126,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   const double cell = in.model->kind() == Model::Kind::kTabular ? 1.0 : grid.cell_volume();
   rep.Add(Make(
       Tag("certified_fraction", tag), certified >= opt.min_certified,
-      Str(t.num_nodes - iv.undecided, " of ", t.num_nodes, " nodes (", 100 * certified,
+      Str(t.num_nodes() - iv.undecided, " of ", t.num_nodes(), " nodes (", 100 * certified,
           " %) have a certified sign (L > 0: ", iv.certain_fr, " FR; U <= 0: ", iv.certain_not_fr,
           " not FR, ", iv.certain_infeasible, " of them infeasible; undecided ", iv.undecided,
           "); need >= ", 100 * opt.min_certified, " %"),
@@ -143,7 +143,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   // region_labels
   {
     std::int64_t label_mismatch = 0, contradictions = 0;
-    for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
       const RegionLabel l = Classify(F[i], b_s);
       if (region && static_cast<int>((*region)[i]) != static_cast<int>(l)) ++label_mismatch;
       if (iv.bracket_verified && l == RegionLabel::kFr && iv.U[i] <= 0) ++contradictions;
@@ -173,7 +173,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   // fill-in on 6-D stencils exhausts memory; otherwise FR-operator iteration, see below).
   std::vector<double> Fpi;
   const bool direct = sem == Semantics::kExpected &&
-                      static_cast<std::int64_t>(t.free_nodes.size()) <= kDirectSolveMaxFreeNodes;
+                      static_cast<std::int64_t>(t.free_nodes().size()) <= kDirectSolveMaxFreeNodes;
   if (direct) {
     Fpi = EvaluatePolicyDirect(t, gamma, policy);
   } else {
@@ -191,7 +191,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   const double r_pi = ApplyFrOperator(t, gamma, policy, Fpi, DFpi, sem);
   double dist = 0, fpi_abs = 0;
   std::int64_t region_diff = 0;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
     dist = std::max(dist, std::abs(Fpi[i] - F[i]));
     fpi_abs = std::max(fpi_abs, std::abs(Fpi[i]));
     region_diff += Classify(Fpi[i], b_s) != Classify(F[i], b_s);
@@ -325,7 +325,7 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
   for (std::int64_t i = 0; i < grid.size(); ++i) {
     grid.Point(i, x.data());
     const int nmin = AccMinSteps(x[0], x[1], p, k_max);
-    if (F[i] > b_s && nmin >= 0 && in.table->kind[i] == NodeKind::kFree) {
+    if (F[i] > b_s && nmin >= 0 && in.table->kind(i) == NodeKind::kFree) {
       const double ngrid = std::log(F[i]) / std::log(gamma);
       sum_err += ngrid - nmin;
       max_fast = std::max(max_fast, nmin - ngrid);
@@ -459,7 +459,7 @@ void VerifyExact(const VerifyInputs& in, const VerifyOptions& opt, const std::ve
   const ExactResult ex = SolveExact(t, gamma, in.policy);
   double diff = 0, diff_pi = 0;
   std::int64_t worst = -1;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
     const double d = std::abs(F[i] - ex.F[i]);
     if (d > diff) {
       diff = d;
@@ -470,9 +470,10 @@ void VerifyExact(const VerifyInputs& in, const VerifyOptions& opt, const std::ve
   // Converting the exact value to double rounds by ≤ u, and the model's probabilities were
   // converted to rationals within max_probability_conversion each (K of them per row).
   const double tol =
-      b_s + (RoundingEpsilon(t.K) + t.K * ex.max_probability_conversion) / (1 - gamma);
+      b_s + (RoundingEpsilon(t.stencil_size()) + t.stencil_size() * ex.max_probability_conversion) /
+                (1 - gamma);
   json sample = json::object();
-  for (std::int64_t i = 0; i < std::min<std::int64_t>(t.num_nodes, 5); ++i)
+  for (std::int64_t i = 0; i < std::min<std::int64_t>(t.num_nodes(), 5); ++i)
     sample[std::to_string(i)] = ex.F_text[i];
   rep.Add(Make(
       "exact_rational", diff <= tol,
@@ -536,11 +537,11 @@ void VerifyExpansion(const VerifyInputs& in, Report& rep) {
 Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* summary) {
   FRDP_ASSERT(in.model && in.grid && in.table);
   const SuccessorTable& t = *in.table;
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(in.F.size()) == t.num_nodes,
-                    Str("F has ", in.F.size(), " values, the grid ", t.num_nodes, " nodes"));
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(in.F.size()) == t.num_nodes(),
+                    Str("F has ", in.F.size(), " values, the grid ", t.num_nodes(), " nodes"));
   FRDP_THROW_UNLESS(
-      static_cast<std::int64_t>(in.policy.size()) == t.num_nodes,
-      Str("policy has ", in.policy.size(), " values, the grid ", t.num_nodes, " nodes"));
+      static_cast<std::int64_t>(in.policy.size()) == t.num_nodes(),
+      Str("policy has ", in.policy.size(), " values, the grid ", t.num_nodes(), " nodes"));
   Report rep;
   json sum = json::object();
   auto with_sinks = [&](const std::vector<double>& f) {

@@ -70,7 +70,7 @@ double SuccessorValue(const ContinuousModel& model, const Grid& grid, const doub
 }
 
 std::int64_t NearestNode(const Grid& grid, const double* x) {
-  std::array<int, 16> m;
+  std::array<int, kMaxDim> m;
   for (int d = 0; d < grid.dim(); ++d) {
     const Axis& a = grid.axis(d);
     int i = static_cast<int>(std::lround((x[d] - a.lo) / a.spacing()));

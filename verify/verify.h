@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "dynamics/successors.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 
 namespace frdp::verify {
 

@@ -79,13 +79,13 @@ std::vector<std::int32_t> ReadPolicy(const std::string& path, const Grid& grid,
       d == "i1" || d == "i2" || d == "i4" || d == "i8" || d == "u1" || d == "u2" || d == "u4",
       Str("policy ", path, " has dtype '", a.descr,
           "', expected an integer array of action indices (e.g. int32)"));
-  std::vector<std::int32_t> p(t.num_nodes, 0);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    if (t.kind[i] != NodeKind::kFree) continue;
+  std::vector<std::int32_t> p(t.num_nodes(), 0);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
+    if (t.kind(i) != NodeKind::kFree) continue;
     const double v = a.data[i];
-    FRDP_THROW_UNLESS(v >= 0 && v < t.num_actions,
+    FRDP_THROW_UNLESS(v >= 0 && v < t.num_actions(),
                       Str("policy ", path, " has action ", v, " at node ", i,
-                          " (a free node); expected 0 .. ", t.num_actions - 1));
+                          " (a free node); expected 0 .. ", t.num_actions() - 1));
     p[i] = static_cast<std::int32_t>(v);
   }
   return p;
@@ -93,14 +93,14 @@ std::vector<std::int32_t> ReadPolicy(const std::string& path, const Grid& grid,
 
 // h(x) = max_i h_i(x) at every node (tabular: +1 on holes, -1 elsewhere).
 std::vector<double> ConstraintAtNodes(const Problem& p, const SuccessorTable& t) {
-  std::vector<double> h(t.num_nodes);
+  std::vector<double> h(t.num_nodes());
   if (p.tabular()) {
-    for (std::int64_t i = 0; i < t.num_nodes; ++i) h[i] = p.tabular()->Violates(i) ? 1.0 : -1.0;
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i) h[i] = p.tabular()->Violates(i) ? 1.0 : -1.0;
     return h;
   }
   const ContinuousModel& m = *p.continuous();
   std::vector<double> x(p.grid.dim()), hi(m.num_constraints());
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
     p.grid.Point(i, x.data());
     m.Constraints(x.data(), hi.data());
     h[i] = *std::max_element(hi.begin(), hi.end());
@@ -197,7 +197,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
 
   Progress progress(!a.problem.quiet);
   const SuccessorTable t = BuildTable(p, progress);
-  const std::int64_t n = t.num_nodes;
+  const std::int64_t n = t.num_nodes();
   const double gamma = p.model->gamma();
   const double cell = p.tabular() ? 1.0 : p.grid.cell_volume();
   const auto levels = p.model->default_levels();
@@ -220,7 +220,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
   std::vector<std::int64_t> init;
   if (p.tabular()) init = p.tabular()->initial_states();
   if (init.empty())
-    for (std::int64_t i : t.free_nodes)
+    for (std::int64_t i : t.free_nodes())
       if (star_fr[i]) init.push_back(i);
   opt.initial_states = init;
 
@@ -258,7 +258,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
     const PolicyEvaluation e = EvaluatePolicyFrAndValue(t, gamma, user_policy, opt);
     std::vector<std::int32_t> pol = user_policy;
     for (std::int64_t i = 0; i < n; ++i)
-      if (t.kind[i] != NodeKind::kFree) pol[i] = -1;
+      if (t.kind(i) != NodeKind::kFree) pol[i] = -1;
     const auto labels = Labels(e.F, n, e.f_eval.bound);
     std::vector<bool> fr(n);
     for (std::int64_t i = 0; i < n; ++i) fr[i] = labels[i] == 1;
@@ -282,7 +282,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
     write_l("region", labels,
             "1 FR, 0 feasible-unreachable, -1 infeasible (F^pi, certified bound)");
     j["arrays"] = arrays;
-    j["timings"] = {{"successors_s", t.seconds}, {"total_s", SecondsSince(start)}};
+    j["timings"] = {{"successors_s", t.stats().seconds}, {"total_s", SecondsSince(start)}};
     WriteResultJson(dir, j);
     dir.Commit();
     std::printf(
@@ -325,7 +325,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
       {"total_sweeps", r.total_sweeps},
       {"f_bound", r.F_bound},
       {"v_bound", r.V_bound},
-      {"initial_policy", a.initial_action >= 0 ? a.initial_action : t.num_actions / 2},
+      {"initial_policy", a.initial_action >= 0 ? a.initial_action : t.num_actions() / 2},
       {"v_initial", std::isnan(last.v_initial) ? nlohmann::json() : nlohmann::json(last.v_initial)},
       {"region_shrank_in_iterations", shrinks},
       {"seconds", r.seconds}};
@@ -345,7 +345,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
   std::vector<bool> fr8(n);
   std::int64_t policy_diff = 0;
   for (std::int64_t i = 0; i < n; ++i) fr8[i] = Classify(e8.F[i], e8.f_eval.bound) == RegionLabel::kFr;
-  for (std::int64_t i : t.free_nodes) policy_diff += r.policy[i] != pol8[i];
+  for (std::int64_t i : t.free_nodes()) policy_diff += r.policy[i] != pol8[i];
   j["eq8_policy"] = {
       {"definition",
        "pi_8 = argmax_{u: E F*(x') > bound} r + gamma E V*(x') on {F* > bound} (eq. 8), "
@@ -474,7 +474,7 @@ int RunFrpiCommand(const FrpiArgs& a) {
   WriteTrace(dir, r, p.grid);
   arrays["trace"] = {{"json", "trace.json"}, {"csv", "trace.csv"}};
   j["arrays"] = arrays;
-  j["timings"] = {{"successors_s", t.seconds},
+  j["timings"] = {{"successors_s", t.stats().seconds},
                   {"risky_bellman_s", star.summary.seconds},
                   {"frpi_s", r.seconds},
                   {"total_s", SecondsSince(start)}};
@@ -523,8 +523,8 @@ int RunLearn(const LearnArgs& a) {
   RunDir::ValidateTarget(p.out);
   const SuccessorTable t = BuildTable(p, *std::make_unique<Progress>(false));
   const LearnResult r = Learn(*m, o);
-  const std::int64_t S = t.num_nodes;
-  const int A = t.num_actions;
+  const std::int64_t S = t.num_nodes();
+  const int A = t.num_actions();
   auto shape = NodeShape(p.grid);
   auto shape_a = shape;
   shape_a.push_back(A);
@@ -536,7 +536,7 @@ int RunLearn(const LearnArgs& a) {
   std::vector<std::int8_t> region = r.region, exact(S);
   for (std::int64_t i = 0; i < S; ++i) {
     exact[i] = static_cast<std::int8_t>(Classify(Fpi[i], 1e-12));
-    if (o.learner == Learner::kPenalty && t.kind[i] == NodeKind::kFree)
+    if (o.learner == Learner::kPenalty && t.kind(i) == NodeKind::kFree)
       region[i] = exact[i] == 1 ? 1 : -1;
   }
   std::vector<bool> learned(S), truth(S);

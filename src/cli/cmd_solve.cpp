@@ -9,6 +9,7 @@
 #include "cli/problem.h"
 #include "common/error.h"
 #include "io/npy.h"
+#include "solve/memory_estimate.h"
 
 namespace frdp::cli {
 namespace {
@@ -62,7 +63,7 @@ int RunSolve(const SolveArgs& a) {
 
   const FrSolution sol = SolveRiskyBellman(table, gamma, p.solver, progress);
   const RegionReport regions =
-      CountRegions(sol.F, table.num_nodes, sol.summary.bound, cell, levels);
+      CountRegions(sol.F, table.num_nodes(), sol.summary.bound, cell, levels);
 
   nlohmann::json j = DescribeRun(p, table);
   j["command"] = "solve";
@@ -91,13 +92,13 @@ int RunSolve(const SolveArgs& a) {
     other.semantics = sure ? Semantics::kExpected : Semantics::kSure;
     const std::string suffix = sure ? "_expected" : "_sure";
     const FrSolution s2 = SolveRiskyBellman(table, gamma, other, progress);
-    const RegionReport r2 = CountRegions(s2.F, table.num_nodes, s2.summary.bound, cell, levels);
+    const RegionReport r2 = CountRegions(s2.F, table.num_nodes(), s2.summary.bound, cell, levels);
     j["semantics" + suffix] = {{"solver", DescribeSolve(other, s2.summary)}, {"sets", r2.ToJson()}};
     j["arrays"].update(WriteArrays(dir, p.grid, s2, r2, suffix));
     figure(s2, suffix);
   }
   j["figures"] = figures;
-  j["timings"] = {{"successors_s", table.seconds},
+  j["timings"] = {{"successors_s", table.stats().seconds},
                   {"solve_s", sol.summary.seconds},
                   {"total_s", SecondsSince(start)}};
   WriteResultJson(dir, j);
@@ -107,11 +108,11 @@ int RunSolve(const SolveArgs& a) {
   std::printf("%s on %s: %s after %lld sweeps, residual %.3g, bound %.3g\n",
               p.model->name().c_str(), p.grid.name().c_str(), ToString(s.termination).c_str(),
               static_cast<long long>(s.sweeps), s.residual, s.bound);
-  std::printf("  FR %lld  feasible %lld  infeasible %lld  unreachable %lld  (of %lld nodes)\n",
-              static_cast<long long>(regions.fr.count), static_cast<long long>(regions.feasible.count),
-              static_cast<long long>(regions.infeasible.count),
-              static_cast<long long>(regions.unreachable.count),
-              static_cast<long long>(table.num_nodes));
+  std::printf(
+      "  FR %lld  feasible %lld  infeasible %lld  unreachable %lld  (of %lld nodes)\n",
+      static_cast<long long>(regions.fr.count), static_cast<long long>(regions.feasible.count),
+      static_cast<long long>(regions.infeasible.count),
+      static_cast<long long>(regions.unreachable.count), static_cast<long long>(table.num_nodes()));
   std::printf("  wrote %s\n", dir.final_path().c_str());
   return s.termination == Termination::kConverged ? 0 : 3;
 }

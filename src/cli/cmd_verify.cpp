@@ -127,7 +127,7 @@ int RunVerify(VerifyArgs& a) {
                   {"interval_sweeps", a.opt.intervals.max_sweeps},
                   {"contraction_pairs", a.opt.contraction_pairs},
                   {"simulate", a.opt.simulate}};
-  j["timings"] = {{"successors_s", table.seconds}, {"total_s", seconds}};
+  j["timings"] = {{"successors_s", table.stats().seconds}, {"total_s", seconds}};
   WriteFileAtomic((dir / "verify.json").string(), j.dump(2) + "\n");
 
   std::printf("verify %s (%s on %s): %s in %.1f s\n", a.run.c_str(), p.model->name().c_str(),

@@ -13,6 +13,7 @@
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
+#include "solve/memory_estimate.h"
 
 namespace fs = std::filesystem;
 
@@ -276,13 +277,14 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
 
 SuccessorTable BuildTable(const Problem& p, Progress& progress) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
-  bool invariant = false;
-  const double est = EstimateSolveBytes(*p.continuous(), p.grid, p.successors, &invariant);
+  const TableLayout layout = PlanTableLayout(*p.continuous(), p.grid, p.successors);
   if (progress.enabled())
     std::fprintf(stderr, "[frdp] %s on %s: %lld nodes x %d actions, %s table, memory estimate %s\n",
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
-                 invariant ? "invariant" : "explicit", FormatBytes(est).c_str());
+                 layout.invariant() ? "invariant" : "explicit",
+                 FormatBytes(EstimateSolveBytes(layout)).c_str());
+  RequireSolveMemory(p.grid, layout, p.successors.memory_limit);
   return BuildSuccessors(*p.continuous(), p.grid, p.successors, progress);
 }
 
@@ -325,7 +327,7 @@ nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
     j["integrator"] = {{"method", "SUNDIALS ARKODE ERKStep (adaptive explicit RK)"},
                        {"rtol", p.successors.integrator.rtol},
                        {"atol", p.successors.integrator.atol},
-                       {"integrations", t.integrations},
+                       {"integrations", t.stats().integrations},
                        {"drift_free_axes", c->drift_free_axes()}};
   } else {
     j["dt"] = nullptr;
@@ -333,30 +335,33 @@ nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
   json faces = json::array();
   for (int d = 0; d < p.grid.dim(); ++d)
     for (int side = 0; side < 2; ++side)
-      faces.push_back({{"axis", p.grid.axis(d).name},
-                       {"side", side ? "hi" : "lo"},
-                       {"count", t.out_of_box_face.empty() ? 0 : t.out_of_box_face[2 * d + side]}});
+      faces.push_back(
+          {{"axis", p.grid.axis(d).name},
+           {"side", side ? "hi" : "lo"},
+           {"count",
+            t.stats().out_of_box_face.empty() ? 0 : t.stats().out_of_box_face[2 * d + side]}});
   std::int64_t goal_nodes = 0, violation_nodes = 0;
-  for (NodeKind k : t.kind) {
+  for (NodeKind k : t.kinds()) {
     goal_nodes += k == NodeKind::kGoal;
     violation_nodes += k == NodeKind::kViolation;
   }
-  j["nodes"] = {{"total", t.num_nodes},
+  j["nodes"] = {{"total", t.num_nodes()},
                 {"goal", goal_nodes},
                 {"violation", violation_nodes},
-                {"free", static_cast<std::int64_t>(t.free_nodes.size())}};
-  j["successors"] = {{"pairs", static_cast<std::int64_t>(t.free_nodes.size()) * t.num_actions},
-                     {"storage", t.invariant ? "invariant" : "explicit"},
-                     {"invariant_fallbacks", t.invariant_fallbacks},
-                     {"pairs_wrapping", t.pairs_wrapping},
-                     {"to_goal", t.pairs_to_goal},
-                     {"to_violation", t.pairs_to_violation},
-                     {"stencil_size", t.K},
-                     {"seconds", t.seconds}};
-  j["out_of_box"] = {{"total", t.out_of_box},
+                {"free", static_cast<std::int64_t>(t.free_nodes().size())}};
+  j["successors"] = {{"pairs", static_cast<std::int64_t>(t.free_nodes().size()) * t.num_actions()},
+                     {"storage", t.invariant() ? "invariant" : "explicit"},
+                     {"invariant_fallbacks", t.stats().invariant_fallbacks},
+                     {"pairs_wrapping", t.stats().pairs_wrapping},
+                     {"to_goal", t.stats().pairs_to_goal},
+                     {"to_violation", t.stats().pairs_to_violation},
+                     {"stencil_size", t.stencil_size()},
+                     {"seconds", t.stats().seconds}};
+  j["out_of_box"] = {{"total", t.stats().out_of_box},
                      {"faces", faces},
-                     {"note", "(node, action) pairs of free nodes whose exact successor left the "
-                              "box on a non-periodic axis; counted as violations"}};
+                     {"note",
+                      "(node, action) pairs of free nodes whose exact successor left the "
+                      "box on a non-periodic axis; counted as violations"}};
   return j;
 }
 

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "common/error.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 #include "solve/sweep_loop.h"
 
 namespace frdp {
@@ -29,8 +29,8 @@ BaselineSolution Iterate(const SuccessorTable& t, double gamma, std::vector<doub
       t, opt, s.summary, X,
       [&](const double* Y, std::int64_t i) { return value(Y, i, nullptr); }, hooks);
   s.summary.bound = gamma / (1 - gamma) * s.summary.residual;
-  s.policy.assign(t.num_nodes, -1);
-  for (std::int64_t i : t.free_nodes) {
+  s.policy.assign(t.num_nodes(), -1);
+  for (std::int64_t i : t.free_nodes()) {
     int a = 0;
     value(X.data(), i, &a);
     s.policy[i] = a;
@@ -41,10 +41,10 @@ BaselineSolution Iterate(const SuccessorTable& t, double gamma, std::vector<doub
 }
 
 std::vector<double> Terminals(const SuccessorTable& t, double goal, double violation) {
-  std::vector<double> X(t.num_nodes + 2, 0.0);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    if (t.kind[i] == NodeKind::kGoal) X[i] = goal;
-    if (t.kind[i] == NodeKind::kViolation) X[i] = violation;
+  std::vector<double> X(t.num_nodes() + 2, 0.0);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
+    if (t.kind(i) == NodeKind::kGoal) X[i] = goal;
+    if (t.kind(i) == NodeKind::kViolation) X[i] = violation;
   }
   X[t.goal_sink()] = goal;
   X[t.violation_sink()] = violation;
@@ -59,7 +59,7 @@ BaselineSolution SolveConstraintDecay(const SuccessorTable& t, double gamma,
   return Iterate(t, gamma, Terminals(t, 0.0, 1.0), options, observer,
                  [&](const double* G, std::int64_t i, int* best) {
                    double q = std::numeric_limits<double>::infinity();
-                   for (int a = 0; a < t.num_actions; ++a) {
+                   for (int a = 0; a < t.num_actions(); ++a) {
                      const double qa = QValue(t, G, i, a, Semantics::kExpected);
                      if (qa < q) {
                        q = qa;
@@ -72,19 +72,19 @@ BaselineSolution SolveConstraintDecay(const SuccessorTable& t, double gamma,
 
 BaselineSolution SolveDiscountedHj(const SuccessorTable& t, double gamma,
                                    const std::vector<double>& h, const SolverOptions& options) {
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(h.size()) == t.num_nodes,
-                    Str("h has ", h.size(), " entries, expected ", t.num_nodes));
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(h.size()) == t.num_nodes(),
+                    Str("h has ", h.size(), " entries, expected ", t.num_nodes()));
   double scale = 0;
   for (double v : h) scale = std::max(scale, std::abs(v));
   if (scale == 0) scale = 1;
   std::vector<double> X = Terminals(t, -scale, scale);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i)
-    if (t.kind[i] != NodeKind::kFree) X[i] = h[i];
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i)
+    if (t.kind(i) != NodeKind::kFree) X[i] = h[i];
   // V_h(x) = (1-γ) h(x) + γ max{h(x), min_u E[V_h(x')]}.
   return Iterate(t, gamma, std::move(X), options, nullptr,
                  [&](const double* Vh, std::int64_t i, int* best) {
                    double q = std::numeric_limits<double>::infinity();
-                   for (int a = 0; a < t.num_actions; ++a) {
+                   for (int a = 0; a < t.num_actions(); ++a) {
                      const double qa = QValue(t, Vh, i, a, Semantics::kExpected);
                      if (qa < q) {
                        q = qa;
@@ -103,9 +103,9 @@ BaselineSolution SolvePenaltyValue(const SuccessorTable& t, double gamma, double
   return Iterate(t, gamma, Terminals(t, goal_value, -penalty), options, nullptr,
                  [&](const double* Vp, std::int64_t i, int* best) {
                    double q = -std::numeric_limits<double>::infinity();
-                   for (int a = 0; a < t.num_actions; ++a) {
-                     const double qa = t.reward[i * t.num_actions + a] +
-                                       gamma * QValue(t, Vp, i, a, Semantics::kExpected);
+                   for (int a = 0; a < t.num_actions(); ++a) {
+                     const double qa =
+                         t.reward(i, a) + gamma * QValue(t, Vp, i, a, Semantics::kExpected);
                      if (qa > q) {
                        q = qa;
                        if (best) *best = a;
@@ -117,9 +117,8 @@ BaselineSolution SolvePenaltyValue(const SuccessorTable& t, double gamma, double
 
 double DefaultPenalty(const SuccessorTable& t, double gamma) {
   double m = 0;
-  for (std::int64_t i : t.free_nodes)
-    for (int a = 0; a < t.num_actions; ++a)
-      m = std::max(m, std::abs(t.reward[i * t.num_actions + a]));
+  for (std::int64_t i : t.free_nodes())
+    for (int a = 0; a < t.num_actions(); ++a) m = std::max(m, std::abs(t.reward(i, a)));
   return m > 0 ? m / (1 - gamma) : 1.0;
 }
 

@@ -6,17 +6,17 @@
 #include <limits>
 
 #include "common/error.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 #include "solve/sweep_loop.h"
 
 namespace frdp {
 
 std::vector<double> PolicySystem::TerminalValues() const {
   const SuccessorTable& t = *table;
-  std::vector<double> X(t.num_nodes + 2, 0.0);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    if (t.kind[i] == NodeKind::kGoal) X[i] = goal_value;
-    if (t.kind[i] == NodeKind::kViolation) X[i] = violation_value;
+  std::vector<double> X(t.num_nodes() + 2, 0.0);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
+    if (t.kind(i) == NodeKind::kGoal) X[i] = goal_value;
+    if (t.kind(i) == NodeKind::kViolation) X[i] = violation_value;
   }
   X[t.goal_sink()] = goal_value;
   X[t.violation_sink()] = violation_value;
@@ -34,8 +34,8 @@ PolicySystem FrSystem(const SuccessorTable& t, double gamma,
 }
 
 std::vector<double> PolicyReward(const SuccessorTable& t, const std::vector<std::int32_t>& policy) {
-  std::vector<double> r(t.num_nodes, 0.0);
-  for (std::int64_t i : t.free_nodes) r[i] = t.reward[i * t.num_actions + policy[i]];
+  std::vector<double> r(t.num_nodes(), 0.0);
+  for (std::int64_t i : t.free_nodes()) r[i] = t.reward(i, policy[i]);
   return r;
 }
 
@@ -45,12 +45,12 @@ void CheckSystem(const PolicySystem& sys) {
   const SuccessorTable& t = *sys.table;
   FRDP_THROW_UNLESS(sys.gamma > 0 && sys.gamma < 1,
                     Str("gamma must be in (0, 1), got ", sys.gamma));
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(sys.policy->size()) == t.num_nodes,
-                    Str("policy has ", sys.policy->size(), " entries, expected ", t.num_nodes));
-  for (std::int64_t i : t.free_nodes)
-    FRDP_THROW_UNLESS((*sys.policy)[i] >= 0 && (*sys.policy)[i] < t.num_actions,
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(sys.policy->size()) == t.num_nodes(),
+                    Str("policy has ", sys.policy->size(), " entries, expected ", t.num_nodes()));
+  for (std::int64_t i : t.free_nodes())
+    FRDP_THROW_UNLESS((*sys.policy)[i] >= 0 && (*sys.policy)[i] < t.num_actions(),
                       Str("policy action ", (*sys.policy)[i], " at node ", i, " is not in [0, ",
-                          t.num_actions, ")"));
+                          t.num_actions(), ")"));
 }
 
 double JacobiApply(const PolicySystem& sys, const std::vector<double>& X,
@@ -76,13 +76,13 @@ SweepSummary CertifiedSweeps(const SuccessorTable& t, double gamma, const Solver
 // Terminal entries of a warm start are overwritten with the system's terminal values.
 void ResetTerminals(const PolicySystem& sys, std::vector<double>& X) {
   const SuccessorTable& t = *sys.table;
-  if (static_cast<std::int64_t>(X.size()) != t.num_nodes + 2) {
+  if (static_cast<std::int64_t>(X.size()) != t.num_nodes() + 2) {
     X = sys.TerminalValues();
     return;
   }
   const std::vector<double> term = sys.TerminalValues();
-  for (std::int64_t i = 0; i < t.num_nodes + 2; ++i)
-    if (i >= t.num_nodes || t.kind[i] != NodeKind::kFree) X[i] = term[i];
+  for (std::int64_t i = 0; i < t.num_nodes() + 2; ++i)
+    if (i >= t.num_nodes() || t.kind(i) != NodeKind::kFree) X[i] = term[i];
 }
 
 }  // namespace
@@ -124,9 +124,9 @@ SweepSummary SolveSystemDirect(const PolicySystem& sys, std::vector<double>& X) 
 GreedyChoice RegionWiseGreedy(const SuccessorTable& t, double gamma, const double* F,
                               const double* V, std::int64_t i, double zero_tol, double v_tie,
                               int current) {
-  const int A = t.num_actions;
+  const int A = t.num_actions();
   auto qv = [&](int a) {
-    return t.reward[i * A + a] + gamma * QValue(t, V, i, a, Semantics::kExpected);
+    return t.reward(i, a) + gamma * QValue(t, V, i, a, Semantics::kExpected);
   };
   // The F-ties tolerance: two estimates within zero_tol of the truth differ by ≤ 2 zero_tol.
   const double f_tie = 2 * zero_tol + 4 * std::numeric_limits<double>::epsilon();
@@ -176,10 +176,10 @@ std::vector<double> SolveFeasibleReachableBellman(const SuccessorTable& t, doubl
                                                   double violation_value, const SolverOptions& opt,
                                                   SweepSummary* summary) {
   FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F_star.size()) == t.num_nodes + 2,
-                    Str("F* has ", F_star.size(), " entries, expected ", t.num_nodes + 2));
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F_star.size()) == t.num_nodes() + 2,
+                    Str("F* has ", F_star.size(), " entries, expected ", t.num_nodes() + 2));
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::int32_t> none(t.num_nodes, 0);
+  std::vector<std::int32_t> none(t.num_nodes(), 0);
   PolicySystem term{&t, gamma, &none, nullptr, goal_value, violation_value};
   std::vector<double> V = term.TerminalValues();
   // (T V)(x) = Q_V of the region-wise greedy action: a max over a fixed (F*-determined)
@@ -201,12 +201,12 @@ std::vector<std::int32_t> FeasibleReachableBellmanPolicy(const SuccessorTable& t
                                                          const std::vector<double>& F_star,
                                                          const std::vector<double>& V_star,
                                                          double zero_tol) {
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F_star.size()) == t.num_nodes + 2 &&
-                        static_cast<std::int64_t>(V_star.size()) == t.num_nodes + 2,
-                    Str("F* and V* need ", t.num_nodes + 2, " entries, got ", F_star.size(), " and ",
-                        V_star.size()));
-  std::vector<std::int32_t> policy(t.num_nodes, -1);
-  for (std::int64_t i : t.free_nodes)
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(F_star.size()) == t.num_nodes() + 2 &&
+                        static_cast<std::int64_t>(V_star.size()) == t.num_nodes() + 2,
+                    Str("F* and V* need ", t.num_nodes() + 2, " entries, got ", F_star.size(),
+                        " and ", V_star.size()));
+  std::vector<std::int32_t> policy(t.num_nodes(), -1);
+  for (std::int64_t i : t.free_nodes())
     policy[i] = RegionWiseGreedy(t, gamma, F_star.data(), V_star.data(), i, zero_tol, 0, -1).action;
   return policy;
 }

@@ -58,7 +58,7 @@ bool UseDirect(const SuccessorTable& t, const FrpiOptions& o) {
   if (o.evaluation == Evaluation::kDirect) return true;
   if (o.evaluation_sweeps > 0) return false;
   if (o.evaluation == Evaluation::kIterative) return false;
-  return static_cast<std::int64_t>(t.free_nodes.size()) <= o.direct_max_free_nodes;
+  return static_cast<std::int64_t>(t.free_nodes().size()) <= o.direct_max_free_nodes;
 }
 
 SweepSummary Solve(const PolicySystem& sys, const SolverOptions& so, bool direct,
@@ -70,19 +70,20 @@ SweepSummary Solve(const PolicySystem& sys, const SolverOptions& so, bool direct
 }
 
 std::vector<std::int32_t> InitialPolicy(const SuccessorTable& t, const FrpiOptions& o) {
-  if (o.initial_policy.empty()) return std::vector<std::int32_t>(t.num_nodes, t.num_actions / 2);
+  if (o.initial_policy.empty())
+    return std::vector<std::int32_t>(t.num_nodes(), t.num_actions() / 2);
   FRDP_THROW_UNLESS(
-      static_cast<std::int64_t>(o.initial_policy.size()) == t.num_nodes,
-      Str("initial policy has ", o.initial_policy.size(), " entries, expected ", t.num_nodes));
+      static_cast<std::int64_t>(o.initial_policy.size()) == t.num_nodes(),
+      Str("initial policy has ", o.initial_policy.size(), " entries, expected ", t.num_nodes()));
   std::vector<std::int32_t> p = o.initial_policy;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    if (t.kind[i] != NodeKind::kFree) {
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
+    if (t.kind(i) != NodeKind::kFree) {
       p[i] = 0;
       continue;
     }
-    FRDP_THROW_UNLESS(
-        p[i] >= 0 && p[i] < t.num_actions,
-        Str("initial policy action ", p[i], " at node ", i, " is not in [0, ", t.num_actions, ")"));
+    FRDP_THROW_UNLESS(p[i] >= 0 && p[i] < t.num_actions(),
+                      Str("initial policy action ", p[i], " at node ", i, " is not in [0, ",
+                          t.num_actions(), ")"));
   }
   return p;
 }
@@ -109,8 +110,8 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
   FRDP_THROW_UNLESS(o.IsValid(&why), "FRPI options: " + why);
   FRDP_THROW_UNLESS(gamma > 0 && gamma < 1, Str("gamma must be in (0, 1), got ", gamma));
   for (std::int64_t s : o.initial_states)
-    FRDP_THROW_UNLESS(s >= 0 && s < t.num_nodes,
-                      Str("initial state ", s, " is not a node in [0, ", t.num_nodes, ")"));
+    FRDP_THROW_UNLESS(s >= 0 && s < t.num_nodes(),
+                      Str("initial state ", s, " is not a node in [0, ", t.num_nodes(), ")"));
   const auto start = std::chrono::steady_clock::now();
   const bool direct = UseDirect(t, o);
   const bool truncated = o.evaluation_sweeps > 0;
@@ -127,7 +128,7 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
   std::vector<double> F, V;  // warm starts across iterations
   std::vector<std::int8_t> labels, prev_labels;
   std::int64_t sweeps = 0, changes = 0;
-  const std::int64_t n = t.num_nodes;
+  const std::int64_t n = t.num_nodes();
   progress.Begin("FRPI", o.max_iterations);
   for (int k = 0; k < o.max_iterations; ++k) {
     const auto it_start = std::chrono::steady_clock::now();
@@ -183,7 +184,7 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
     // than the evaluation uncertainty 2γ b_V (plus rounding), so the iteration terminates.
     std::vector<std::int32_t> next = policy;
     changes = 0;
-    for (std::int64_t i : t.free_nodes) {
+    for (std::int64_t i : t.free_nodes()) {
       const double v_tie = 2 * gamma * bV + 1e-12 * (1 + std::abs(V[i]));
       const GreedyChoice c =
           RegionWiseGreedy(t, gamma, F.data(), V.data(), i, bF, v_tie, policy[i]);
@@ -215,7 +216,7 @@ FrpiResult RunFrpi(const SuccessorTable& t, double gamma, const FrpiOptions& o,
   }
   progress.End();
   for (std::int64_t i = 0; i < n; ++i)
-    if (t.kind[i] != NodeKind::kFree) policy[i] = -1;
+    if (t.kind(i) != NodeKind::kFree) policy[i] = -1;
   res.policy = std::move(policy);
   res.F = std::move(F);
   res.V = std::move(V);

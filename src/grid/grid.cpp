@@ -12,7 +12,12 @@ namespace frdp {
 Grid::Grid(std::vector<Axis> axes, Interpolation interp, std::string name)
     : name_(std::move(name)), axes_(std::move(axes)), interp_(interp) {
   FRDP_THROW_UNLESS(!axes_.empty(), "a grid needs at least one axis");
-  FRDP_THROW_UNLESS(axes_.size() <= 16, Str("a grid has at most 16 axes, got ", axes_.size()));
+  FRDP_THROW_UNLESS(dim() <= kMaxDim,
+                    Str("a grid has at most ", kMaxDim, " axes, got ", axes_.size()));
+  FRDP_THROW_UNLESS(
+      stencil_size() <= kMaxStencil,
+      Str("a multilinear grid of ", axes_.size(), " axes has stencils of 2^", axes_.size(),
+          " nodes, more than ", kMaxStencil, "; use simplex interpolation"));
   strides_.assign(axes_.size(), 1);
   long double total = 1;
   for (const Axis& a : axes_) {
@@ -102,11 +107,10 @@ void Grid::AxisCell(int d, double x, int* i0, int* i1, double* f) const {
 
 void Grid::Stencil(const double* x, std::int32_t* idx, double* w) const {
   const int n = dim();
-  std::array<int, 16> i0, i1;
-  std::array<double, 16> f;
+  std::array<int, kMaxDim> i0, i1;
+  std::array<double, kMaxDim> f;
   for (int d = 0; d < n; ++d) AxisCell(d, x[d], &i0[d], &i1[d], &f[d]);
-  std::array<std::int64_t, 1 << 10> off;
-  FRDP_ASSERT(stencil_size() <= static_cast<int>(off.size()));
+  std::array<std::int64_t, kMaxStencil> off;
   StencilFromCell(i0.data(), i1.data(), f.data(), off.data(), w);
   for (int k = 0; k < stencil_size(); ++k) idx[k] = static_cast<std::int32_t>(off[k]);
 }
@@ -130,7 +134,7 @@ void Grid::StencilFromCell(const int* i0, const int* i1, const double* f, std::i
     return;
   }
   // Kuhn simplex: walk from the base corner along axes in order of decreasing f.
-  std::array<int, 16> order;
+  std::array<int, kMaxDim> order;
   std::iota(order.begin(), order.begin() + n, 0);
   std::stable_sort(order.begin(), order.begin() + n, [&](int a, int b) { return f[a] > f[b]; });
   std::int64_t k = 0;
@@ -146,9 +150,8 @@ void Grid::StencilFromCell(const int* i0, const int* i1, const double* f, std::i
 }
 
 double Grid::Interpolate(const double* x, const double* values) const {
-  std::array<std::int32_t, 1 << 10> idx;
-  std::array<double, 1 << 10> w;
-  FRDP_ASSERT(stencil_size() <= static_cast<int>(idx.size()));
+  std::array<std::int32_t, kMaxStencil> idx;
+  std::array<double, kMaxStencil> w;
   Stencil(x, idx.data(), w.data());
   double s = 0;
   for (int k = 0; k < stencil_size(); ++k) s += w[k] * values[idx[k]];

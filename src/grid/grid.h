@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/enum_names.h"
+#include "grid/limits.h"
 
 namespace frdp {
 
@@ -54,7 +55,8 @@ struct EnumNames<Interpolation> {
 class Grid {
  public:
   Grid() = default;
-  /// Throws UserError on an empty axis list, n < 2, lo >= hi or non-finite bounds.
+  /// Throws UserError on an empty axis list, more than kMaxDim axes, a stencil of more than
+  /// kMaxStencil nodes, n < 2, lo >= hi or non-finite bounds.
   explicit Grid(std::vector<Axis> axes, Interpolation interp = Interpolation::kMultilinear,
                 std::string name = "");
 

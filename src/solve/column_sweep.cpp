@@ -43,27 +43,34 @@ namespace {
 
 // The trailing periodic axis the column layout can carry (its nodes, 0 if none): the
 // sub-node block is followed by exactly one drift-free axis, periodic, of stride 1.
-std::int64_t TrailingPeriod(const SuccessorTable& t) {
-  if (t.sub_div <= 1 || t.wrap_axes.size() != 1) return 0;
-  const SuccessorTable::WrapAxis& w = t.wrap_axes[0];
-  return w.stride == 1 && w.n == t.sub_div ? w.n : 0;
+std::int64_t TrailingPeriod(const TableLayout& l) {
+  if (l.sub_div <= 1 || l.wrap_axes.size() != 1) return 0;
+  const TableLayout::WrapAxis& w = l.wrap_axes[0];
+  return w.stride == 1 && w.n == l.sub_div ? w.n : 0;
 }
 
 }  // namespace
 
-bool ColumnSweep::Applies(const SuccessorTable& t) {
-  // The layouts the plan describes: drift-free axes leading with none periodic (s = i mod
-  // sub_size, pairs of class 0-2), or in addition one trailing periodic axis (sub_div = its
-  // nodes; wrapped pairs, class 3, read their seam-crossing entries one period back).
-  const bool leading = t.sub_div == 1 && t.wrap_axes.empty();
-  return t.invariant && (leading || TrailingPeriod(t) > 0) && t.sub_size > 0 &&
-         t.num_nodes % (t.sub_size * std::max<std::int64_t>(t.sub_div, 1)) == 0 && t.K >= 1 &&
-         t.K <= 1024 && t.num_nodes < std::numeric_limits<std::int32_t>::max() &&
-         static_cast<std::int64_t>(t.pair_class.size()) == t.num_nodes * t.num_actions;
+bool ColumnSweep::Applies(const TableLayout& l) {
+  // Drift-free axes leading with none periodic (s = i mod sub_size, no wrapped pairs), or in
+  // addition one trailing periodic axis (wrapped pairs read their seam-crossing entries one
+  // period back).
+  const bool leading = l.sub_div == 1 && l.wrap_axes.empty();
+  return l.invariant() && (leading || TrailingPeriod(l) > 0) && l.sub_size > 0 && l.K >= 1;
 }
 
-bool ColumnSweep::PreferredByDefault(const SuccessorTable& t) {
-  return Applies(t) && TrailingPeriod(t) == 0;
+bool ColumnSweep::PreferredByDefault(const TableLayout& l) {
+  return Applies(l) && TrailingPeriod(l) == 0;
+}
+
+double ColumnSweep::PlanBytes(const TableLayout& l) {
+  if (!Applies(l)) return 0.0;
+  // int32 column and row per entry (and step along the trailing axis); at most one run of
+  // wrapped pairs per P rows of a (sub-node, action), 9 bytes each.
+  const double wraps = static_cast<double>(l.wrap_axes.size());
+  double plan = double(l.sub_size) * l.num_actions * l.K * (8.0 + 4.0 * wraps);
+  if (wraps > 0) plan += double(l.num_nodes) * l.num_actions / TrailingPeriod(l) * 9.0;
+  return plan;
 }
 
 namespace {
@@ -87,9 +94,10 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
   if (level == SimdLevel::kAvx2) kernel_ = internal::ColumnKernelAvx2;
   if (level == SimdLevel::kAvx512) kernel_ = internal::ColumnKernelAvx512;
 #endif
-  const std::int64_t S = t.sub_size, R = t.num_nodes / S;
-  const int A = t.num_actions, K = t.K;
-  period_ = TrailingPeriod(t);
+  const TableLayout& layout = t.layout();
+  const std::int64_t S = layout.sub_size, R = t.num_nodes() / S;
+  const int A = t.num_actions(), K = t.stencil_size();
+  period_ = TrailingPeriod(layout);
   const std::int64_t P = std::max<std::int64_t>(period_, 1);
   columns_ = S;
   args_.rows = R;
@@ -115,10 +123,12 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
 #pragma omp parallel for schedule(static)
   for (std::int64_t s = 0; s < S; ++s) {
     for (int a = 0; a < A; ++a) {
-      const std::int64_t e = t.SubEntry(s, a);
+      const std::int64_t e = (s * A + a) * K;  // SubStencil's order
+      const StencilView st = t.SubStencil(s, a);
+      const std::int32_t* wrap_step = period_ > 0 ? t.WrapSteps(s, a) : nullptr;
       for (int k = 0; k < K; ++k) {
-        const std::int64_t sigma = period_ > 0 ? t.wrap_step[e + k] : 0;
-        const std::int64_t q = t.idx[e + k] - sigma;
+        const std::int64_t sigma = period_ > 0 ? wrap_step[k] : 0;
+        const std::int64_t q = st.idx[k] - sigma;
         FRDP_ASSERT(q % P == 0);
         const std::int64_t j = s + q / P;
         const std::int64_t rk = j >= 0 ? j / S : -((-j + S - 1) / S);
@@ -129,7 +139,7 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
       if (args_.sure) {
         int m = 0;
         for (int k = 0; k < K; ++k)
-          if (t.w[e + k] > 0) {
+          if (st.w[k] > 0) {
             sure_col_[e + m] = col_[e + k];
             sure_row_[e + m] = row_[e + k];
             if (period_ > 0) sure_step_[e + m] = step_[e + k];
@@ -146,7 +156,7 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
   }
 
   // Sink runs per (s, a) over r, and terminal-node runs per column: two passes (count,
-  // fill) over pair_class in node order, each thread owning a contiguous range of columns.
+  // fill) over the pair classes in node order, each thread owning a contiguous range of columns.
   const std::int64_t SA = S * A;
   run_ptr_.assign(SA + 1, 0);
   term_ptr_.assign(S + 1, 0);
@@ -194,8 +204,7 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
       for (std::int64_t r = 0; r <= R; ++r) {
         for (std::int64_t s = s_lo; s < s_hi; ++s) {
           const std::int64_t i = r < R ? NodeOf(s, r) : 0;
-          const std::uint8_t tk =
-              r < R && t.kind[i] != NodeKind::kFree ? 1 : 0;
+          const std::uint8_t tk = r < R && t.kind(i) != NodeKind::kFree ? 1 : 0;
           RunScanner& ts = tscan[s];
           if (tk != ts.open) {
             if (ts.open) tclose(s, ts, static_cast<std::int32_t>(r));
@@ -203,7 +212,7 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
             ts.start = static_cast<std::int32_t>(r);
           }
           for (int a = 0; a < A; ++a) {
-            const std::uint8_t c = r < R ? t.pair_class[i * A + a] : 0;
+            const std::uint8_t c = r < R ? static_cast<std::uint8_t>(t.pair_class(i, a)) : 0;
             RunScanner& sc = scan[s * A + a];
             if (c != sc.open) {
               if (sc.open) close(s * A + a, sc, static_cast<std::int32_t>(r));
@@ -217,7 +226,7 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
   }
   args_.col = col_.data();
   args_.row = row_.data();
-  args_.w = t.w.data();
+  args_.w = t.SubStencil(0, 0).w;
   args_.sure_col = sure_col_.data();
   args_.sure_row = sure_row_.data();
   args_.step = step_.data();

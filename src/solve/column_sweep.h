@@ -1,5 +1,5 @@
 // The risky-Bellman sweep D* on a translation-invariant successor table, vectorised along
-// the drift-free axes (SPEC §1; the operator is the one of solve/operators.h).
+// the drift-free axes (SPEC §1; the operator is the one of solve/risky_bellman.h, eq. 9).
 //
 // With invariant storage the stencil (offsets relative to the node, weights) of a pair
 // depends only on the sub-node s and the action a; the nodes sharing s are its rows r over
@@ -8,7 +8,7 @@
 // (quad-track's phase). ColumnSweep keeps the values transposed ("columns":
 // Ft[s · rows + r]), so that for one (s, a) the Q of all r is a few shifted contiguous
 // arrays combined with fixed weights — straight-line SIMD. Pairs whose successor is a sink
-// (pair_class 1 or 2), and those whose stencil crosses the periodic seam (class 3, read
+// (PairClass kGoal or kViolation), and those whose stencil crosses the periodic seam (kWraps, read
 // with the crossing entries one period back), are run-length encoded per (s, a) over r,
 // and terminal nodes per column. The result is the same operator up to floating-point
 // rounding (summation order, FMA contraction), so the same fixed point and certificate.
@@ -38,7 +38,7 @@
 #include "common/enum_names.h"
 #include "dynamics/successors.h"
 #include "solve/column_kernel.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 
 namespace frdp {
 
@@ -59,17 +59,23 @@ bool SimdLevelSupported(SimdLevel level);
 
 class ColumnSweep {
  public:
-  /// Whether the table admits the column sweep: invariant storage with the drift-free axes
-  /// leading (sub_div = 1) and none periodic, or leading plus one trailing periodic axis
-  /// (quad-track's phase). Scattered layouts (sub_div = 0) do not.
-  static bool Applies(const SuccessorTable& t);
-  /// Whether the default kernel (auto) should take it: where it Applies with the drift-free
-  /// axes leading only. On quad-track-fine (trailing periodic phase, 92 % of the nodes
-  /// terminal) it measured slower than the scalar sweep, which visits free nodes only
-  /// (bench/README.md), so there it runs only when asked for (--kernel columns).
-  static bool PreferredByDefault(const SuccessorTable& t);
+  /// Whether a table of this layout admits the column sweep: invariant storage with the
+  /// drift-free axes leading (sub_div = 1) and none periodic, or leading plus one trailing
+  /// periodic axis (sub_div = its nodes). Scattered layouts (sub_div = 0) do not.
+  static bool Applies(const TableLayout& layout);
+  static bool Applies(const SuccessorTable& t) { return Applies(t.layout()); }
+  /// Whether the default kernel (auto) takes it: where it Applies with the drift-free axes
+  /// leading only. With a trailing periodic axis the scalar sweep, which visits free nodes
+  /// only, can be faster (bench/README.md), so there it runs only when asked for.
+  static bool PreferredByDefault(const TableLayout& layout);
+  static bool PreferredByDefault(const SuccessorTable& t) { return PreferredByDefault(t.layout()); }
+  /// Bytes the plan of a table of this layout holds (0 where it does not Apply): source
+  /// column and row per sub-node stencil entry, the steps along a trailing periodic axis,
+  /// and the runs of wrapped pairs (the sink runs, a few per sub-node and action, are not
+  /// counted).
+  static double PlanBytes(const TableLayout& layout);
   /// Plans the sweep (stencils per column, sink runs); `t` must outlive the object.
-  /// Throws Error if !Applies(t) or `level` is not supported here.
+  /// Throws UserError if !Applies(t) or `level` is not supported here.
   ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level = SimdLevel::kAuto);
 
   SimdLevel level() const { return level_; }

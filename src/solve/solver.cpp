@@ -90,12 +90,12 @@ FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& o
   sum.kernel = "scalar";
   std::vector<double> F = t.InitialValues(), next, previous;
   // Block boundaries: chunk k of the free-node list covers nodes [node_lo[k], node_lo[k+1]).
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
   const int blocks = nf >= kGsBlocks * kMinNodesPerBlock ? kGsBlocks : 1;
   std::vector<std::int64_t> chunk(blocks + 1), node_lo(blocks + 1);
   for (int b = 0; b <= blocks; ++b) {
     chunk[b] = nf * b / blocks;
-    node_lo[b] = b == blocks ? t.num_nodes + 2 : (nf ? t.free_nodes[chunk[b]] : 0);
+    node_lo[b] = b == blocks ? t.num_nodes() + 2 : (nf ? t.free_nodes()[chunk[b]] : 0);
   }
   if (blocks == 1) node_lo[0] = 0;
   progress.Begin(what);
@@ -106,7 +106,7 @@ FrSolution Iterate(const SuccessorTable& t, double gamma, const SolverOptions& o
     for (int b = 0; b < blocks; ++b) {
       const BlockReader read{F.data(), previous.data(), node_lo[b], node_lo[b + 1]};
       for (std::int64_t k = chunk[b]; k < chunk[b + 1]; ++k) {
-        const std::int64_t i = t.free_nodes[k];
+        const std::int64_t i = t.free_nodes()[k];
         const double v = value(read, i);
         change = std::max(change, std::abs(v - previous[i]));
         F[i] = v;
@@ -135,7 +135,7 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
     const std::vector<double> F0 = t.InitialValues();  // not kept: one array less at peak
     cs.ToColumns(F0.data(), F.data());
   }
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
   const int blocks =
       nf >= kGsBlocks * kMinNodesPerBlock && cs.columns() >= kGsBlocks ? kGsBlocks : 1;
   if (blocks > 1) previous.resize(cs.column_values());
@@ -155,7 +155,7 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
   Finish(gamma, start, progress, sum);
   next = {};
   previous = {};
-  s.F.resize(t.num_nodes + 2);
+  s.F.resize(t.num_nodes() + 2);
   cs.FromColumns(F.data(), s.F.data());
   s.F[t.goal_sink()] = 1.0;  // the sinks, as InitialValues has them
   s.F[t.violation_sink()] = -1.0;
@@ -192,12 +192,12 @@ FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const Solver
 FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
                           const std::vector<std::int32_t>& policy, const SolverOptions& opt,
                           Progress& progress) {
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(policy.size()) == t.num_nodes,
-                    Str("policy has ", policy.size(), " entries, expected ", t.num_nodes));
-  for (std::int64_t i : t.free_nodes)
-    FRDP_THROW_UNLESS(policy[i] >= 0 && policy[i] < t.num_actions,
-                      Str("policy action ", policy[i], " at node ", i, " is not in [0, ",
-                          t.num_actions, ")"));
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(policy.size()) == t.num_nodes(),
+                    Str("policy has ", policy.size(), " entries, expected ", t.num_nodes()));
+  for (std::int64_t i : t.free_nodes())
+    FRDP_THROW_UNLESS(
+        policy[i] >= 0 && policy[i] < t.num_actions(),
+        Str("policy action ", policy[i], " at node ", i, " is not in [0, ", t.num_actions(), ")"));
   const Semantics sem = opt.semantics;
   FrSolution s = Iterate(
       t, gamma, opt, progress, "FR operator " + ToString(opt.method),
@@ -208,40 +208,39 @@ FrSolution EvaluatePolicy(const SuccessorTable& t, double gamma,
         return ApplyFrOperator(t, gamma, policy, F, out, sem);
       });
   s.policy = policy;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i)
-    if (t.kind[i] != NodeKind::kFree) s.policy[i] = -1;
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i)
+    if (t.kind(i) != NodeKind::kFree) s.policy[i] = -1;
   return s;
 }
 
 void SolvePolicyLinearSystem(const SuccessorTable& t, double gamma,
                              const std::vector<std::int32_t>& policy, const std::vector<double>* b,
                              std::vector<double>& X) {
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(policy.size()) == t.num_nodes,
-                    Str("policy has ", policy.size(), " entries, expected ", t.num_nodes));
-  FRDP_ASSERT(static_cast<std::int64_t>(X.size()) == t.num_nodes + 2);
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-  std::vector<std::int64_t> pos(t.num_nodes, -1);
-  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes[k]] = k;
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(policy.size()) == t.num_nodes(),
+                    Str("policy has ", policy.size(), " entries, expected ", t.num_nodes()));
+  FRDP_ASSERT(static_cast<std::int64_t>(X.size()) == t.num_nodes() + 2);
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
+  std::vector<std::int64_t> pos(t.num_nodes(), -1);
+  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes()[k]] = k;
   // (I - γ P_π) X_free = b + γ Σ_{terminal targets} w X_terminal.
   std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(nf * (t.K + 1));
+  trip.reserve(nf * (t.stencil_size() + 1));
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
-  std::vector<std::int32_t> sidx(t.K);
-  std::vector<double> sw(t.K);
+  std::vector<std::int32_t> sidx(t.stencil_size());
+  std::vector<double> sw(t.stencil_size());
   for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes[k];
+    const std::int64_t i = t.free_nodes()[k];
     const int a = policy[i];
-    FRDP_THROW_UNLESS(a >= 0 && a < t.num_actions,
-                      Str("policy action ", a, " at node ", i, " is not in [0, ", t.num_actions,
-                          ")"));
+    FRDP_THROW_UNLESS(a >= 0 && a < t.num_actions(), Str("policy action ", a, " at node ", i,
+                                                         " is not in [0, ", t.num_actions(), ")"));
     trip.emplace_back(k, k, 1.0);
     if (b) rhs[k] = (*b)[i];
     t.PairStencil(i, a, sidx.data(), sw.data());
-    for (int j = 0; j < t.K; ++j) {
+    for (int j = 0; j < t.stencil_size(); ++j) {
       const double w = sw[j];
       if (w == 0) continue;
       const std::int32_t target = sidx[j];
-      if (target < t.num_nodes && pos[target] >= 0) {
+      if (target < t.num_nodes() && pos[target] >= 0) {
         trip.emplace_back(k, pos[target], -gamma * w);
       } else {
         rhs[k] += gamma * w * X[target];
@@ -257,7 +256,7 @@ void SolvePolicyLinearSystem(const SuccessorTable& t, double gamma,
                     "direct policy evaluation: UMFPACK factorisation failed");
   const Eigen::VectorXd x = lu.solve(rhs);
   FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK solve failed");
-  for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes[k]] = x[k];
+  for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes()[k]] = x[k];
 }
 
 std::vector<double> EvaluatePolicyDirect(const SuccessorTable& t, double gamma,

@@ -26,7 +26,8 @@
 #include "common/progress.h"
 #include "dynamics/successors.h"
 #include "solve/column_sweep.h"
-#include "solve/operators.h"
+#include "solve/fr_operator.h"
+#include "solve/risky_bellman.h"
 
 namespace frdp {
 
@@ -40,10 +41,10 @@ struct EnumNames<Method> {
       {Method::kGaussSeidel, "gs"}};
 };
 
-// How D* sweeps are computed. Scalar: node by node in node order (operators.h). Columns:
-// the vectorised column sweep on translation-invariant tables (column_sweep.h), whose
-// Gauss–Seidel orders the updates by sub-node column. Auto: columns where it applies.
-// Policy evaluation (D^π) always uses the scalar path.
+// How D* sweeps are computed. Scalar: node by node in node order (solve/q_value.h,
+// solve/risky_bellman.h). Columns: the vectorised column sweep on translation-invariant tables
+// (column_sweep.h), whose Gauss–Seidel orders the updates by sub-node column. Auto: columns where
+// it applies. Policy evaluation (D^π) always uses the scalar path.
 enum class SweepKernel { kAuto, kScalar, kColumns };
 template <>
 struct EnumNames<SweepKernel> {

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "dynamics/successors.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 #include "solve/solver.h"
 
 namespace frdp {
@@ -75,7 +75,7 @@ template <typename Update>
 double GaussSeidelOnFreeNodes(const SuccessorTable& t, std::vector<double>& X,
                               const Update& update) {
   double change = 0;
-  for (std::int64_t i : t.free_nodes) {
+  for (std::int64_t i : t.free_nodes()) {
     const double v = update(X.data(), i);
     change = std::max(change, std::abs(v - X[i]));
     X[i] = v;

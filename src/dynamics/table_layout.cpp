@@ -1,0 +1,95 @@
+#include "dynamics/table_layout.h"
+
+#include <algorithm>
+
+#include "common/error.h"
+
+namespace frdp {
+
+namespace {
+
+// The model's drift-free axes on this grid, sorted.
+std::vector<int> DriftFreeAxes(const ContinuousModel& model, const Grid& grid) {
+  std::vector<int> d = model.drift_free_axes();
+  std::sort(d.begin(), d.end());
+  d.erase(std::unique(d.begin(), d.end()), d.end());
+  for (int k : d) FRDP_ASSERT(k >= 0 && k < grid.dim());
+  return d;
+}
+
+void CheckGridMatchesModel(const ContinuousModel& model, const Grid& grid) {
+  const auto state = model.state();
+  FRDP_THROW_UNLESS(grid.dim() == static_cast<int>(state.size()),
+                    Str("grid '", grid.name(), "' has ", grid.dim(), " axes but model '",
+                        model.name(), "' has ", state.size(), " states"));
+  for (int d = 0; d < grid.dim(); ++d) {
+    FRDP_THROW_UNLESS(grid.axis(d).name == state[d].name,
+                      Str("grid '", grid.name(), "' axis ", d, " is '", grid.axis(d).name,
+                          "' but model '", model.name(), "' expects '", state[d].name, "'"));
+  }
+}
+
+}  // namespace
+
+bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid) {
+  return !DriftFreeAxes(model, grid).empty();
+}
+
+TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
+                            const SuccessorOptions& options) {
+  CheckGridMatchesModel(model, grid);
+  FRDP_THROW_UNLESS(model.num_actions() >= 1, Str("model '", model.name(), "' has no actions"));
+  TableLayout l;
+  l.num_nodes = grid.size();
+  l.num_actions = model.num_actions();
+  l.K = grid.stencil_size();
+  l.rewards = options.rewards;
+  l.drift_free_axes = DriftFreeAxes(model, grid);
+  FRDP_THROW_UNLESS(options.storage != TableStorage::kInvariant || !l.drift_free_axes.empty(),
+                    Str("model '", model.name(), "' on grid '", grid.name(),
+                        "' does not admit invariant storage (it has no drift-free axes); use "
+                        "--table explicit or auto"));
+  l.storage = options.storage != TableStorage::kExplicit && !l.drift_free_axes.empty()
+                  ? TableStorage::kInvariant
+                  : TableStorage::kExplicit;
+  l.sub_size = 1;
+  for (int d = 0; d < grid.dim(); ++d) {
+    if (std::binary_search(l.drift_free_axes.begin(), l.drift_free_axes.end(), d)) continue;
+    l.sub_node_axes.push_back(d);
+    l.sub_size *= grid.axis(d).n;
+  }
+  if (!l.invariant()) return l;
+  const std::vector<int>& other = l.sub_node_axes;
+  bool contiguous = true;
+  for (size_t k = 1; k < other.size(); ++k) contiguous &= other[k] == other[k - 1] + 1;
+  l.sub_div = other.empty() ? 1 : contiguous ? grid.stride(other.back()) : 0;
+  if (l.sub_div == 0) {
+    std::int64_t ss = 1;
+    for (int k = static_cast<int>(other.size()) - 1; k >= 0; --k) {
+      l.sub_axes.insert(l.sub_axes.begin(), {grid.stride(other[k]), grid.axis(other[k]).n, ss});
+      ss *= grid.axis(other[k]).n;
+    }
+  }
+  for (int d : l.drift_free_axes)
+    if (grid.axis(d).periodic) l.wrap_axes.push_back({grid.stride(d), grid.axis(d).n});
+  return l;
+}
+
+double EstimateTableBytes(const TableLayout& l) {
+  const double n = static_cast<double>(l.num_nodes);
+  const double pairs = n * l.num_actions;
+  const double entry = l.K * (4.0 + 8.0);  // int32 index, float64 weight
+  const double wrap = l.K * 4.0 * static_cast<double>(l.wrap_axes.size());  // int32 steps
+  const double table = l.invariant()
+                           ? pairs * 1.0 + double(l.sub_size) * l.num_actions * (entry + wrap)
+                           : pairs * entry;
+  const double reward = l.rewards ? pairs * 8.0 : 0.0;
+  return table + reward + n * (1 + 8);  // node kinds, free-node list
+}
+
+std::string DescribeTableRequest(const Grid& grid, const TableLayout& l) {
+  return Str("grid '", grid.name(), "' (", grid.size(), " nodes x ", l.num_actions, " actions, ",
+             l.invariant() ? "invariant" : "explicit", " table)");
+}
+
+}  // namespace frdp

@@ -1,0 +1,94 @@
+// How a successor table is stored (SPEC §2), decided once per model, grid and options by
+// PlanTableLayout: BuildSuccessors allocates by it, EstimateTableBytes counts it, and the
+// solver plans on it (solve/memory_estimate.h, solve/column_sweep.h).
+//
+// Two storages. Explicit: every (node, action) pair keeps its absolute stencil. Translation
+// invariant, for models with drift-free axes (the dynamics do not depend on them): the
+// successor offset, and on a uniform grid the stencil's node offsets and weights, depend
+// only on the sub-node s of a node i (its coordinates on the other axes, in C order over
+// those axes) and the action, so the table keeps one relative stencil per (s, a) and one
+// class byte per pair. The sub-node is found from i in one of three ways (sub_div):
+//   sub_div = 1   the drift-free axes lead: s = i % sub_size;
+//   sub_div > 1   the other axes are one contiguous block ending at an axis of stride
+//                 sub_div: s = (i / sub_div) % sub_size;
+//   sub_div = 0   scattered: s from sub_axes.
+// A periodic drift-free axis (a wrap axis) lets a stencil cross its seam, where the relative
+// offset is not the neighbour's index; those pairs are marked and read with the crossing
+// entries one period back (SuccessorTable::WrappedIndices).
+//
+//   TableLayout l = PlanTableLayout(model, grid, options);
+//   if (l.invariant()) ...;               // l.sub_size stencils per action
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/enum_names.h"
+#include "dynamics/integrator.h"
+#include "grid/grid.h"
+#include "model/model.h"
+
+namespace frdp {
+
+enum class TableStorage { kAuto, kExplicit, kInvariant };
+template <>
+struct EnumNames<TableStorage> {
+  static constexpr std::string_view kWhat = "table storage";
+  static constexpr EnumName<TableStorage> kTable[] = {{TableStorage::kAuto, "auto"},
+                                                      {TableStorage::kExplicit, "explicit"},
+                                                      {TableStorage::kInvariant, "invariant"}};
+};
+
+struct SuccessorOptions {
+  IntegratorOptions integrator;
+  std::uint64_t memory_limit = 0;              // bytes; 0 = MemAvailable
+  TableStorage storage = TableStorage::kAuto;  // auto: invariant where the model allows it
+  bool rewards = true;  // store r(x, u) per pair (FRPI needs it, F* does not)
+};
+
+struct TableLayout {
+  std::int64_t num_nodes = 0;
+  int num_actions = 0;
+  int K = 0;  // stencil entries per (node, action)
+  bool rewards = true;
+  TableStorage storage = TableStorage::kExplicit;  // kExplicit or kInvariant
+
+  // Invariant storage only.
+  struct SubAxis {
+    std::int64_t stride;      // grid stride of the axis
+    std::int64_t n;           // nodes on it
+    std::int64_t sub_stride;  // stride in the sub-node index
+  };
+  struct WrapAxis {
+    std::int64_t stride;  // grid stride of the periodic drift-free axis
+    std::int32_t n;       // nodes on it
+  };
+  std::vector<int> drift_free_axes;  // sorted
+  std::vector<int> sub_node_axes;    // the other axes, sorted
+  std::int64_t sub_size = 0;         // sub-nodes: nodes per drift-free position
+  std::int64_t sub_div = 1;          // how a node's sub-node is found, see above
+  std::vector<SubAxis> sub_axes;     // sub_div = 0: the sub-node axes
+  std::vector<WrapAxis> wrap_axes;   // the periodic drift-free axes
+
+  bool invariant() const { return storage == TableStorage::kInvariant; }
+  std::int64_t pairs() const { return num_nodes * num_actions; }
+};
+
+/// Whether a continuous model on this grid admits translation-invariant storage.
+bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid);
+
+/// The layout BuildSuccessors will use for this model, grid and options. Throws UserError if
+/// the grid's axes are not the model's, the model has no actions, or invariant storage is
+/// asked for where it does not apply.
+TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
+                            const SuccessorOptions& options);
+
+/// Bytes a table of this layout holds: stencils (int32 index, float64 weight per entry),
+/// class bytes and wrap steps (invariant), rewards, node kinds and the free-node list.
+double EstimateTableBytes(const TableLayout& layout);
+
+/// "grid 'NAME' (N nodes x A actions, invariant table)": what a memory refusal names.
+std::string DescribeTableRequest(const Grid& grid, const TableLayout& layout);
+
+}  // namespace frdp
