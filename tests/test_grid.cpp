@@ -3,6 +3,8 @@
 #include <cmath>
 #include <ostream>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "grid/grid.h"
@@ -123,6 +125,34 @@ TEST(Grid, BadAxesThrowNamingTheAxis) {
     FAIL() << "expected UserError";
   } catch (const UserError& e) {
     EXPECT_NE(std::string(e.what()).find("axis 'gap' needs n >= 2"), std::string::npos) << e.what();
+  }
+}
+
+// kMaxDim axes at most, and stencils of at most kMaxStencil nodes: 2^11 multilinear corners
+// are refused where 11 axes with simplex interpolation (12 nodes) are not.
+TEST(Grid, AxesAndStencilsBeyondTheLimitsAreRefused) {
+  auto axes = [](int n) {
+    std::vector<Axis> a;
+    for (int d = 0; d < n; ++d)
+      a.push_back({std::string(1, static_cast<char>('a' + d)), "", 0, 1, 2, false});
+    return a;
+  };
+  EXPECT_EQ(Grid(axes(10)).stencil_size(), kMaxStencil);
+  EXPECT_EQ(Grid(axes(11), Interpolation::kSimplex).stencil_size(), 12);
+  EXPECT_EQ(Grid(axes(kMaxDim), Interpolation::kSimplex).dim(), kMaxDim);
+  try {
+    Grid{axes(11)};
+    FAIL() << "expected UserError";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("use simplex interpolation"), std::string::npos)
+        << e.what();
+  }
+  try {
+    Grid(axes(kMaxDim + 1), Interpolation::kSimplex);
+    FAIL() << "expected UserError";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("a grid has at most 16 axes"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -24,14 +24,14 @@ struct ColumnKernelArgs {
   const std::int32_t* sure_col = nullptr;
   const std::int32_t* sure_row = nullptr;
   // Trailing periodic axis (period P > 0): per entry, its step along that axis in [0, P]
-  // (sure_step in sure_col's order). A row r of class 3 (kPairWraps) reads entry k at row
+  // (sure_step in sure_col's order). A row r of class PairClass::kWraps reads entry k at row
   // r + row_k - P when r % P + step_k >= P (it crosses the seam), else at r + row_k.
   std::int64_t period = 0;
   const std::int32_t* step = nullptr;
   const std::int32_t* sure_step = nullptr;
   // Per (s, a): rows whose pair does not use the plain stencil, as runs [run_begin, run_end)
-  // of class run_cls (1 goal sink, 2 violation sink, 3 wrapped stencil), CSR by run_ptr
-  // (S · num_actions + 1 entries).
+  // of class run_cls (the PairClass value: 1 goal sink, 2 violation sink, 3 wrapped stencil), CSR
+  // by run_ptr (S · num_actions + 1 entries).
   const std::int32_t* run_ptr = nullptr;
   const std::int32_t* run_begin = nullptr;
   const std::int32_t* run_end = nullptr;

@@ -6,6 +6,7 @@
 // keep one copy of it for every caller).
 #include <cstdint>
 
+#include "grid/limits.h"
 #include "solve/column_kernel.h"
 
 namespace {
@@ -106,8 +107,6 @@ inline void Segment(double* acc, const double* const* c, const double* w, int Kr
   }
 }
 
-constexpr int kMaxK = 1024;  // Grid's largest stencil (2^10 corners)
-
 // Rows per chunk: all actions of one column are applied to a chunk of rows before the next
 // chunk, so that the chunk's source columns (about 2 KB each, a dozen of them) stay in L1
 // across the actions instead of streaming from L2 once per action. Each chunk is written
@@ -119,7 +118,7 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
               const double* prev, int64_t blk_lo, int64_t blk_hi, double* out_col, double* acc) {
   const int64_t R = p.rows;
   const int Kr = p.K;
-  const double* c[kMaxK];
+  const double* c[frdp::kMaxStencil];
   const double* old = cur + s * p.stride;
   double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   const int64_t chunks = (R + kRowChunk - 1) / kRowChunk;

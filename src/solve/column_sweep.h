@@ -8,10 +8,11 @@
 // (quad-track's phase). ColumnSweep keeps the values transposed ("columns":
 // Ft[s · rows + r]), so that for one (s, a) the Q of all r is a few shifted contiguous
 // arrays combined with fixed weights — straight-line SIMD. Pairs whose successor is a sink
-// (PairClass kGoal or kViolation), and those whose stencil crosses the periodic seam (kWraps, read
-// with the crossing entries one period back), are run-length encoded per (s, a) over r,
-// and terminal nodes per column. The result is the same operator up to floating-point
-// rounding (summation order, FMA contraction), so the same fixed point and certificate.
+// (PairClass kGoal or kViolation), and those whose stencil crosses the periodic seam
+// (kWraps, read with the crossing entries one period back), are run-length encoded per
+// (s, a) over r, and terminal nodes per column. The result is the same operator up to
+// floating-point rounding (summation order, FMA contraction), so the same fixed point and
+// certificate.
 //
 // The kernel is compiled for SSE2 (generic), AVX2+FMA (x86-64-v3) and AVX-512
 // (x86-64-v4); the best one the CPU supports is chosen at run time (SimdLevel::kAuto), or
