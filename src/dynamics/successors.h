@@ -30,7 +30,7 @@ enum class NodeKind : std::uint8_t { kFree = 0, kGoal = 1, kViolation = 2 };
 
 /// How a pair's successor is stored. Explicit tables store every pair as kStencil (a sink is
 /// then an entry of weight 1 naming it); invariant tables classify each pair at its exact
-/// successor. The values are fixed: the column sweep's plan stores them as bytes.
+/// successor. Stored as one byte per pair; the values are part of the interface.
 enum class PairClass : std::uint8_t {
   kStencil = 0,    // K entries: node (or sink) base + idx[k] with weight w[k]
   kGoal = 1,       // the goal sink
