@@ -67,13 +67,13 @@ std::vector<std::int32_t> ReadPolicy(const std::string& path, const Grid& grid,
       d == "i1" || d == "i2" || d == "i4" || d == "i8" || d == "u1" || d == "u2" || d == "u4",
       Str("policy ", path, " has dtype '", a.descr,
           "', expected an integer array of action indices (e.g. int32)"));
-  std::vector<std::int32_t> p(t.num_nodes, 0);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    if (t.kind[i] != NodeKind::kFree) continue;
+  std::vector<std::int32_t> p(t.num_nodes(), 0);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
+    if (t.kind(i) != NodeKind::kFree) continue;
     const double v = a.data[i];
-    FRDP_THROW_UNLESS(v >= 0 && v < t.num_actions,
+    FRDP_THROW_UNLESS(v >= 0 && v < t.num_actions(),
                       Str("policy ", path, " has action ", v, " at node ", i,
-                          " (a free node); expected 0 .. ", t.num_actions - 1));
+                          " (a free node); expected 0 .. ", t.num_actions() - 1));
     p[i] = static_cast<std::int32_t>(v);
   }
   return p;
@@ -81,15 +81,15 @@ std::vector<std::int32_t> ReadPolicy(const std::string& path, const Grid& grid,
 
 // h(x) = max_i h_i(x) at every node (tabular: +1 on holes, -1 elsewhere).
 std::vector<double> ConstraintAtNodes(const Problem& p, const SuccessorTable& t) {
-  std::vector<double> h(t.num_nodes);
+  std::vector<double> h(t.num_nodes());
   if (p.tabular()) {
-    for (std::int64_t i = 0; i < t.num_nodes; ++i) h[i] = p.tabular()->Violates(i) ? 1.0 : -1.0;
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i) h[i] = p.tabular()->Violates(i) ? 1.0 : -1.0;
     return h;
   }
   const ContinuousModel& m = *p.continuous();
   std::vector<double> x(p.grid.dim()), hi(m.num_constraints());
   const std::unique_ptr<ModelWorkspace> ws = m.NewWorkspace();
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
     p.grid.Point(i, x.data());
     m.Constraints(x.data(), hi.data(), ws.get());
     h[i] = *std::max_element(hi.begin(), hi.end());
@@ -122,7 +122,7 @@ SweepsToRegion CountSweepsToRegion(const Problem& p, const FrpiReport& r,
   s.fpi_first_within = fpi_track.first_within;
   s.fpi_final_feasible = fpi_track.final_size;
   const int k = r.options.evaluation_sweeps;
-  s.table_row = Str("| ", p.model->name(), " | ", p.grid.name(), " | ", t.num_nodes, " | ",
+  s.table_row = Str("| ", p.model->name(), " | ", p.grid.name(), " | ", t.num_nodes(), " | ",
                     ToString(p.solver.method), " | ", k > 0 ? Str("≤ ", k, " sweeps") : "full",
                     " | ", s.frpi_sweeps, " | ", s.frpi_first_within, " | ", r.frpi.total_sweeps,
                     " (", r.frpi.trace.size(), " it.) | ", s.fpi_sweeps, " | ", s.fpi_first_within,
@@ -138,9 +138,9 @@ EvaluatedPolicy EvaluateUserPolicy(const FrpiReport& r, const std::string& path,
   e.path = path;
   e.evaluation = EvaluatePolicyFrAndValue(t, gamma, policy, r.options);
   e.policy = policy;
-  for (std::int64_t i = 0; i < t.num_nodes; ++i)
-    if (t.kind[i] != NodeKind::kFree) e.policy[i] = -1;
-  e.labels = Labels(e.evaluation.F, t.num_nodes, e.evaluation.f_eval.bound);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i)
+    if (t.kind(i) != NodeKind::kFree) e.policy[i] = -1;
+  e.labels = Labels(e.evaluation.F, t.num_nodes(), e.evaluation.f_eval.bound);
   e.fr_vs_maximum_fr = CompareSets(FrMask(e.labels), r.star_fr);
   e.v_initial = MeanOver(e.evaluation.V, r.options.initial_states);
   return e;
@@ -149,7 +149,7 @@ EvaluatedPolicy EvaluateUserPolicy(const FrpiReport& r, const std::string& path,
 // FRPI's result against F*, eq. 8's V* and π_8 (Theorem 5.6's claims).
 void CompareWithEq8(const Problem& p, FrpiReport& r) {
   const SuccessorTable& t = r.table;
-  const std::int64_t n = t.num_nodes;
+  const std::int64_t n = t.num_nodes();
   const double gamma = p.model->gamma();
   const double bF_star = r.star.summary.bound;
   const FrpiOptions& opt = r.options;
@@ -172,7 +172,7 @@ void CompareWithEq8(const Problem& p, FrpiReport& r) {
   r.pi8_evaluation = EvaluatePolicyFrAndValue(t, gamma, Evaluable(r.pi8), opt);
   const std::vector<bool> fr8 =
       FrMask(Labels(r.pi8_evaluation.F, n, r.pi8_evaluation.f_eval.bound));
-  for (std::int64_t i : t.free_nodes) r.pi8_policy_differences += r.frpi.policy[i] != r.pi8[i];
+  for (std::int64_t i : t.free_nodes()) r.pi8_policy_differences += r.frpi.policy[i] != r.pi8[i];
   r.pi8_vs_maximum_fr = CompareSets(fr8, r.star_fr);
   r.frpi_vs_pi8 = CompareSets(r.fr, fr8);
 }
@@ -180,7 +180,7 @@ void CompareWithEq8(const Problem& p, FrpiReport& r) {
 // The baselines' certificates on the same table, and their regions against F*'s.
 std::vector<bool> RunBaselines(const Problem& p, const FrpiRequest& req, FrpiReport& r) {
   const SuccessorTable& t = r.table;
-  const std::int64_t n = t.num_nodes;
+  const std::int64_t n = t.num_nodes();
   const double gamma = p.model->gamma();
   r.G = SolveConstraintDecay(t, gamma, p.solver, nullptr);
   r.Vh = SolveDiscountedHj(t, gamma, ConstraintAtNodes(p, t), p.solver);
@@ -219,9 +219,9 @@ FrpiReport RunFrpiAnalysis(const Problem& p, const FrpiRequest& req, Progress& p
 
   r.table = BuildTable(p, progress);
   const SuccessorTable& t = r.table;
-  const std::int64_t n = t.num_nodes;
+  const std::int64_t n = t.num_nodes();
   const double gamma = p.model->gamma();
-  r.initial_action = req.initial_action.value_or(t.num_actions / 2);
+  r.initial_action = req.initial_action.value_or(t.num_actions() / 2);
   std::vector<std::int32_t> user_policy;
   if (!req.evaluate.empty()) user_policy = ReadPolicy(req.evaluate, p.grid, t);
   if (req.initial_action) opt.initial_policy.assign(n, *req.initial_action);
@@ -237,7 +237,7 @@ FrpiReport RunFrpiAnalysis(const Problem& p, const FrpiRequest& req, Progress& p
   if (p.tabular()) init = p.tabular()->initial_states();
   const bool model_start = !init.empty();
   if (!model_start)
-    for (std::int64_t i : t.free_nodes)
+    for (std::int64_t i : t.free_nodes())
       if (r.star_fr[i]) init.push_back(i);
   opt.initial_states = init;
   r.initial_definition = model_start
@@ -419,7 +419,7 @@ void DescribeBaselines(const Problem& p, const FrpiReport& r, nlohmann::json& j)
 
 std::string WriteFrpiRun(const Problem& p, const FrpiReport& r) {
   const SuccessorTable& t = r.table;
-  const std::int64_t n = t.num_nodes;
+  const std::int64_t n = t.num_nodes();
   const double cell = p.tabular() ? 1.0 : p.grid.cell_volume();
   const auto levels = p.model->default_levels();
   const auto shape = NodeShape(p.grid);
@@ -442,7 +442,7 @@ std::string WriteFrpiRun(const Problem& p, const FrpiReport& r) {
   RunDir dir(p.out);
   RunArrays arrays(dir);
   arrays.Write("F_star", shape, r.star.F, "F* by risky Bellman iteration (eq. 9)");
-  nlohmann::json timings = {{"successors_s", t.seconds}};
+  nlohmann::json timings = {{"successors_s", t.stats().seconds}};
   if (r.evaluated) {
     const EvaluatedPolicy& e = *r.evaluated;
     DescribeEvaluation(e, shape, sets(e.evaluation.F, e.evaluation.f_eval.bound), arrays, j);

@@ -27,7 +27,7 @@ LearnReport RunLearnAnalysis(const Problem& p, const LearnOptions& o) {
   r.table = BuildTable(p, quiet);
   const SuccessorTable& t = r.table;
   r.result = Learn(*m, o);
-  const std::int64_t S = t.num_nodes;
+  const std::int64_t S = t.num_nodes();
   // The exact F of the learned greedy policy: what its region really is.
   std::vector<std::int32_t> pol = r.result.policy;
   for (auto& x : pol) x = std::max(x, 0);
@@ -40,7 +40,7 @@ LearnReport RunLearnAnalysis(const Problem& p, const LearnOptions& o) {
   r.policy_region.resize(S);
   for (std::int64_t i = 0; i < S; ++i) {
     r.policy_region[i] = static_cast<std::int8_t>(Classify(Fpi[i], 1e-12));
-    if (o.learner == Learner::kPenalty && t.kind[i] == NodeKind::kFree)
+    if (o.learner == Learner::kPenalty && t.kind(i) == NodeKind::kFree)
       r.region[i] = r.policy_region[i] == 1 ? 1 : -1;
   }
   std::vector<bool> learned(S), truth(S);
@@ -56,8 +56,8 @@ std::string WriteLearnRun(const Problem& p, const LearnReport& r) {
   const SuccessorTable& t = r.table;
   const LearnOptions& o = r.options;
   const LearnResult& res = r.result;
-  const std::int64_t S = t.num_nodes;
-  const int A = t.num_actions;
+  const std::int64_t S = t.num_nodes();
+  const int A = t.num_actions();
   const auto shape = NodeShape(p.grid);
   auto shape_a = shape;
   shape_a.push_back(A);

@@ -13,6 +13,7 @@
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
+#include "solve/memory_estimate.h"
 
 namespace fs = std::filesystem;
 
@@ -256,13 +257,14 @@ void SetThreads(std::optional<int> threads) {
 
 SuccessorTable BuildTable(const Problem& p, Progress& progress) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
-  bool invariant = false;
-  const double est = EstimateSolveBytes(*p.continuous(), p.grid, p.successors, &invariant);
+  const TableLayout layout = PlanTableLayout(*p.continuous(), p.grid, p.successors);
   if (progress.enabled())
     std::fprintf(stderr, "[frdp] %s on %s: %lld nodes x %d actions, %s table, memory estimate %s\n",
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
-                 invariant ? "invariant" : "explicit", FormatBytes(est).c_str());
+                 layout.invariant() ? "invariant" : "explicit",
+                 FormatBytes(EstimateSolveBytes(layout)).c_str());
+  RequireSolveMemory(p.grid, layout, p.successors.memory_limit);
   return BuildSuccessors(*p.continuous(), p.grid, p.successors, progress);
 }
 

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "io/npy.h"
 #include "io/run_dir.h"
+#include "solve/memory_estimate.h"
 
 namespace frdp::analysis {
 namespace {
@@ -58,7 +59,7 @@ SolveReport RunSolve(const ProblemArgs& args, const SolveRunOptions& options) {
 
   const FrSolution sol = SolveRiskyBellman(table, gamma, p.solver, progress);
   const RegionReport regions =
-      CountRegions(sol.F, table.num_nodes, sol.summary.bound, cell, levels);
+      CountRegions(sol.F, table.num_nodes(), sol.summary.bound, cell, levels);
 
   nlohmann::json j = DescribeRun(p, table);
   j["command"] = "solve";
@@ -86,18 +87,18 @@ SolveReport RunSolve(const ProblemArgs& args, const SolveRunOptions& options) {
     other.semantics = sure ? Semantics::kExpected : Semantics::kSure;
     const std::string suffix = sure ? "_expected" : "_sure";
     const FrSolution s2 = SolveRiskyBellman(table, gamma, other, progress);
-    const RegionReport r2 = CountRegions(s2.F, table.num_nodes, s2.summary.bound, cell, levels);
+    const RegionReport r2 = CountRegions(s2.F, table.num_nodes(), s2.summary.bound, cell, levels);
     j["semantics" + suffix] = {{"solver", DescribeSolve(other, s2.summary)}, {"sets", r2.ToJson()}};
     j["arrays"].update(WriteArrays(dir, p.grid, s2, r2, suffix));
     figure(s2, suffix);
   }
   j["figures"] = figures;
-  j["timings"] = {{"successors_s", table.seconds},
+  j["timings"] = {{"successors_s", table.stats().seconds},
                   {"solve_s", sol.summary.seconds},
                   {"total_s", SecondsSince(start)}};
   WriteResultJson(dir, j);
   dir.Commit();
-  return {p.model->name(), p.grid.name(), dir.final_path(), sol.summary, regions, table.num_nodes};
+  return {p.model->name(), p.grid.name(), dir.final_path(), sol.summary, regions, table.num_nodes()};
 }
 
 }  // namespace frdp::analysis

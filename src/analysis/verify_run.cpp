@@ -98,7 +98,7 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
                   {"interval_sweeps", opt.intervals.max_sweeps},
                   {"contraction_pairs", opt.contraction_pairs},
                   {"simulate", opt.simulate}};
-  j["timings"] = {{"successors_s", table.seconds}, {"total_s", r.seconds}};
+  j["timings"] = {{"successors_s", table.stats().seconds}, {"total_s", r.seconds}};
   return r;
 }
 

@@ -10,7 +10,7 @@
 
 #include "common/error.h"
 #include "dynamics/successors.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 #include "solve/solver.h"
 #include "solve/sweep_loop.h"
 
@@ -31,8 +31,8 @@ FrSolution SolveGreedyFixedPoint(const SuccessorTable& t, double gamma, std::vec
   s.summary = CertifiedFixedPoint(
       t, gamma, opt, X, [&](const double* Y, std::int64_t i) { return value(Y, i, nullptr); },
       observer);
-  s.policy.assign(t.num_nodes, -1);
-  for (std::int64_t i : t.free_nodes) {
+  s.policy.assign(t.num_nodes(), -1);
+  for (std::int64_t i : t.free_nodes()) {
     int a = 0;
     value(X.data(), i, &a);
     s.policy[i] = a;
@@ -44,7 +44,7 @@ FrSolution SolveGreedyFixedPoint(const SuccessorTable& t, double gamma, std::vec
 /// min_u E[X(x') | x, u] at free node i; `*best` (if given) receives the first minimiser.
 inline double MinExpectedQ(const SuccessorTable& t, const double* X, std::int64_t i, int* best) {
   double q = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < t.num_actions; ++a) {
+  for (int a = 0; a < t.num_actions(); ++a) {
     const double qa = QValue(t, X, i, a, Semantics::kExpected);
     if (qa < q) {
       q = qa;

@@ -17,9 +17,9 @@ FrSolution SolvePenaltyValue(const SuccessorTable& t, double gamma, double penal
       t, gamma, TerminalValues(t, goal_value, -penalty), options, nullptr,
       [&](const double* Vp, std::int64_t i, int* best) {
         double q = -std::numeric_limits<double>::infinity();
-        for (int a = 0; a < t.num_actions; ++a) {
+        for (int a = 0; a < t.num_actions(); ++a) {
           const double qa =
-              t.reward[i * t.num_actions + a] + gamma * QValue(t, Vp, i, a, Semantics::kExpected);
+              t.reward(i, a) + gamma * QValue(t, Vp, i, a, Semantics::kExpected);
           if (qa > q) {
             q = qa;
             if (best) *best = a;
@@ -31,9 +31,9 @@ FrSolution SolvePenaltyValue(const SuccessorTable& t, double gamma, double penal
 
 double DefaultPenalty(const SuccessorTable& t, double gamma) {
   double m = 0;
-  for (std::int64_t i : t.free_nodes)
-    for (int a = 0; a < t.num_actions; ++a)
-      m = std::max(m, std::abs(t.reward[i * t.num_actions + a]));
+  for (std::int64_t i : t.free_nodes())
+    for (int a = 0; a < t.num_actions(); ++a)
+      m = std::max(m, std::abs(t.reward(i, a)));
   return m > 0 ? m / (1 - gamma) : 1.0;
 }
 

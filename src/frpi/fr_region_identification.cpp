@@ -5,7 +5,7 @@
 #include <chrono>
 
 #include "common/error.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 
 namespace frdp {
 
@@ -19,8 +19,8 @@ PolicySystem FrSystem(const SuccessorTable& t, double gamma,
 }
 
 std::vector<double> PolicyReward(const SuccessorTable& t, const std::vector<std::int32_t>& policy) {
-  std::vector<double> r(t.num_nodes, 0.0);
-  for (std::int64_t i : t.free_nodes) r[i] = t.reward[i * t.num_actions + policy[i]];
+  std::vector<double> r(t.num_nodes(), 0.0);
+  for (std::int64_t i : t.free_nodes()) r[i] = t.reward(i, policy[i]);
   return r;
 }
 
@@ -35,24 +35,24 @@ void CheckSystem(const PolicySystem& sys) {
   const SuccessorTable& t = *sys.table;
   FRDP_THROW_UNLESS(sys.gamma > 0 && sys.gamma < 1,
                     Str("gamma must be in (0, 1), got ", sys.gamma));
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(sys.policy->size()) == t.num_nodes,
-                    Str("policy has ", sys.policy->size(), " entries, expected ", t.num_nodes));
-  for (std::int64_t i : t.free_nodes)
-    FRDP_THROW_UNLESS((*sys.policy)[i] >= 0 && (*sys.policy)[i] < t.num_actions,
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(sys.policy->size()) == t.num_nodes(),
+                    Str("policy has ", sys.policy->size(), " entries, expected ", t.num_nodes()));
+  for (std::int64_t i : t.free_nodes())
+    FRDP_THROW_UNLESS((*sys.policy)[i] >= 0 && (*sys.policy)[i] < t.num_actions(),
                       Str("policy action ", (*sys.policy)[i], " at node ", i, " is not in [0, ",
-                          t.num_actions, ")"));
+                          t.num_actions(), ")"));
 }
 
 // Terminal entries of a warm start are overwritten with the system's terminal values.
 void ResetTerminals(const PolicySystem& sys, std::vector<double>& X) {
   const SuccessorTable& t = *sys.table;
-  if (static_cast<std::int64_t>(X.size()) != t.num_nodes + 2) {
+  if (static_cast<std::int64_t>(X.size()) != t.num_nodes() + 2) {
     X = sys.TerminalValues();
     return;
   }
   const std::vector<double> term = sys.TerminalValues();
-  for (std::int64_t i = 0; i < t.num_nodes + 2; ++i)
-    if (i >= t.num_nodes || t.kind[i] != NodeKind::kFree) X[i] = term[i];
+  for (std::int64_t i = 0; i < t.num_nodes() + 2; ++i)
+    if (i >= t.num_nodes() || t.kind(i) != NodeKind::kFree) X[i] = term[i];
 }
 
 // (I - γ P_π) X_free = b + γ Σ_{terminal targets} w X_terminal on the free nodes, by one
@@ -61,24 +61,24 @@ void SolveLinearSystem(const PolicySystem& sys, std::vector<double>& X) {
   const SuccessorTable& t = *sys.table;
   const std::vector<std::int32_t>& policy = *sys.policy;
   const double gamma = sys.gamma;
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
-  std::vector<std::int64_t> pos(t.num_nodes, -1);
-  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes[k]] = k;
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
+  std::vector<std::int64_t> pos(t.num_nodes(), -1);
+  for (std::int64_t k = 0; k < nf; ++k) pos[t.free_nodes()[k]] = k;
   std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(nf * (t.K + 1));
+  trip.reserve(nf * (t.stencil_size() + 1));
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
-  std::vector<std::int32_t> sidx(t.K);
-  std::vector<double> sw(t.K);
+  std::vector<std::int32_t> sidx(t.stencil_size());
+  std::vector<double> sw(t.stencil_size());
   for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes[k];
+    const std::int64_t i = t.free_nodes()[k];
     trip.emplace_back(k, k, 1.0);
     if (sys.rhs) rhs[k] = (*sys.rhs)[i];
     t.PairStencil(i, policy[i], sidx.data(), sw.data());
-    for (int j = 0; j < t.K; ++j) {
+    for (int j = 0; j < t.stencil_size(); ++j) {
       const double w = sw[j];
       if (w == 0) continue;
       const std::int32_t target = sidx[j];
-      if (target < t.num_nodes && pos[target] >= 0) {
+      if (target < t.num_nodes() && pos[target] >= 0) {
         trip.emplace_back(k, pos[target], -gamma * w);
       } else {
         rhs[k] += gamma * w * X[target];
@@ -94,7 +94,7 @@ void SolveLinearSystem(const PolicySystem& sys, std::vector<double>& X) {
                     "direct policy evaluation: UMFPACK factorisation failed");
   const Eigen::VectorXd x = lu.solve(rhs);
   FRDP_THROW_UNLESS(lu.info() == Eigen::Success, "direct policy evaluation: UMFPACK solve failed");
-  for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes[k]] = x[k];
+  for (std::int64_t k = 0; k < nf; ++k) X[t.free_nodes()[k]] = x[k];
 }
 
 // The certified loop (solve/sweep_loop.h) on T X = b + γ Q_X(x, π(x)) from the warm start X,
@@ -132,7 +132,7 @@ SolveSummary EvaluatePolicy(const PolicySystem& sys, const EvaluationOptions& o,
   CheckSystem(sys);
   const SuccessorTable& t = *sys.table;
   const Semantics sem = o.solver.semantics;
-  const bool direct = o.UsesDirect(static_cast<std::int64_t>(t.free_nodes.size()));
+  const bool direct = o.UsesDirect(static_cast<std::int64_t>(t.free_nodes().size()));
   FRDP_THROW_UNLESS(sem == Semantics::kExpected || (!sys.rhs && !direct),
                     "policy evaluation of V and FRPI use expected semantics only (the sure "
                     "semantics is not a linear system); drop --semantics sure");

@@ -4,16 +4,16 @@
 #include <limits>
 #include <vector>
 
-#include "solve/operators.h"
+#include "solve/q_value.h"
 
 namespace frdp {
 
 GreedyChoice RegionWiseGreedy(const SuccessorTable& t, double gamma, const double* F,
                               const double* V, std::int64_t i, double zero_tol, double v_tie,
                               int current) {
-  const int A = t.num_actions;
+  const int A = t.num_actions();
   auto qv = [&](int a) {
-    return t.reward[i * A + a] + gamma * QValue(t, V, i, a, Semantics::kExpected);
+    return t.reward(i, a) + gamma * QValue(t, V, i, a, Semantics::kExpected);
   };
   // The F-ties tolerance: two estimates within zero_tol of the truth differ by ≤ 2 zero_tol.
   const double f_tie = 2 * zero_tol + 4 * std::numeric_limits<double>::epsilon();

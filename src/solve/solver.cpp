@@ -96,7 +96,7 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
     const std::vector<double> F0 = t.InitialValues();  // not kept: one array less at peak
     cs.ToColumns(F0.data(), F.data());
   }
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
   constexpr int kBlocks = BlockGaussSeidel::kBlocks;
   const int blocks =
       nf >= kBlocks * BlockGaussSeidel::kMinNodesPerBlock && cs.columns() >= kBlocks ? kBlocks : 1;
@@ -117,7 +117,7 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
   Finish(gamma, start, progress, sum);
   next = {};
   previous = {};
-  s.F.resize(t.num_nodes + 2);
+  s.F.resize(t.num_nodes() + 2);
   cs.FromColumns(F.data(), s.F.data());
   s.F[t.goal_sink()] = 1.0;  // the sinks, as InitialValues has them
   s.F[t.violation_sink()] = -1.0;

@@ -23,7 +23,7 @@
 
 #include "common/progress.h"
 #include "dynamics/successors.h"
-#include "solve/operators.h"
+#include "solve/q_value.h"
 #include "solve/solver.h"
 
 namespace frdp {
@@ -81,7 +81,7 @@ template <typename Update>
 double GaussSeidelOnFreeNodes(const SuccessorTable& t, std::vector<double>& X,
                               const Update& update) {
   double change = 0;
-  for (std::int64_t i : t.free_nodes) {
+  for (std::int64_t i : t.free_nodes()) {
     const double v = update(X.data(), i);
     change = std::max(change, std::abs(v - X[i]));
     X[i] = v;
@@ -124,10 +124,10 @@ SolveSummary CertifiedFixedPoint(const SuccessorTable& t, double gamma, const So
 /// num_nodes + 2 values: `goal` on goal nodes and the goal sink, `violation` on violating
 /// nodes and the violation sink, 0 on free nodes.
 inline std::vector<double> TerminalValues(const SuccessorTable& t, double goal, double violation) {
-  std::vector<double> X(t.num_nodes + 2, 0.0);
-  for (std::int64_t i = 0; i < t.num_nodes; ++i) {
-    if (t.kind[i] == NodeKind::kGoal) X[i] = goal;
-    if (t.kind[i] == NodeKind::kViolation) X[i] = violation;
+  std::vector<double> X(t.num_nodes() + 2, 0.0);
+  for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
+    if (t.kind(i) == NodeKind::kGoal) X[i] = goal;
+    if (t.kind(i) == NodeKind::kViolation) X[i] = violation;
   }
   X[t.goal_sink()] = goal;
   X[t.violation_sink()] = violation;
@@ -146,14 +146,14 @@ class BlockGaussSeidel {
   static constexpr std::int64_t kMinNodesPerBlock = 1024;
 
   explicit BlockGaussSeidel(const SuccessorTable& t, bool parallel = true) : t_(t) {
-    const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes.size());
+    const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
     blocks_ = parallel && nf >= kBlocks * kMinNodesPerBlock ? kBlocks : 1;
     // Chunk b of the free-node list covers nodes [node_lo_[b], node_lo_[b+1]).
     chunk_.resize(blocks_ + 1);
     node_lo_.resize(blocks_ + 1);
     for (int b = 0; b <= blocks_; ++b) {
       chunk_[b] = nf * b / blocks_;
-      node_lo_[b] = b == blocks_ ? t.num_nodes + 2 : (nf ? t.free_nodes[chunk_[b]] : 0);
+      node_lo_[b] = b == blocks_ ? t.num_nodes() + 2 : (nf ? t.free_nodes()[chunk_[b]] : 0);
     }
     if (blocks_ == 1) node_lo_[0] = 0;
   }
@@ -168,7 +168,7 @@ class BlockGaussSeidel {
     if (blocks_ == 1) {  // in place; the same arithmetic as the snapshot version
       const double* X = F.data();
       const auto read = [X](std::int32_t j) { return X[j]; };
-      for (std::int64_t i : t.free_nodes) {
+      for (std::int64_t i : t.free_nodes()) {
         const double v = value(read, i);
         change = std::max(change, std::abs(v - F[i]));
         F[i] = v;
@@ -180,7 +180,7 @@ class BlockGaussSeidel {
     for (int b = 0; b < blocks_; ++b) {
       const Reader read{F.data(), previous_.data(), node_lo_[b], node_lo_[b + 1]};
       for (std::int64_t k = chunk_[b]; k < chunk_[b + 1]; ++k) {
-        const std::int64_t i = t.free_nodes[k];
+        const std::int64_t i = t.free_nodes()[k];
         const double v = value(read, i);
         change = std::max(change, std::abs(v - previous_[i]));
         F[i] = v;
