@@ -1,0 +1,260 @@
+// Successor tables against mathematics: ACC stencils reproduce the closed-form flow, the
+// translation-invariant storage re-encodes the explicit table exactly, quad-track's
+// wrapped phase and its memory estimate, and out-of-box successors counted per face.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <queue>
+#include <random>
+
+#include "common/error.h"
+#include "dynamics/successors.h"
+#include "frpi/fr_region_identification.h"
+#include "model/grid_spec.h"
+#include "model/registry.h"
+#include "models/file_model.h"
+#include "regions/regions.h"
+#include "solve/column_sweep.h"
+#include "solve/memory_estimate.h"
+#include "solve/solver.h"
+#include "solve/sweep_loop.h"
+#include "solver_cases.h"
+
+namespace frdp {
+namespace {
+
+using namespace solver_cases;
+
+TEST(Successors, AccStencilsReproduceTheClosedFormFlow) {
+  // Multilinear weights reproduce affine functions, so Σ_k w_k x_k = x' exactly; with the
+  // drift-free shift and ERKStep at rtol 1e-10 the successor matches the closed form
+  // Δs' = Δs + Δv dt - u dt²/2, Δv' = Δv - u dt to ~1e-10.
+  const auto model = Make("acc");
+  const Grid g = LoadGrid("acc-coarse", *model);
+  const SuccessorTable t = TableOf(*model, &g);
+  double x[2], node[2];
+  std::vector<std::int32_t> sidx(t.stencil_size());
+  std::vector<double> sw(t.stencil_size());
+  std::int64_t interpolated = 0;
+  double worst = 0;
+  for (std::int64_t i : t.free_nodes()) {
+    g.Point(i, x);
+    for (int a = 0; a < t.num_actions(); ++a) {
+      const double u = model->actions()[a][0];
+      const double s1 = x[0] + x[1] * 0.1 - u * 0.005, v1 = x[1] - u * 0.1;
+      t.PairStencil(i, a, sidx.data(), sw.data());
+      if (sidx[0] >= t.num_nodes() && sw[0] == 1.0) continue;  // sink
+      double ps = 0, pv = 0;
+      for (int k = 0; k < t.stencil_size(); ++k) {
+        g.Point(sidx[k], node);
+        ps += sw[k] * node[0];
+        pv += sw[k] * node[1];
+      }
+      worst = std::max({worst, std::abs(ps - s1), std::abs(pv - v1)});
+      ++interpolated;
+    }
+  }
+  EXPECT_GT(interpolated, 100000);
+  EXPECT_LE(worst, 1e-9);
+}
+
+// The absolute stencil as (node, weight) sorted by node, entries of one node summed.
+std::vector<std::pair<std::int32_t, double>> StencilOf(const SuccessorTable& t, std::int64_t i,
+                                                       int a) {
+  std::vector<std::int32_t> idx(t.stencil_size());
+  std::vector<double> w(t.stencil_size());
+  t.PairStencil(i, a, idx.data(), w.data());
+  std::vector<std::pair<std::int32_t, double>> e;
+  for (int k = 0; k < t.stencil_size(); ++k) e.emplace_back(idx[k], w[k]);
+  std::sort(e.begin(), e.end());
+  std::vector<std::pair<std::int32_t, double>> merged;
+  for (const auto& [j, wj] : e) {
+    if (!merged.empty() && merged.back().first == j) {
+      merged.back().second += wj;
+    } else {
+      merged.emplace_back(j, wj);
+    }
+  }
+  return merged;
+}
+
+// The translation-invariant storage is an exact re-encoding of the explicit table: for every
+// pair the same class and the same absolute stencil (node by node, up to the snapping of
+// fractions < 1e-10), hence the same Q on a random F, the same F* and the same F^π by the
+// direct solve. Drift-free axes
+// leading (ACC, hover), leading plus a trailing periodic phase (quad-track), and scattered
+// around a periodic one (a file model), where stencils wrap across the seam.
+class InvariantStorage : public ::testing::TestWithParam<StorageCase> {};
+
+TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) {
+  const auto model = GetParam().model();
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = GetParam().grid(*model);
+  ASSERT_TRUE(InvariantStorageApplies(c, g));
+  Progress quiet(false);
+  SuccessorOptions o;
+  o.storage = TableStorage::kExplicit;
+  const SuccessorTable te = BuildSuccessors(c, g, o, quiet);
+  o.storage = TableStorage::kInvariant;
+  const SuccessorTable ti = BuildSuccessors(c, g, o, quiet);
+  ASSERT_TRUE(ti.invariant());
+  EXPECT_EQ(ti.stats().invariant_fallbacks, 0);
+  EXPECT_EQ(ti.stats().pairs_to_goal, te.stats().pairs_to_goal);
+  EXPECT_EQ(ti.stats().pairs_to_violation, te.stats().pairs_to_violation);
+  EXPECT_EQ(ti.stats().out_of_box_face, te.stats().out_of_box_face);
+  if (GetParam().wraps) {
+    EXPECT_GT(ti.stats().pairs_wrapping, 0);
+  } else {
+    EXPECT_EQ(ti.stats().pairs_wrapping, 0);
+  }
+  // Snapping moves a fraction by < 1e-10, so a weight by < 2e-10.
+  const double tol = 2e-10 + 1e-12;
+  double worst_w = 0;
+  std::int64_t mismatched = 0;
+  for (std::int64_t i : te.free_nodes()) {
+    for (int a = 0; a < te.num_actions(); ++a) {
+      const auto ex = StencilOf(te, i, a), in = StencilOf(ti, i, a);
+      // Walk both sorted stencils; a node missing from one has weight 0 there.
+      for (size_t p = 0, q = 0; p < ex.size() || q < in.size();) {
+        const bool take_e = q == in.size() || (p < ex.size() && ex[p].first <= in[q].first);
+        const bool take_i = p == ex.size() || (q < in.size() && in[q].first <= ex[p].first);
+        const std::int32_t j = take_e ? ex[p].first : in[q].first;
+        const double we = take_e ? ex[p++].second : 0.0, wi = take_i ? in[q++].second : 0.0;
+        const double d = std::abs(we - wi);
+        worst_w = std::max(worst_w, d);
+        if (d > tol && ++mismatched <= 5)
+          ADD_FAILURE() << "node " << i << " action " << a << ": index " << j << " weight " << we
+                        << " explicit vs " << wi;
+      }
+    }
+  }
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_LE(worst_w, tol);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> F = te.InitialValues();
+  for (std::int64_t i : te.free_nodes()) F[i] = u(rng);
+  // Expected semantics: the same weights up to rounding. (Sure semantics takes the minimum
+  // over the entries of positive weight, and the explicit table keeps weights of ~1e-14
+  // that are rounding noise where the invariant one snaps a fraction of < 1e-10 to 0; the
+  // two supports then differ, so it is compared on the solution below only.)
+  double worst = 0;
+  for (std::int64_t i : te.free_nodes())
+    for (int a = 0; a < te.num_actions(); ++a)
+      worst = std::max(worst, std::abs(QValue(te, F.data(), i, a, Semantics::kExpected) -
+                                       QValue(ti, F.data(), i, a, Semantics::kExpected)));
+  // Snapping moves a weight by at most 1e-10 per entry, |F| <= 1.
+  EXPECT_LE(worst, ti.stencil_size() * 2e-10 + 1e-12);
+  const FrSolution se = Solve(te, model->gamma()), si = Solve(ti, model->gamma());
+  for (std::int64_t i = 0; i < te.num_nodes(); ++i)
+    ASSERT_NEAR(se.F[i], si.F[i], se.summary.bound + si.summary.bound + 1e-12);
+  // The direct sparse solve of F^π (built from PairStencil) agrees too: Q differs by at most
+  // the bound above per step, so F^π by that over 1 - γ.
+  const std::vector<double> de = DirectFr(te, model->gamma(), se.policy);
+  const std::vector<double> di = DirectFr(ti, model->gamma(), se.policy);
+  for (std::int64_t i = 0; i < te.num_nodes(); ++i)
+    ASSERT_NEAR(de[i], di[i], (ti.stencil_size() * 2e-10 + 1e-12) / (1 - model->gamma())) << i;
+}
+
+INSTANTIATE_TEST_SUITE_P(Successors, InvariantStorage, ::testing::ValuesIn(StorageCases()),
+                         [](const auto& info) { return info.param.label; });
+
+TEST(Successors, InvariantStorageIsRefusedWithoutDriftFreeAxes) {
+  const auto file = models::ReadModelFile(WriteScatteredModel("drift_free = []\n"));
+  const auto model = file->entry().make(file->entry().defaults());
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = UniformGrid(*model, {5, 6, 5}, Interpolation::kMultilinear);
+  EXPECT_FALSE(InvariantStorageApplies(c, g));
+  SuccessorOptions o;
+  o.storage = TableStorage::kInvariant;
+  Progress quiet(false);
+  try {
+    BuildSuccessors(c, g, o, quiet);
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not admit invariant storage"), std::string::npos);
+  }
+  o.storage = TableStorage::kAuto;
+  EXPECT_FALSE(BuildSuccessors(c, g, o, quiet).invariant());
+}
+
+TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
+  // The estimate the CLI refuses grids with is the invariant one: one class byte per pair
+  // plus the sub-node stencils (and wrap steps), not 12 K bytes per pair; and the column
+  // sweep's plan (column, row and step per sub-node stencil entry; at most one run of
+  // wrapped pairs per 8 phase rows of a sub-node and action, 9 bytes each).
+  const auto model = Make("quad-track");
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = LoadGrid("quad-track-coarse", *model);
+  SuccessorOptions o;
+  o.rewards = false;
+  const double est = EstimateSolveBytes(c, g, o);
+  EXPECT_TRUE(PlanTableLayout(c, g, o).invariant());
+  const double pairs = double(g.size()) * c.num_actions();
+  const std::int64_t sub = 5 * 5 * 5 * 5;
+  EXPECT_DOUBLE_EQ(
+      est, pairs + sub * c.num_actions() * g.stencil_size() * (12.0 + 4.0) + g.size() * 37.0 +
+               sub * c.num_actions() * g.stencil_size() * (8.0 + 4.0) + pairs / 8 * 9.0);
+  o.storage = TableStorage::kExplicit;
+  EXPECT_GT(EstimateSolveBytes(c, g, o), 15 * est);
+  Progress quiet(false);
+  o.storage = TableStorage::kAuto;
+  const SuccessorTable t = BuildSuccessors(c, g, o, quiet);
+  EXPECT_TRUE(t.invariant());
+  EXPECT_EQ(t.layout().sub_size, sub);
+  EXPECT_EQ(t.layout().sub_div, 8);  // the phase axis (8 nodes) trails the sub-node axes
+  ASSERT_EQ(t.layout().wrap_axes.size(), 1u);
+  EXPECT_EQ(t.layout().wrap_axes[0].n, 8);
+  // ω·dt is 8/250 of a phase cell: a stencil wraps iff its node is on the last phase node.
+  std::int64_t wrapping = 0, wrong = 0;
+  for (std::int64_t i : t.free_nodes()) {
+    for (int a = 0; a < t.num_actions(); ++a) {
+      const PairClass cls = t.pair_class(i, a);
+      wrapping += cls == PairClass::kWraps;
+      wrong += (cls == PairClass::kWraps) !=
+               (i % 8 == 7 && cls != PairClass::kGoal && cls != PairClass::kViolation);
+    }
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(wrapping, 0);
+  EXPECT_EQ(t.stats().pairs_wrapping, wrapping);
+}
+
+TEST(Successors, QuadTrackFineIsEstimatedWithinItsBudgetBeforeAllocation) {
+  // grids/quad-track-fine.toml is sized to an estimate of at most 14 GB for `frdp solve`
+  // (no rewards), invariant storage; the explicit table would need over 300 GB.
+  const auto model = Make("quad-track");
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const Grid g = LoadGrid("quad-track-fine", *model);
+  EXPECT_EQ(g.size(), 33LL * 21 * 9 * 9 * 9 * 7 * 64);
+  SuccessorOptions o;
+  o.rewards = false;
+  EXPECT_LE(EstimateSolveBytes(c, g, o), 14e9);
+  EXPECT_TRUE(PlanTableLayout(c, g, o).invariant());
+  o.storage = TableStorage::kExplicit;
+  EXPECT_GT(EstimateSolveBytes(c, g, o), 300e9);
+}
+
+TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {
+  // On a box narrower than the motion, pairs leave through the faces they move towards.
+  const auto model = Make("acc");
+  const Grid g({{"ds", "m", -1, 1, 11, false}, {"dv", "m/s", 2, 3, 6, false}});
+  const SuccessorTable t = TableOf(*model, &g);
+  // Δv ≥ 2 > 0 moves Δs up: nodes near Δs = 1 leave through ds/hi, never ds/lo.
+  EXPECT_GT(t.stats().out_of_box_face[1], 0);
+  EXPECT_EQ(t.stats().out_of_box_face[0], 0);
+  // u = +1 lowers Δv by 0.1: from Δv = 2 it leaves through dv/lo.
+  EXPECT_GT(t.stats().out_of_box_face[2], 0);
+  std::int64_t faces = 0;
+  for (auto c : t.stats().out_of_box_face) faces += c;
+  EXPECT_EQ(faces, t.stats().out_of_box);
+  EXPECT_LE(t.stats().out_of_box, t.stats().pairs_to_violation);
+}
+
+}  // namespace
+}  // namespace frdp
