@@ -10,16 +10,6 @@
 #include "plots/svg.h"
 
 namespace frdp::plots {
-namespace {
-
-std::string Fmt(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 Field2D SliceField(const Grid& g, const std::vector<double>& values, const Slice& s,
                    bool project_max, std::string* description) {
@@ -42,7 +32,7 @@ Field2D SliceField(const Grid& g, const std::vector<double>& values, const Slice
     std::vector<int> node = s.fixed;
     for (int d = 0; d < g.dim(); ++d) {
       if (d == s.ax || d == s.ay) continue;
-      desc += (desc.empty() ? "" : ", ") + g.axis(d).name + " = " + Fmt(g.axis(d).node(node[d]));
+      desc += (desc.empty() ? "" : ", ") + g.axis(d).name + " = " + Short(g.axis(d).node(node[d]), 4);
     }
     for (int i = 0; i < ax.n; ++i)
       for (int j = 0; j < ay.n; ++j) {
@@ -82,7 +72,7 @@ std::string FHeatmapSvg(const FHeatmapInput& in) {
     const double L = in.levels[k];
     const double N = std::log(L) / std::log(gamma);
     opt.contours.push_back({L,
-                            Str("F = ", Fmt(L), " (", static_cast<int>(std::floor(N)), "-step FR)"),
+                            Str("F = ", Short(L, 4), " (", static_cast<int>(std::floor(N)), "-step FR)"),
                             colors[k % 4], true, 1.2, 0.0, false});
   }
   if (const auto* c = dynamic_cast<const ContinuousModel*>(&in.model)) {

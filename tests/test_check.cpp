@@ -391,67 +391,34 @@ TEST_F(Check, TruthNodesOutsideTheLearnedGridAreRefused) {
                 f, "is outside the learned grid's box (ds in [-5, 5])");
 }
 
-TEST_F(Check, CsvPointOutsideTheBoxIsRefused) {
+// Malformed learned files, one truth run: each refused with exit 2, naming the file (and the
+// line, for CSV) and the problem.
+TEST_F(Check, MalformedLearnedFilesAreRefusedNamingTheFileAndTheProblem) {
   const TruthRun acc = Acc();
-  WriteText(Out("out.csv"), "ds,dv,value\n0,0,1\n10.5,0,1\n");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("out.csv"), Out("out.csv") + ":3",
-                "is outside the truth's box (ds in [-10, 10])");
-}
-
-TEST_F(Check, CsvMissingAnAxisColumnIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("cols.csv"), "ds,dV,value\n0,0,1\n");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("cols.csv"), Out("cols.csv") + ":1",
-                "missing column 'dv'");
-}
-
-TEST_F(Check, CsvWithoutAValueColumnIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("noval.csv"), "ds,dv\n0,0\n");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("noval.csv"), Out("noval.csv"),
-                "missing the value column");
-}
-
-TEST_F(Check, EmptyCsvIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("empty.csv"), "");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("empty.csv"), Out("empty.csv"),
-                "empty file");
-}
-
-TEST_F(Check, CsvWithAHeaderButNoRowsIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("header.csv"), "ds,dv,value\n");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("header.csv"), Out("header.csv"),
-                "no data rows");
-}
-
-TEST_F(Check, NonNumericCsvIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("text.csv"), "ds,dv,value\n0,0,1\n1,abc,1\n");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("text.csv"), Out("text.csv") + ":3",
-                "column 'dv' value 'abc' is not a number");
-}
-
-TEST_F(Check, NanInACsvIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("nan.csv"), "ds,dv,value\n0,0,nan\n");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("nan.csv"), Out("nan.csv") + ":2",
-                "column 'value' value 'nan' is not finite");
-}
-
-TEST_F(Check, EmptyNpyFileIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("empty.npy"), "");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("empty.npy"), Out("empty.npy"),
-                "not a .npy file");
-}
-
-TEST_F(Check, NonNumpyFileIsRefused) {
-  const TruthRun acc = Acc();
-  WriteText(Out("text.npy"), "these are not numbers\n");
-  ExpectRefused("--truth " + acc.dir + " --learned " + Out("text.npy"), Out("text.npy"),
-                "not a .npy file");
+  struct Bad {
+    const char* file;
+    const char* content;
+    const char* line;  // ":N" where the message names the line
+    const char* problem;
+  };
+  const Bad bad[] = {
+      {"out.csv", "ds,dv,value\n0,0,1\n10.5,0,1\n", ":3",
+       "is outside the truth's box (ds in [-10, 10])"},
+      {"cols.csv", "ds,dV,value\n0,0,1\n", ":1", "missing column 'dv'"},
+      {"noval.csv", "ds,dv\n0,0\n", "", "missing the value column"},
+      {"empty.csv", "", "", "empty file"},
+      {"header.csv", "ds,dv,value\n", "", "no data rows"},
+      {"text.csv", "ds,dv,value\n0,0,1\n1,abc,1\n", ":3",
+       "column 'dv' value 'abc' is not a number"},
+      {"nan.csv", "ds,dv,value\n0,0,nan\n", ":2", "column 'value' value 'nan' is not finite"},
+      {"empty.npy", "", "", "not a .npy file"},
+      {"text.npy", "these are not numbers\n", "", "not a .npy file"}};
+  for (const Bad& b : bad) {
+    SCOPED_TRACE(b.file);
+    WriteText(Out(b.file), b.content);
+    ExpectRefused("--truth " + acc.dir + " --learned " + Out(b.file), Out(b.file) + b.line,
+                  b.problem);
+  }
 }
 
 TEST_F(Check, TruthDirectoryThatIsNotARunIsRefused) {

@@ -20,14 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// "3.14" with up to 6 significant digits, for messages.
-std::string Short(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
 std::string ShapeString(const std::vector<std::int64_t>& s) {
   std::string out = "(";
   for (size_t d = 0; d < s.size(); ++d) out += (d ? ", " : "") + std::to_string(s[d]);
