@@ -21,6 +21,9 @@ add_frdp_test(test_grid SOURCES test_grid.cpp LIBS frdp_core)
 # Debian's python3 (python3-numpy, installed by scripts/setup.sh) judges the .npy corpus.
 set(FRDP_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with NumPy for the .npy differential test")
 add_frdp_test(test_io SOURCES test_io.cpp LIBS frdp_core)
+# The include layering of src/README.md.
+add_test(NAME Layers.NoFolderIncludesALayerAboveIt
+         COMMAND ${FRDP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_io PRIVATE FRDP_PYTHON="${FRDP_PYTHON}")
 add_frdp_test(test_models SOURCES test_models.cpp LIBS frdp_core)
 add_frdp_test(test_solver SOURCES test_solver.cpp LIBS frdp_core)
