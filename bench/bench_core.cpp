@@ -66,7 +66,7 @@ void BM_QuadHoverSuccessors(benchmark::State& state) {
 }
 BENCHMARK(BM_QuadHoverSuccessors)->Arg(9)->Arg(11)->Unit(benchmark::kMillisecond)->UseRealTime();
 // The same successor building for the ACC written as a model file (models/examples/acc.toml):
-// what evaluating muparser expressions instead of compiled code costs (issue 8: at most 3x).
+// what evaluating muparser expressions instead of compiled code costs (target: at most 3x).
 // Arg 1: the file as shipped (f, h, r expressions; the goal box a native shape). Arg 2:
 // every function an expression (the goal as `where = "abs(ds) <= goal_ds && ..."`).
 void BM_AccFileSuccessors(benchmark::State& state) {

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The reference peer of issue 7: the ACC risky-Bellman sweep written the way a researcher
+"""The NumPy/SciPy reference peer: the ACC risky-Bellman sweep written the way a researcher
 would in NumPy/SciPy (vectorised successors, one scipy.sparse matrix per action), timed on
 the same grid and in the same run as frdp's fused sweep (bench/frdp_bench), so the ratio is
 measured side by side. It also solves to the same residual and compares F with frdp's run,

@@ -398,7 +398,7 @@ TEST_F(AccFrpi, WithADominantGoalValueReachesTheMaximumFrRegionAndVStar) {
 // — the same policy, V = V* within the bounds, the same FR region — and the boundary nodes
 // of {F* > 0} that FRPI's region misses are nodes where eq. 8's own optimal policy π_8 is
 // infeasible (F^{π_8} < 0). So on this stochastic (interpolated) grid no policy attaining V*
-// has the maximum FR region: "F^π = F* and V = V*" (issue 3) cannot both hold, and FRPI
+// has the maximum FR region: "F^π = F* and V = V*" cannot both hold, and FRPI
 // gets the V* half exactly. (With a dominant goal value, the test above, both hold.)
 TEST_F(AccFrpi, AtTheDefaultGoalValueIsEq8sOptimumWhoseOwnRegionMissesBoundaryNodes) {
   Progress quiet(false);
