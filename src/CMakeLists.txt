@@ -6,6 +6,7 @@ add_library(frdp_core STATIC
   common/progress.cpp
   grid/grid.cpp
   grid/slice.cpp
+  control/controller.cpp
   model/params.cpp
   model/model.cpp
   model/grid_spec.cpp

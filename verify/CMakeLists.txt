@@ -10,6 +10,9 @@ add_library(frdp_verify STATIC
   acc_exact.cpp
   exact_tabular.cpp
   run_verify.cpp
+  solution_checks.cpp
+  acc_checks.cpp
+  simulation_checks.cpp
   witness.cpp
 )
 target_include_directories(frdp_verify PUBLIC ${PROJECT_SOURCE_DIR} ${GMP_INCLUDE_DIR})

@@ -54,7 +54,7 @@ struct VerifyOptions {
   double min_certified = 0.99;   // fraction of nodes that must get a certain sign
   double min_success = 0.99;     // simulation: claimed FR that must reach the goal
   double band_cells = 3;         // ACC: disagreement allowed within this many cells
-  double level_slack_steps = 0;  // ACC level sets: 0 = derived (see run_verify.cpp)
+  double level_slack_steps = 0;  // ACC level sets: 0 = derived (see acc_checks.cpp)
   int contraction_pairs = 8;
   IntervalOptions intervals;
   bool simulate = true;

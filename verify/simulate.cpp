@@ -49,75 +49,20 @@ namespace {
 
 enum class SampleClass { kClaimedFr, kClaimedInfeasible, kBoundary };
 
-// Value of a successor as the grid sees it (SPEC §2): exact g and c at x', else F(x').
-double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
-                      const double* F, double* x, Outcome* terminal) {
-  if (grid.OutsideFace(x) >= 0) {
-    *terminal = Outcome::kLeftBox;
-    return -1;
-  }
-  grid.Wrap(x);
-  if (model.Violates(x, ws)) {
-    *terminal = Outcome::kViolation;
-    return -1;
-  }
-  if (model.InGoal(x, ws)) {
-    *terminal = Outcome::kGoal;
-    return 1;
-  }
-  *terminal = Outcome::kTimeout;  // "not terminal"
-  return grid.Interpolate(x, F);
-}
-
-std::int64_t NearestNode(const Grid& grid, const double* x) {
-  std::array<int, kMaxDim> m;
-  for (int d = 0; d < grid.dim(); ++d) {
-    const Axis& a = grid.axis(d);
-    int i = static_cast<int>(std::lround((x[d] - a.lo) / a.spacing()));
-    m[d] = a.periodic ? ((i % a.n) + a.n) % a.n : std::clamp(i, 0, a.n - 1);
-  }
-  return grid.Index(m.data());
-}
-
-Trajectory Simulate(const ContinuousModel& model, const Grid& grid, const double* F,
-                    const std::vector<std::int32_t>& policy, SimPolicy sp, FlowIntegrator& flow,
-                    ModelWorkspace* ws, const double* x0, double claimed, int horizon,
-                    std::int64_t* integrations) {
-  const int n = grid.dim(), A = model.num_actions();
-  const double dt = model.dt();
+// One closed-loop trajectory from x0 under `controller`, until the first terminal
+// successor or `horizon` steps.
+Trajectory Simulate(control::Controller& controller, int n, const double* x0, double claimed,
+                    int horizon) {
   Trajectory tr;
   tr.x0.assign(x0, x0 + n);
   tr.claimed_F = claimed;
-  std::vector<double> x(x0, x0 + n), best(n), trial(n);
+  std::vector<double> x(x0, x0 + n), next(n);
   for (int step = 0; step < horizon; ++step) {
-    Outcome term = Outcome::kTimeout;
-    if (sp == SimPolicy::kLookahead) {
-      double vbest = -2;
-      Outcome tbest = Outcome::kTimeout;
-      for (int a = 0; a < A; ++a) {
-        flow.Step(x.data(), model.actions()[a].data(), dt, trial.data());
-        ++*integrations;
-        Outcome t;
-        const double v = SuccessorValue(model, ws, grid, F, trial.data(), &t);
-        if (v > vbest) {
-          vbest = v;
-          best = trial;
-          tbest = t;
-        }
-      }
-      x = best;
-      term = tbest;
-    } else {
-      const std::int64_t node = NearestNode(grid, x.data());
-      const int a = std::max(0, policy[node]);  // terminal nodes carry -1; any action
-      flow.Step(x.data(), model.actions()[a].data(), dt, trial.data());
-      ++*integrations;
-      SuccessorValue(model, ws, grid, F, trial.data(), &term);
-      x = trial;
-    }
+    const control::ControlStep s = controller.Act(x.data(), next.data());
+    x.swap(next);
     tr.steps = step + 1;
-    if (term != Outcome::kTimeout) {
-      tr.outcome = term;
+    if (s.terminal != control::kNotTerminal) {
+      tr.outcome = s.terminal;
       break;
     }
   }
@@ -213,12 +158,12 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
     cr.runs.resize(P.size());
 #pragma omp parallel reduction(+ : integrations)
     {
-      FlowIntegrator flow(model, opt.integrator);
-      const std::unique_ptr<ModelWorkspace> thread_ws = model.NewWorkspace();
+      control::Controller controller(model, grid, F.data(), policy.data(), opt.policy,
+                                     opt.integrator);
 #pragma omp for schedule(dynamic, 1)
       for (std::int64_t s = 0; s < static_cast<std::int64_t>(P.size()); ++s)
-        cr.runs[s] = Simulate(model, grid, F.data(), policy, opt.policy, flow, thread_ws.get(),
-                              P[s].x.data(), P[s].f, cr.horizon, &integrations);
+        cr.runs[s] = Simulate(controller, n, P[s].x.data(), P[s].f, cr.horizon);
+      integrations += controller.integrations();
     }
     for (const Trajectory& t : cr.runs) {
       cr.reached += t.outcome == Outcome::kGoal;

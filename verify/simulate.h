@@ -4,12 +4,9 @@
 // flow Φ over dt, action held) under the grid policy, and count who reaches the goal
 // without a violation.
 //
-// Policy at an off-node state x (the grid's greedy rule re-evaluated at x):
-//   lookahead  a(x) = argmax_a V(Φ(x, a)),  V(x') = +1 if x' is in the goal, -1 if x'
-//              violates or leaves the box, else the interpolated stored F(x'); ties go to
-//              the first action, as in the solver. Costs A integrations per step; the
-//              chosen one is the trajectory's step, so the trajectory is the true flow.
-//   nearest    the stored policy of the node nearest to x (one integration per step).
+// Policy at an off-node state x: a control::Controller (control/controller.h), by default
+// the one-step lookahead on the interpolated F; the chosen successor is the trajectory's
+// step, so the trajectory is the true flow, and it stops at the first terminal event.
 // As in the grid problem (SPEC §2), g and c are evaluated at the sample times k·dt.
 //
 // Horizon: a claimed F(x) = γ^N says "goal within about N steps", so a class is simulated
@@ -22,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "common/enum_names.h"
+#include "control/controller.h"
 #include "dynamics/integrator.h"
 #include "grid/grid.h"
 #include "model/model.h"
@@ -30,40 +27,19 @@
 
 namespace frdp::verify {
 
-enum class SimPolicy { kLookahead, kNearest };
+using control::ControllerKind;
+using control::Outcome;
 
 struct SimulationOptions {
   int samples = 1000;  // claimed-FR samples; claimed-infeasible and boundary get half
   double horizon_factor = 3;
   int max_steps = 5000;
   std::uint64_t seed = 1;
-  SimPolicy policy = SimPolicy::kLookahead;
+  ControllerKind policy = ControllerKind::kLookahead;
   IntegratorOptions integrator;
   int worst = 10;                     // counterexamples listed per class
   std::int64_t max_draws = 50000000;  // rejection-sampling budget per class
 };
-
-enum class Outcome { kGoal, kViolation, kLeftBox, kTimeout };
-}  // namespace frdp::verify
-namespace frdp {
-template <>
-struct EnumNames<verify::SimPolicy> {
-  static constexpr std::string_view kWhat = "simulation policy";
-  static constexpr EnumName<verify::SimPolicy> kTable[] = {
-      {verify::SimPolicy::kLookahead, "lookahead"},
-      {verify::SimPolicy::kNearest, "nearest"}};
-};
-template <>
-struct EnumNames<verify::Outcome> {
-  static constexpr std::string_view kWhat = "outcome";
-  static constexpr EnumName<verify::Outcome> kTable[] = {
-      {verify::Outcome::kGoal, "goal"},
-      {verify::Outcome::kViolation, "violation"},
-      {verify::Outcome::kLeftBox, "left_box"},
-      {verify::Outcome::kTimeout, "timeout"}};
-};
-}  // namespace frdp
-namespace frdp::verify {
 
 struct Trajectory {
   std::vector<double> x0, x_end;
@@ -84,7 +60,7 @@ struct ClassResult {
 };
 
 struct SimulationResult {
-  SimPolicy policy;
+  ControllerKind policy;
   ClassResult claimed_fr, claimed_infeasible, boundary;
   std::int64_t integrations = 0;
   double seconds = 0;

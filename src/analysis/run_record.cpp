@@ -61,9 +61,11 @@ nlohmann::json DescribeRun(const Problem& p, const SuccessorTable& t) {
   json faces = json::array();
   for (int d = 0; d < p.grid.dim(); ++d)
     for (int side = 0; side < 2; ++side)
-      faces.push_back({{"axis", p.grid.axis(d).name},
-                       {"side", side ? "hi" : "lo"},
-                       {"count", t.stats().out_of_box_face.empty() ? 0 : t.stats().out_of_box_face[2 * d + side]}});
+      faces.push_back(
+          {{"axis", p.grid.axis(d).name},
+           {"side", side ? "hi" : "lo"},
+           {"count",
+            t.stats().out_of_box_face.empty() ? 0 : t.stats().out_of_box_face[2 * d + side]}});
   std::int64_t goal_nodes = 0, violation_nodes = 0;
   for (NodeKind k : t.kinds()) {
     goal_nodes += k == NodeKind::kGoal;
@@ -120,6 +122,18 @@ NpyArray ReadNodeArray(const fs::path& dir, const std::string& file, const Grid&
   for (double v : a.data)
     FRDP_THROW_UNLESS(std::isfinite(v), Str(path.string(), " contains a non-finite value"));
   return a;
+}
+
+std::vector<std::int32_t> ReadPolicyArray(const fs::path& dir, const std::string& file,
+                                          const Grid& grid) {
+  const NpyArray a = ReadNodeArray(dir, file, grid);
+  std::vector<std::int32_t> p(a.data.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    FRDP_THROW_UNLESS(a.data[i] == std::floor(a.data[i]),
+                      Str(file, " entry ", i, " is ", a.data[i], ", not an action index"));
+    p[i] = static_cast<std::int32_t>(a.data[i]);
+  }
+  return p;
 }
 
 }  // namespace frdp::analysis

@@ -30,5 +30,9 @@ void WriteResultJson(const RunDir& dir, const nlohmann::json& j);
 /// A node array of a run: `dir/file` must exist, parse, have the grid's shape and hold
 /// only finite values; throws UserError naming the file otherwise.
 NpyArray ReadNodeArray(const std::filesystem::path& dir, const std::string& file, const Grid& grid);
+/// ReadNodeArray of a policy file, every entry an action index (or -1); throws UserError
+/// naming the entry that is not an integer.
+std::vector<std::int32_t> ReadPolicyArray(const std::filesystem::path& dir, const std::string& file,
+                                          const Grid& grid);
 
 }  // namespace frdp::analysis

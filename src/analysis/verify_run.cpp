@@ -12,20 +12,6 @@
 namespace fs = std::filesystem;
 
 namespace frdp::analysis {
-namespace {
-
-std::vector<std::int32_t> ToPolicy(const NpyArray& a, const std::string& what) {
-  std::vector<std::int32_t> p(a.data.size());
-  for (size_t i = 0; i < p.size(); ++i) {
-    FRDP_THROW_UNLESS(a.data[i] == std::floor(a.data[i]),
-                      Str(what, " entry ", i, " is ", a.data[i], ", not an action index"));
-    p[i] = static_cast<std::int32_t>(a.data[i]);
-  }
-  return p;
-}
-
-}  // namespace
-
 VerifyReport RunVerify(const VerifyRunOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   SetThreads(o.threads);
@@ -46,7 +32,7 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
   in.grid = &p.grid;
   in.result = result;
   in.F = ReadNodeArray(dir, "F.npy", p.grid).data;
-  in.policy = ToPolicy(ReadNodeArray(dir, "policy.npy", p.grid), "policy.npy");
+  in.policy = ReadPolicyArray(dir, "policy.npy", p.grid);
   if (fs::is_regular_file(dir / "region.npy"))
     in.region = ReadNodeArray(dir, "region.npy", p.grid).data;
   if (p.tabular()) {
@@ -54,8 +40,7 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
     const std::string suffix = sure ? "_expected" : "_sure";
     if (fs::is_regular_file(dir / ("F" + suffix + ".npy"))) {
       in.F_secondary = ReadNodeArray(dir, "F" + suffix + ".npy", p.grid).data;
-      in.policy_secondary =
-          ToPolicy(ReadNodeArray(dir, "policy" + suffix + ".npy", p.grid), "policy" + suffix);
+      in.policy_secondary = ReadPolicyArray(dir, "policy" + suffix + ".npy", p.grid);
     }
   }
   if (fs::is_regular_file(dir / "trace.json")) {

@@ -20,7 +20,7 @@ struct VerifyArgs {
 };
 
 int RunVerify(VerifyArgs& a) {
-  a.run.checks.simulation.policy = ParseEnum<verify::SimPolicy>(a.sim_policy);
+  a.run.checks.simulation.policy = ParseEnum<control::ControllerKind>(a.sim_policy);
   a.run.checks.simulate = !a.no_simulate;
   const analysis::VerifyReport r = analysis::RunVerify(a.run);
   const std::string file = (std::filesystem::path(a.run.run) / "verify.json").string();
@@ -61,7 +61,7 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
   cmd->add_option(
          "--sim-policy", a->sim_policy,
          "action at off-node states: lookahead (argmax_a of the interpolated F at the exact "
-         "successor) or nearest (the nearest node's policy)")
+         "successor) or table (policy.npy at the nearest node; alias nearest)")
       ->capture_default_str();
   cmd->add_option("--horizon-factor", opt.simulation.horizon_factor,
                   "simulate horizon-factor * ln(F_min)/ln(gamma) steps")

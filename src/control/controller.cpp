@@ -1,0 +1,89 @@
+#include "control/controller.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "common/error.h"
+
+namespace frdp::control {
+
+double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                      const double* F, double* x, Outcome* terminal) {
+  if (grid.OutsideFace(x) >= 0) {
+    *terminal = Outcome::kLeftBox;
+    return -1;
+  }
+  grid.Wrap(x);
+  if (model.Violates(x, ws)) {
+    *terminal = Outcome::kViolation;
+    return -1;
+  }
+  if (model.InGoal(x, ws)) {
+    *terminal = Outcome::kGoal;
+    return 1;
+  }
+  *terminal = kNotTerminal;
+  return grid.Interpolate(x, F);
+}
+
+std::int64_t NearestNode(const Grid& grid, const double* x) {
+  std::array<int, kMaxDim> m;
+  for (int d = 0; d < grid.dim(); ++d) {
+    const Axis& a = grid.axis(d);
+    int i = static_cast<int>(std::lround((x[d] - a.lo) / a.spacing()));
+    m[d] = a.periodic ? ((i % a.n) + a.n) % a.n : std::clamp(i, 0, a.n - 1);
+  }
+  return grid.Index(m.data());
+}
+
+Controller::Controller(const ContinuousModel& model, const Grid& grid, const double* F,
+                       const std::int32_t* policy, ControllerKind kind,
+                       const IntegratorOptions& options)
+    : model_(model),
+      grid_(grid),
+      F_(F),
+      policy_(policy),
+      kind_(kind),
+      flow_(model, options),
+      ws_(model.NewWorkspace()),
+      trial_(grid.dim()) {
+  FRDP_THROW_UNLESS(kind != ControllerKind::kTable || policy,
+                    "the table controller needs the run's policy.npy");
+}
+
+ControlStep Controller::Act(const double* x, double* next) {
+  const int n = grid_.dim();
+  const double dt = model_.dt();
+  ControlStep best;
+  if (kind_ == ControllerKind::kTable) {
+    best.action = std::max(0, policy_[NearestNode(grid_, x)]);
+    flow_.Step(x, model_.actions()[best.action].data(), dt, next);
+    ++integrations_;
+    best.value = SuccessorValue(model_, ws_.get(), grid_, F_, next, &best.terminal);
+    return best;
+  }
+  best.value = -2;
+  for (int a = 0; a < model_.num_actions(); ++a) {
+    flow_.Step(x, model_.actions()[a].data(), dt, trial_.data());
+    ++integrations_;
+    Outcome t;
+    const double v = SuccessorValue(model_, ws_.get(), grid_, F_, trial_.data(), &t);
+    if (v > best.value) {  // strict: ties keep the first action, as the solver does
+      best = {a, v, t};
+      std::copy(trial_.begin(), trial_.begin() + n, next);
+    }
+  }
+  return best;
+}
+
+void Controller::ActionValues(const double* x, double* values) {
+  for (int a = 0; a < model_.num_actions(); ++a) {
+    flow_.Step(x, model_.actions()[a].data(), model_.dt(), trial_.data());
+    ++integrations_;
+    Outcome t;
+    values[a] = SuccessorValue(model_, ws_.get(), grid_, F_, trial_.data(), &t);
+  }
+}
+
+}  // namespace frdp::control

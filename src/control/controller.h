@@ -1,0 +1,98 @@
+// A state-feedback controller from a run's F (SPEC §2, §6): the grid's greedy rule
+// re-evaluated at an arbitrary state x.
+//
+//   Controller c(model, grid, F.data(), policy.data(), ControllerKind::kLookahead, {});
+//   const ControlStep s = c.Act(x, x_next);  // s.action; x_next = Φ(x, u_a), wrapped
+//
+// Kinds:
+//   lookahead  a(x) = argmax_a V(Φ(x, u_a)) (the risky Bellman rule, paper eq. 9, at x),
+//              V(x') = +1 if x' is in the goal, -1 if x' violates or leaves the box, else
+//              the interpolated F(x'); g and c at the exact successor as in the solver, ties
+//              to the first action as in the solver. A integrations per call; the chosen
+//              successor is returned, so a closed loop never integrates a step twice.
+//   table      the lookup-table fallback: policy.npy at the node nearest x (one
+//              integration per call). Terminal nodes carry -1 and play action 0.
+//
+// One Controller per thread: it owns its integrator and model workspace.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "common/enum_names.h"
+#include "dynamics/integrator.h"
+#include "grid/grid.h"
+#include "model/model.h"
+
+namespace frdp::control {
+
+enum class ControllerKind { kLookahead, kTable };
+
+/// What a successor is: terminal (goal, violation, left the box) or not (kNotTerminal).
+enum class Outcome { kGoal, kViolation, kLeftBox, kTimeout };
+inline constexpr Outcome kNotTerminal = Outcome::kTimeout;
+
+}  // namespace frdp::control
+namespace frdp {
+template <>
+struct EnumNames<control::ControllerKind> {
+  static constexpr std::string_view kWhat = "controller";
+  static constexpr EnumName<control::ControllerKind> kTable[] = {
+      {control::ControllerKind::kLookahead, "lookahead"},
+      {control::ControllerKind::kTable, "table"},
+      {control::ControllerKind::kTable, "nearest"}};
+};
+template <>
+struct EnumNames<control::Outcome> {
+  static constexpr std::string_view kWhat = "outcome";
+  static constexpr EnumName<control::Outcome> kTable[] = {
+      {control::Outcome::kGoal, "goal"},
+      {control::Outcome::kViolation, "violation"},
+      {control::Outcome::kLeftBox, "left_box"},
+      {control::Outcome::kTimeout, "timeout"}};
+};
+}  // namespace frdp
+namespace frdp::control {
+
+/// Value of a successor as the grid sees it (SPEC §2): exact g and c at x' (leaving the
+/// box on a non-periodic axis violates), else the interpolated F(x'). Wraps x in place.
+double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                      const double* F, double* x, Outcome* terminal);
+
+/// The node nearest x (clamped into the box; periodic axes wrap).
+std::int64_t NearestNode(const Grid& grid, const double* x);
+
+struct ControlStep {
+  int action = 0;
+  double value = 0;                 // V(x') of the chosen successor
+  Outcome terminal = kNotTerminal;  // what the successor is
+};
+
+class Controller {
+ public:
+  /// F has grid.size() (or + 2) entries, policy grid.size() (may be null for lookahead).
+  Controller(const ContinuousModel& model, const Grid& grid, const double* F,
+             const std::int32_t* policy, ControllerKind kind, const IntegratorOptions& options);
+
+  /// The action at x and its successor `next` (state_dim() entries, wrapped).
+  ControlStep Act(const double* x, double* next);
+  /// V(Φ(x, u_a)) for every action a (A integrations).
+  void ActionValues(const double* x, double* values);
+
+  ControllerKind kind() const { return kind_; }
+  std::int64_t integrations() const { return integrations_; }
+
+ private:
+  const ContinuousModel& model_;
+  const Grid& grid_;
+  const double* F_;
+  const std::int32_t* policy_;
+  ControllerKind kind_;
+  FlowIntegrator flow_;
+  std::unique_ptr<ModelWorkspace> ws_;
+  std::vector<double> trial_;
+  std::int64_t integrations_ = 0;
+};
+
+}  // namespace frdp::control

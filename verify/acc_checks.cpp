@@ -1,0 +1,157 @@
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+#include "verify/acc_exact.h"
+#include "verify/check_parts.h"
+
+namespace frdp::verify::parts {
+
+void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
+               double b_s, const SimulationResult* sim, Report& rep, json& summary) {
+  const Grid& grid = *in.grid;
+  const ParamSet& P = in.model->params();
+  AccParams p;
+  p.u_max = P.Double("u_max");
+  p.ds_max = P.Double("ds_max");
+  p.dt = P.Double("dt");
+  p.goal_ds = P.Double("goal_ds");
+  p.goal_dv = P.Double("goal_dv");
+  p.num_actions = static_cast<int>(P.Int("num_actions"));
+  const double gamma = in.model->gamma();
+  const double h_ds = grid.axis(0).spacing(), h_dv = grid.axis(1).spacing();
+  const double cell = grid.cell_volume();
+  std::int64_t unsafe = 0, conservative = 0, cont_unsafe = 0, cont_conservative = 0,
+               outside_band = 0;
+  double worst_cells = 0;
+  json worst = nullptr;
+  std::vector<double> x(2);
+  for (std::int64_t i = 0; i < grid.size(); ++i) {
+    grid.Point(i, x.data());
+    const bool fr = F[i] > b_s;
+    const bool exact = AccFeasibleDiscrete(x[0], x[1], p);
+    const bool cont = AccFeasibleContinuous(x[0], x[1], p);
+    cont_unsafe += fr && !cont;
+    cont_conservative += !fr && cont;
+    if (fr == exact) continue;
+    (fr ? unsafe : conservative)++;
+    // Distance to the exact boundary in cells: the braking margin m(x) changes by at most
+    // h_ds + |Δv| h_dv / u_max (+ h_dv²/2u) per cell, so |m| / that is a cell count.
+    const double margin = std::abs(x[0]) > p.ds_max ? std::abs(x[0]) - p.ds_max
+                                                    : std::abs(AccBrakingMargin(x[0], x[1], p));
+    const double per_cell = h_ds + std::abs(x[1]) * h_dv / p.u_max + h_dv * h_dv / (2 * p.u_max);
+    const double cells = margin / per_cell;
+    if (cells > opt.band_cells) ++outside_band;
+    if (cells > worst_cells) {
+      worst_cells = cells;
+      worst = NodeJson(grid, i);
+      worst["F"] = F[i];
+      worst["cells_from_boundary"] = cells;
+    }
+  }
+  rep.Add(
+      Make("acc_braking", outside_band == 0,
+           Str("grid FR vs discrete-time braking condition: ", unsafe, " nodes FR but infeasible (",
+               unsafe * cell, " m^2/s), ", conservative, " feasible but not FR (",
+               conservative * cell, " m^2/s); ", outside_band, " disagreements farther than ",
+               opt.band_cells, " cells from the boundary (worst ", worst_cells, " cells)"),
+           {{"unsafe_nodes", unsafe},
+            {"unsafe_area", unsafe * cell},
+            {"conservative_nodes", conservative},
+            {"conservative_area", conservative * cell},
+            {"disagreement_area", (unsafe + conservative) * cell},
+            {"continuous_condition",
+             {{"unsafe_nodes", cont_unsafe},
+              {"conservative_nodes", cont_conservative},
+              {"disagreement_area", (cont_unsafe + cont_conservative) * cell}}},
+            {"band_cells", opt.band_cells},
+            {"outside_band", outside_band},
+            {"worst", worst},
+            {"area_unit", "m^2/s"}}));
+
+  // Level sets {F ≥ γ^N} against exact minimum step counts N_min (a lower bound on the true
+  // count, since the constraint is ignored along the way): the true F* ≤ γ^{N_min}.
+  // Slack: in N steps the grid's interpolation can shift a value by one cell per step in
+  // the worst case, but the claim "F ≥ γ^N" with N_min > N + slack is an optimistic error.
+  // The default slack is the number of steps the fastest braking needs to cross one cell
+  // of Δv plus one cell of Δs: h_dv/(u_max dt) + 1 (derived from the grid and the action bound).
+  const double slack =
+      opt.level_slack_steps > 0 ? opt.level_slack_steps : std::ceil(h_dv / (p.u_max * p.dt)) + 1;
+  json levels = json::array();
+  std::int64_t optimistic_total = 0;
+  const std::vector<double> lv = in.model->default_levels();
+  std::vector<std::int64_t> grid_only(lv.size(), 0), exact_only(lv.size(), 0),
+      grid_count(lv.size(), 0), exact_count(lv.size(), 0), optimistic(lv.size(), 0);
+  double sum_err = 0, max_fast = 0, max_slow = 0;
+  std::int64_t compared = 0;
+  const int k_max = 5000;
+  for (std::int64_t i = 0; i < grid.size(); ++i) {
+    grid.Point(i, x.data());
+    const int nmin = AccMinSteps(x[0], x[1], p, k_max);
+    if (F[i] > b_s && nmin >= 0 && in.table->kind(i) == NodeKind::kFree) {
+      const double ngrid = std::log(F[i]) / std::log(gamma);
+      sum_err += ngrid - nmin;
+      max_fast = std::max(max_fast, nmin - ngrid);
+      max_slow = std::max(max_slow, ngrid - nmin);
+      ++compared;
+    }
+    for (size_t k = 0; k < lv.size(); ++k) {
+      const double N = std::log(lv[k]) / std::log(gamma);  // {F ≥ ℓ} = {steps ≤ N}
+      const bool g = F[i] >= lv[k];
+      const bool e = nmin >= 0 && nmin <= N && AccFeasibleDiscrete(x[0], x[1], p);
+      grid_count[k] += g;
+      exact_count[k] += e;
+      grid_only[k] += g && !e;
+      exact_only[k] += e && !g;
+      if (g && !(nmin >= 0 && nmin <= N + slack)) ++optimistic[k];
+    }
+  }
+  for (size_t k = 0; k < lv.size(); ++k) {
+    optimistic_total += optimistic[k];
+    levels.push_back({{"level", lv[k]},
+                      {"N", std::log(lv[k]) / std::log(gamma)},
+                      {"grid_nodes", grid_count[k]},
+                      {"exact_lower_bound_nodes", exact_count[k]},
+                      {"grid_only_area", grid_only[k] * cell},
+                      {"exact_only_area", exact_only[k] * cell},
+                      {"optimistic_beyond_slack", optimistic[k]}});
+  }
+  rep.Add(
+      Make("acc_level_sets", optimistic_total == 0,
+           Str("{F >= gamma^N} vs exact minimum steps (integer reachability, constraint-free "
+               "lower bound): ",
+               optimistic_total, " level-set nodes claim N steps where more than N + ", slack,
+               " are needed; grid steps - exact steps: mean ", compared ? sum_err / compared : 0.0,
+               ", grid faster by up to ", max_fast, ", slower by up to ", max_slow),
+           {{"levels", levels},
+            {"slack_steps", slack},
+            {"compared_nodes", compared},
+            {"mean_step_error", compared ? sum_err / compared : 0.0},
+            {"max_grid_faster_steps", max_fast},
+            {"max_grid_slower_steps", max_slow}}));
+  summary["acc"] = {{"unsafe_area", unsafe * cell}, {"conservative_area", conservative * cell}};
+
+  // The simulation against the exact condition: no action sequence saves a start that
+  // violates the discrete-time braking condition, so a simulated success from such a start
+  // would be a bug in the simulation (or in the condition).
+  if (sim) {
+    std::int64_t impossible = 0, successes = 0, infeasible_starts = 0;
+    for (const ClassResult* c : {&sim->claimed_fr, &sim->claimed_infeasible, &sim->boundary})
+      for (const Trajectory& tr : c->runs) {
+        const bool exact = AccFeasibleDiscrete(tr.x0[0], tr.x0[1], p);
+        infeasible_starts += !exact;
+        if (tr.outcome != Outcome::kGoal) continue;
+        ++successes;
+        impossible += !exact;
+      }
+    rep.Add(Make("acc_simulation_consistency", impossible == 0,
+                 Str(impossible, " of ", successes,
+                     " simulated successes start outside the exact discrete-time feasible set (",
+                     infeasible_starts, " simulated starts are outside it)"),
+                 {{"impossible_successes", impossible},
+                  {"successes", successes},
+                  {"exactly_infeasible_starts", infeasible_starts}}));
+  }
+}
+
+}  // namespace frdp::verify::parts

@@ -1,0 +1,65 @@
+// The parts of VerifySolution (run_verify.h), one file per kind of check:
+//   solution_checks.cpp   checks of any value array with its greedy policy
+//   acc_checks.cpp        ACC's exact braking and level-set references (acc_exact.h)
+//   simulation_checks.cpp closed-loop simulation and the witnesses of infeasibility
+//   run_verify.cpp        tabular exact solve, FRPI's region expansion, the driver
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "verify/run_verify.h"
+
+namespace frdp::verify::parts {
+
+using nlohmann::json;
+
+inline Check Make(std::string name, bool pass, std::string message, json details = json::object()) {
+  return {std::move(name), pass ? "pass" : "fail", std::move(message), std::move(details)};
+}
+
+inline std::string Tag(const std::string& name, const std::string& tag) {
+  return tag.empty() ? name : name + "[" + tag + "]";
+}
+
+/// The node's index and coordinates by axis name (null when out of range).
+json NodeJson(const Grid& grid, std::int64_t i);
+
+class Timer {
+ public:
+  explicit Timer(bool on) : on_(on), start_(std::chrono::steady_clock::now()) {}
+  double Lap(const char* what) {
+    const double s = SecondsSince(start_);
+    if (on_) std::fprintf(stderr, "[frdp verify] %s: %.2f s\n", what, s);
+    start_ = std::chrono::steady_clock::now();
+    return s;
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+/// The checks that apply to any value array with its greedy policy (run_verify.h's list
+/// from terminal_values to forward_invariance); `Fpi_out` receives F^pi when non-null.
+void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::string& tag,
+                 Semantics sem, const std::vector<double>& F,
+                 const std::vector<std::int32_t>& policy, const json& solver,
+                 const std::vector<double>* region, bool full, Report& rep, json& summary,
+                 std::vector<double>* Fpi_out);
+
+/// acc_braking, acc_level_sets and, given a simulation, acc_simulation_consistency.
+void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
+               double b_s, const SimulationResult* sim, Report& rep, json& summary);
+
+/// simulation_fr, simulation_infeasible, witness_infeasible, simulation_boundary.
+SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
+                                  const std::vector<double>& F, double b_s, Report& rep,
+                                  json& summary);
+
+}  // namespace frdp::verify::parts
