@@ -120,6 +120,7 @@ std::string FHeatmapSvg(const FHeatmapInput& in) {
     auto goal = RegionBoundaries(SuperlevelRegions(gf, 0.0, false));
     if (!goal.empty()) opt.overlays.push_back({"goal", goal, "#00a651", false, true, 0.35, 1.6});
   }
+  opt.overlays.insert(opt.overlays.end(), in.overlays.begin(), in.overlays.end());
   return HeatmapFigure(f, opt);
 }
 

@@ -14,6 +14,7 @@
 #include "grid/slice.h"
 #include "model/model.h"
 #include "plots/field.h"
+#include "plots/svg.h"
 
 namespace frdp::plots {
 
@@ -32,6 +33,7 @@ struct FHeatmapInput {
   Slice slice;
   bool project_max;  // max over the hidden axes instead of the slice
   std::string title;
+  std::vector<Overlay> overlays = {};  // drawn last (e.g. closed-loop trajectories)
 };
 
 /// F heatmap, diverging colour bar centred on 0, {F > 0} and {F ≥ 0} boundaries, γ^N levels

@@ -10,6 +10,7 @@ add_library(frdp_analysis STATIC
   learn_run.cpp
   check_run.cpp
   verify_run.cpp
+  simulate_run.cpp
   plot_run.cpp
 )
 target_include_directories(frdp_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -13,5 +13,6 @@ void AddCheckCommand(CLI::App& app, int* exit_code);
 void AddVerifyCommand(CLI::App& app, int* exit_code);
 void AddFrpiCommand(CLI::App& app, int* exit_code);
 void AddLearnCommand(CLI::App& app, int* exit_code);
+void AddSimulateCommand(CLI::App& app, int* exit_code);
 
 }  // namespace frdp::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   frdp::cli::AddVerifyCommand(app, &exit_code);
   frdp::cli::AddFrpiCommand(app, &exit_code);
   frdp::cli::AddLearnCommand(app, &exit_code);
+  frdp::cli::AddSimulateCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
