@@ -8,6 +8,7 @@ target_sources(frdp_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/frozen_lake.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/expression_check.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/file_model/warnings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/expression_evaluator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/file_model.cpp
 )

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "dynamics/successors.h"
+#include "file_model_util.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
@@ -17,73 +18,6 @@
 
 namespace frdp {
 namespace {
-
-std::string Example(const std::string& name) {
-  return std::string(FRDP_SOURCE_DIR) + "/models/examples/" + name;
-}
-
-std::unique_ptr<Model> MakeFromFile(const std::string& path) {
-  const auto file = models::ReadModelFile(path);
-  return file->entry().make(file->entry().defaults());
-}
-
-// A small model; the bad-input tests edit one line of it.
-const std::string kToy = R"(name = "toy"
-dt = 0.1
-gamma = 0.9
-[params]
-k = { value = 2.0, unit = "1/s^2" }
-[[state]]
-name = "p"
-unit = "m"
-lo = -1.0
-hi = 1.0
-[[state]]
-name = "q"
-unit = "m/s"
-lo = -1.0
-hi = 1.0
-[[action]]
-name = "u"
-values = [-1, 1]
-[dynamics]
-p = "q"
-q = "k*u"
-[[constraint]]
-h = "abs(p) - 0.9"
-[[goal]]
-inside_box = { p = [-0.1, 0.1] }
-)";
-
-// kToy with the line starting with `line` replaced by `by` ("" deletes it).
-std::string Edit(const std::string& line, const std::string& by) {
-  std::string s = "\n" + kToy;
-  const size_t at = s.find("\n" + line);
-  EXPECT_NE(at, std::string::npos) << line;
-  const size_t end = s.find('\n', at + 1);
-  s.replace(at + 1, end - at, by.empty() ? "" : by + "\n");
-  return s.substr(1);
-}
-
-// The 1-based line of kToy that starts with `line`.
-int LineOf(const std::string& text, const std::string& line) {
-  const std::string s = "\n" + text;
-  const size_t at = s.find("\n" + line);
-  EXPECT_NE(at, std::string::npos) << line;
-  return static_cast<int>(std::count(s.begin(), s.begin() + at + 1, '\n'));
-}
-
-// Parsing and making `text` throws a UserError whose message has every one of `needles`.
-void ExpectRefused(const std::string& text, const std::vector<std::string>& needles) {
-  try {
-    const auto file = models::ParseModelFile(text, "toy.toml");
-    const auto model = file->entry().make(file->entry().defaults());
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const UserError& e) {
-    for (const auto& n : needles)
-      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
-  }
-}
 
 TEST(FileModel, AccWrittenAsAFileGivesTheBuiltInFStarOnAccCoarse) {
   const auto builtin = MakeModel("acc", FindModel("acc").defaults());

@@ -3,6 +3,8 @@
 // offending token.
 #include <muParser.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 
@@ -98,6 +100,77 @@ void CheckNames(const ModelFileDef& d) {
   for (const Param& p : d.defaults.all()) add(p.name, "parameter", d.path);
   for (const auto& s : d.states) add(s.name, "state", s.where);
   for (const auto& in : d.inputs) add(in.name, "input", in.where);
+  for (const auto& df : d.definitions) add(df.name, "definition", df.expr.where);
+}
+
+std::string ExpandDefinitions(const std::string& text, const std::vector<Definition>& defs) {
+  std::string out;
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  for (size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {  // a number, 1.5e-3
+      size_t j = i;
+      while (j < text.size() &&
+             (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '.'))
+        ++j;
+      if (j < text.size() && (text[j] == 'e' || text[j] == 'E')) {
+        size_t k = j + 1;
+        if (k < text.size() && (text[k] == '+' || text[k] == '-')) ++k;
+        if (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) {
+          j = k;
+          while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
+        }
+      }
+      out.append(text, i, j - i);
+      i = j;
+      continue;
+    }
+    if (!word(c)) {
+      out += c;
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < text.size() && word(text[j])) ++j;
+    const std::string name = text.substr(i, j - i);
+    size_t k = j;
+    while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+    const auto it = std::find_if(defs.begin(), defs.end(),
+                                 [&](const Definition& df) { return df.name == name; });
+    if (it != defs.end() && (k == text.size() || text[k] != '('))
+      out += "(" + it->expr.text + ")";
+    else
+      out += name;
+    i = j;
+  }
+  return out;
+}
+
+void ExpandDefinitions(ModelFileDef& d) {
+  if (d.definitions.empty()) return;
+  const auto expand = [&](Expr& e) { e.text = ExpandDefinitions(e.text, d.definitions); };
+  const auto scalar = [&](Scalar& s) {
+    if (s.is_expr) expand(s.expr);
+  };
+  for (auto& s : d.states) {
+    scalar(s.lo);
+    scalar(s.hi);
+  }
+  for (auto& in : d.inputs) {
+    scalar(in.lo);
+    scalar(in.hi);
+    scalar(in.levels);
+    for (auto& v : in.values) scalar(v);
+  }
+  for (Expr& e : d.rhs) expand(e);
+  for (auto* conds : {&d.constraints, &d.goal})
+    for (Condition& c : *conds) {
+      if (c.kind == CondKind::kExpr) expand(c.expr);
+      for (auto& s : c.a) scalar(s);
+      for (auto& s : c.b) scalar(s);
+    }
+  expand(d.reward);
+  expand(d.reward_in_goal);
 }
 
 std::vector<std::vector<std::string>> CheckExpressions(const ModelFileDef& d) {
@@ -115,6 +188,8 @@ std::vector<std::vector<std::string>> CheckExpressions(const ModelFileDef& d) {
     scalar(in.levels);
     for (const auto& v : in.values) scalar(v);
   }
+  // Definitions first, so that an error in one is reported at its own line.
+  for (const Definition& df : d.definitions) CheckExpr(df.expr, sym, Context::kStateInput);
   std::vector<std::vector<std::string>> used(d.rhs.size());
   for (size_t i = 0; i < d.rhs.size(); ++i)
     used[i] = CheckExpr(d.rhs[i], sym, Context::kStateInput);

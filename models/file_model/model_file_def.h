@@ -48,6 +48,14 @@ struct InputDef {
   std::vector<Scalar> values;  // non-empty: an explicit list instead of lo/hi/levels
 };
 
+// One [definitions] entry: a helper expression of states, inputs, parameters and earlier
+// definitions; every later expression may use its name. `expr.text` is already expanded
+// (earlier definitions substituted), `written` is the text as in the file.
+struct Definition {
+  std::string name, written;
+  Expr expr;
+};
+
 enum class CondKind { kExpr, kBox, kEllipse };
 
 // One [[constraint]] or [[goal]] entry.
@@ -68,12 +76,14 @@ struct ModelFileDef {
   ParamSet defaults;  // gamma, dt, then [params] in file order
   std::vector<StateDef> states;
   std::vector<InputDef> inputs;
-  std::vector<Expr> rhs;  // one per state, in state order
+  std::vector<Definition> definitions;  // in file order
+  std::vector<Expr> rhs;                // one per state, in state order
   std::vector<Condition> constraints, goal;
   Expr reward, reward_in_goal;
   std::vector<double> fr_levels;
   std::vector<int> drift_free;  // sorted state indices
   std::unique_ptr<toml::table> grid;
+  std::vector<std::string> warnings;  // "path:line: ..." (ModelFileWarnings), printed once
 };
 namespace file_model {
 
@@ -105,6 +115,16 @@ inline bool Contains(const std::vector<std::string>& v, const std::string& s) {
 /// Every parameter, state and input has a distinct name that is an identifier and does
 /// not hide the constant pi (unless it is a parameter). Throws UserError.
 void CheckNames(const ModelFileDef& d);
+/// `text` with every use of a definition's name replaced by "(its expanded text)" (a
+/// name followed by "(" is a function call and stays).
+std::string ExpandDefinitions(const std::string& text, const std::vector<Definition>& defs);
+/// Expands the definitions in every expression of `d` that is not itself a definition.
+void ExpandDefinitions(ModelFileDef& d);
+/// What a new user most likely did not mean, evaluated at the default parameters: a
+/// periodic axis in rad whose period is not 2π; a box or circle obstacle thinner than one
+/// step's travel max |f|·dt (sampled over the box and the actions), which a trajectory may
+/// jump across between samples.
+std::vector<std::string> ModelFileWarnings(const ModelFileDef& d);
 /// Compiles every expression of `d` against the symbols its context allows and returns, per state
 /// equation, the variables it uses. Throws UserError.
 std::vector<std::vector<std::string>> CheckExpressions(const ModelFileDef& d);

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -183,6 +184,41 @@ class Reader {
         in.levels = ScalarOf(*(*t)["levels"].node(), what + " levels");
       }
       d_->inputs.push_back(in);
+    }
+  }
+
+  // [definitions]: name = "expression", in file order; each may use the states, inputs,
+  // parameters and the definitions above it.
+  void Definitions(const toml::table& root) {
+    const auto dn = root["definitions"];
+    if (!dn) return;
+    const toml::table* t = dn.as_table();
+    FRDP_THROW_UNLESS(t, Str(At(dn), ": [definitions] must be a table of name = \"expression\""));
+    std::vector<std::pair<std::string, const toml::node*>> entries;
+    for (const auto& [k, v] : *t) entries.emplace_back(std::string(k.str()), &v);
+    std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+      return a.second->source().begin.line < b.second->source().begin.line;
+    });
+    for (const auto& [name, node] : entries) {
+      Definition df;
+      df.name = name;
+      df.expr = ExprOf(*node, "[definitions] " + name);
+      df.written = df.expr.text;
+      d_->definitions.push_back(df);
+    }
+    // A definition may use only those above it: a later one (or itself) would be circular.
+    for (size_t k = 0; k < d_->definitions.size(); ++k) {
+      Definition& df = d_->definitions[k];
+      for (size_t j = k; j < d_->definitions.size(); ++j) {
+        const std::vector<Definition> one = {d_->definitions[j]};
+        FRDP_THROW_UNLESS(
+            ExpandDefinitions(df.written, one) == df.written,
+            Str(Quote(df.expr), ": uses '", one[0].name, "', ",
+                j == k ? std::string("itself") : Str("defined below it (", one[0].expr.where, ")"),
+                "; a definition may use only the definitions above it"));
+      }
+      const std::vector<Definition> above(d_->definitions.begin(), d_->definitions.begin() + k);
+      df.expr.text = ExpandDefinitions(df.written, above);
     }
   }
 
@@ -379,7 +415,9 @@ std::shared_ptr<const ModelFile> ReadModelFile(const std::string& path) {
   FRDP_THROW_UNLESS(in.good(), Str("model file '", path, "' not found"));
   std::stringstream ss;
   ss << in.rdbuf();
-  return ParseModelFile(ss.str(), path);
+  std::shared_ptr<const ModelFile> m = ParseModelFile(ss.str(), path);
+  for (const std::string& w : m->def().warnings) std::fprintf(stderr, "frdp: %s\n", w.c_str());
+  return m;
 }
 
 std::shared_ptr<const ModelFile> ParseModelFile(const std::string& text, const std::string& path) {
@@ -397,10 +435,10 @@ std::shared_ptr<const ModelFile> ParseModelFile(const std::string& text, const s
   FRDP_THROW_UNLESS(!root.contains("model"), Str(r.At(root["model"]),
                                                  ": a model file has [[state]] tables and no "
                                                  "model = \"...\" key (that is a config file's)"));
-  r.CheckKeys(
-      root, "the model file",
-      {"name", "description", "dt", "gamma", "params", "state", "action", "dynamics", "drift_free",
-       "constraint", "goal", "reward", "reward_in_goal", "fr_levels", "default_grid", "grid"});
+  r.CheckKeys(root, "the model file",
+              {"name", "description", "dt", "gamma", "params", "state", "action", "definitions",
+               "dynamics", "drift_free", "constraint", "goal", "reward", "reward_in_goal",
+               "fr_levels", "default_grid", "grid"});
   std::string stem = path.substr(path.find_last_of('/') + 1);
   if (stem.ends_with(".toml")) stem.resize(stem.size() - 5);
   d->name = r.String(root, "name", "the model file", stem);
@@ -416,6 +454,7 @@ std::shared_ptr<const ModelFile> ParseModelFile(const std::string& text, const s
   r.Params(root);
   r.States(root);
   r.Inputs(root);
+  r.Definitions(root);
   CheckNames(*d);
   r.Dynamics(root);
   d->constraints = r.Conditions(root, "constraint", "h");
@@ -439,7 +478,9 @@ std::shared_ptr<const ModelFile> ParseModelFile(const std::string& text, const s
     FRDP_THROW_UNLESS(gt, Str(r.At(g), ": [grid] must be a table (the format of grids/*.toml)"));
     d->grid = std::make_unique<toml::table>(*gt);
   }
+  ExpandDefinitions(*d);
   r.DriftFree(root, CheckExpressions(*d));
+  d->warnings = ModelFileWarnings(*d);
   return std::make_shared<const ModelFile>(std::move(d));
 }
 
