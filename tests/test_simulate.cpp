@@ -77,8 +77,8 @@ TEST_F(SimulateCommand, TrajectoriesFollowTheClosedFormFlowUnderTheChosenActions
       if (oc.data[t] == 0) {
         ++reached;
         EXPECT_EQ(F.data[t * 401 + n], 1.0) << "the goal's value";
-        EXPECT_LE(std::abs(ds), 0.1);
-        EXPECT_LE(std::abs(dv), 0.1);
+        EXPECT_LE(std::abs(x.data[(t * 401 + n) * 2]), 0.1) << "the goal |ds| <= 0.1";
+        EXPECT_LE(std::abs(x.data[(t * 401 + n) * 2 + 1]), 0.1) << "the goal |dv| <= 0.1";
       }
     }
     // The sampled starts are claimed FR; the lookahead brings all of them home.

@@ -180,6 +180,7 @@ SimulateReport RunSimulate(const SimulateRunOptions& o) {
   for (const SimulatedTrajectory& t : r.trajectories) {
     counts[ToString(t.outcome)] = counts[ToString(t.outcome)].get<int>() + 1;
     traj.push_back({{"x0", t.states.front()},
+                    {"F0", t.values.front()},
                     {"outcome", ToString(t.outcome)},
                     {"steps", t.actions.size()},
                     {"x_end", t.states.back()}});
