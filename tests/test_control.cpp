@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "acc_coarse_run.h"
 #include "control/controller.h"
 #include "dynamics/successors.h"
 #include "model/grid_spec.h"
@@ -15,17 +16,7 @@
 namespace frdp::control {
 namespace {
 
-struct AccCoarse {
-  std::unique_ptr<Model> model = MakeModel("acc", FindModel("acc").defaults());
-  const ContinuousModel& acc = dynamic_cast<const ContinuousModel&>(*model);
-  Grid grid = LoadGrid("acc-coarse", *model);
-  FrSolution solution;
-  AccCoarse() {
-    Progress quiet(false);
-    const SuccessorTable t = BuildSuccessors(acc, grid, {}, quiet);
-    solution = SolveRiskyBellman(t, acc.gamma(), {}, quiet);
-  }
-};
+using AccCoarse = AccCoarseRun;
 
 TEST(Controller, LookaheadEqualsThePolicyAtNodesUpToTies) {
   AccCoarse run;

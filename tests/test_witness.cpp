@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "acc_coarse_run.h"
 #include "common/progress.h"
 #include "dynamics/successors.h"
 #include "model/grid_spec.h"
@@ -17,16 +18,7 @@
 namespace frdp::verify {
 namespace {
 
-struct AccCoarse {
-  std::unique_ptr<Model> model = MakeModel("acc", FindModel("acc").defaults());
-  const ContinuousModel& acc = dynamic_cast<const ContinuousModel&>(*model);
-  Grid grid = LoadGrid("acc-coarse", *model);
-  FrSolution solution;
-  AccCoarse() {
-    Progress quiet(false);
-    const SuccessorTable t = BuildSuccessors(acc, grid, {}, quiet);
-    solution = SolveRiskyBellman(t, acc.gamma(), {}, quiet);
-  }
+struct AccCoarse : AccCoarseRun {
   // Seeded uniform states that the grid claims infeasible and the closed form classifies
   // as `exactly_feasible` (with a margin of `margin` metres from the braking boundary).
   std::vector<std::vector<double>> ClaimedInfeasible(bool exactly_feasible, double margin,

@@ -17,6 +17,16 @@ namespace {
 
 using namespace file_model;
 
+// A table's entries in the file's order (toml++ keeps keys sorted).
+std::vector<std::pair<std::string, const toml::node*>> InFileOrder(const toml::table& t) {
+  std::vector<std::pair<std::string, const toml::node*>> entries;
+  for (const auto& [k, v] : t) entries.emplace_back(std::string(k.str()), &v);
+  std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    return a.second->source().begin.line < b.second->source().begin.line;
+  });
+  return entries;
+}
+
 class Reader {
  public:
   explicit Reader(ModelFileDef* d) : d_(d) {}
@@ -92,13 +102,7 @@ class Reader {
     if (!pn) return;
     const toml::table* pt = pn.as_table();
     FRDP_THROW_UNLESS(pt, Str(At(pn), ": [params] must be a table"));
-    // toml++ keeps keys sorted; list the parameters in the file's order instead.
-    std::vector<std::pair<std::string, const toml::node*>> entries;
-    for (const auto& [k, v] : *pt) entries.emplace_back(std::string(k.str()), &v);
-    std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
-      return a.second->source().begin.line < b.second->source().begin.line;
-    });
-    for (const auto& [name, node] : entries) {
+    for (const auto& [name, node] : InFileOrder(*pt)) {
       const std::string what = "parameter '" + name + "'";
       FRDP_THROW_UNLESS(IsIdentifier(name),
                         Str(At(*node), ": ", what, " is not a name (letters, digits, _)"));
@@ -194,12 +198,7 @@ class Reader {
     if (!dn) return;
     const toml::table* t = dn.as_table();
     FRDP_THROW_UNLESS(t, Str(At(dn), ": [definitions] must be a table of name = \"expression\""));
-    std::vector<std::pair<std::string, const toml::node*>> entries;
-    for (const auto& [k, v] : *t) entries.emplace_back(std::string(k.str()), &v);
-    std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
-      return a.second->source().begin.line < b.second->source().begin.line;
-    });
-    for (const auto& [name, node] : entries) {
+    for (const auto& [name, node] : InFileOrder(*t)) {
       Definition df;
       df.name = name;
       df.expr = ExprOf(*node, "[definitions] " + name);
