@@ -19,11 +19,13 @@ USES = {
     "frpi": ["solve", "regions"],
     "baselines": ["solve"],
     "learn": ["model"],
+    "control": ["dynamics"],
     "plots": ["model", "grid"],
     "io": ["common"],
     "check": ["plots", "regions", "io"],
-    "verify": ["frpi", "solve", "regions"],
-    "analysis": ["check", "verify", "frpi", "baselines", "learn", "plots", "io", "models"],
+    "verify": ["frpi", "solve", "regions", "control"],
+    "analysis": ["check", "verify", "frpi", "baselines", "learn", "control", "plots", "io",
+                 "models"],
     "cli": ["analysis"],
 }
 FOLDER_OF = {name: os.path.join("src", name) for name in USES}
