@@ -6,6 +6,7 @@
 // feasible set is |Δs| ≤ ds_max and |Δs + Δv|Δv| / (2 u_max)| ≤ ds_max (the braking
 // condition the tests check the grid answer against).
 #include <cmath>
+#include <utility>
 
 #include "common/error.h"
 #include "models/models.h"
@@ -34,6 +35,13 @@ class Acc final : public ContinuousModel {
     w_dv_ = p.Double("w_dv");
     w_u_ = p.Double("w_u");
     goal_reward_ = p.Double("goal_reward");
+    // The goal box |ds| <= goal_ds, |dv| <= goal_dv must be non-empty, as a model file's.
+    for (auto [v, name] : {std::pair{goal_ds_, "goal_ds"}, std::pair{goal_dv_, "goal_dv"}})
+      FRDP_THROW_UNLESS(v >= 0, Str("acc: ", name,
+                                    " must be >= 0 (the goal box |ds| <= goal_ds, "
+                                    "|dv| <= goal_dv would be empty), got ",
+                                    v));
+    FRDP_THROW_UNLESS(ds_max_ > 0, Str("acc: ds_max must be > 0, got ", ds_max_));
   }
   std::string description() const override {
     return "adaptive cruise control: ds' = dv, dv' = -u, |ds| <= ds_max";

@@ -1,9 +1,11 @@
 // Running the frdp binary from a test: exit code and the combined stdout + stderr.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace frdp::test_util {
@@ -23,5 +25,27 @@ inline CliResult Frdp(const std::string& args) {
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+/// A test with its own empty scratch directory (removed afterwards) for frdp's outputs.
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("frdp-cli-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Out(const std::string& name) const { return (dir_ / name).string(); }
+  // Exit 2, the message contains `needle`, and nothing was written under dir_.
+  void ExpectRefused(const std::string& args, const std::string& needle) {
+    const CliResult r = Frdp(args + " --out " + Out("run") + " -q");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::is_empty(dir_)) << "output left behind for: " << args;
+  }
+  std::filesystem::path dir_;
+};
 
 }  // namespace frdp::test_util

@@ -19,26 +19,7 @@ namespace {
 using frdp::test_util::CliResult;
 using frdp::test_util::Frdp;
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("frdp-cli-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Out(const std::string& name) const { return (dir_ / name).string(); }
-  // Exit 2, the message contains `needle`, and nothing was written under dir_.
-  void ExpectRefused(const std::string& args, const std::string& needle) {
-    const CliResult r = Frdp(args + " --out " + Out("run") + " -q");
-    EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
-    EXPECT_TRUE(fs::is_empty(dir_)) << "output left behind for: " << args;
-  }
-  fs::path dir_;
-};
+using Cli = frdp::test_util::CliTest;
 
 TEST_F(Cli, SolveWritesResultJsonAndFWhoseShapeMatchesTheAxes) {
   const CliResult r = Frdp("solve acc --grid acc-coarse -q --out " + Out("acc"));

@@ -4,6 +4,7 @@
 add_library(frdp_analysis STATIC
   problem.cpp
   run_record.cpp
+  run_json.cpp
   figures.cpp
   solve_run.cpp
   frpi_run.cpp

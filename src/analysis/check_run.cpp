@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "grid/slice.h"
 #include "io/npy.h"
+#include "io/run_dir.h"
 
 namespace frdp::analysis {
 namespace {
@@ -53,11 +54,16 @@ check::Truth LoadTruth(const CheckRunOptions& a, Problem* problem) {
   return t;
 }
 
-// A parent directory that exists, so a write after the computation cannot fail on it.
-void RequireWritable(const std::optional<std::string>& file, const char* option) {
+// A parent directory that exists, so a write after the computation cannot fail on it, and
+// not inside the truth's run directory, which an output must never damage.
+void RequireWritable(const std::optional<std::string>& file, const char* option,
+                     const std::string& truth) {
   if (!file) return;
   const std::string& path = *file;
   FRDP_THROW_UNLESS(!path.empty(), Str(option, " is empty"));
+  FRDP_THROW_UNLESS(!IsInsideDirectory(path, truth),
+                    Str(option, " '", path, "' is inside the truth run '", truth,
+                        "': outputs are never written into an input run"));
   const fs::path parent = fs::absolute(path).parent_path();
   FRDP_THROW_UNLESS(fs::is_directory(parent),
                     Str(option, " '", path, "': directory '", parent.string(), "' does not exist"));
@@ -78,8 +84,8 @@ CheckReport RunCheck(const CheckRunOptions& a) {
                       Str(name, " ", v.value_or(0), " is not a fraction in [0, 1]"));
   FRDP_THROW_UNLESS(!a.max_hausdorff || *a.max_hausdorff >= 0,
                     Str("--max-hausdorff ", a.max_hausdorff.value_or(0), " is negative"));
-  RequireWritable(a.report, "--report");
-  RequireWritable(a.figure, "--figure");
+  RequireWritable(a.report, "--report", a.truth);
+  RequireWritable(a.figure, "--figure", a.truth);
   FRDP_THROW_UNLESS(!a.report || a.report != a.figure,
                     Str("--report and --figure name the same file '", *a.report, "'"));
 

@@ -1,60 +1,91 @@
 #include "analysis/plot_run.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "analysis/figures.h"
-#include "common/error.h"
+#include "analysis/run_json.h"
+#include "analysis/run_record.h"
 #include "baselines/constraint_decay.h"
+#include "common/error.h"
 #include "io/npy.h"
 #include "io/run_dir.h"
 
 namespace frdp::analysis {
 namespace {
 
-std::vector<double> ReadHistory(const std::string& path) {
-  std::vector<double> h;
+// One CSV cell as a finite number; throws UserError naming the file, line and column.
+double CsvNumber(const std::string& cell, const std::string& path, int line,
+                 const std::string& column) {
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  FRDP_THROW_UNLESS(
+      !cell.empty() && end == cell.c_str() + cell.size() && std::isfinite(v),
+      Str(path, ":", line, ": column '", column, "' is not a finite number: '", cell, "'"));
+  return v;
+}
+
+// The rows of a run's CSV file as cells; the header row comes first.
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
   std::ifstream in(path);
+  FRDP_THROW_UNLESS(in.good(), Str(path, ": cannot be read"));
+  std::vector<std::vector<std::string>> rows;
   std::string line;
-  std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    const auto comma = line.find(',');
-    if (comma != std::string::npos) h.push_back(std::stod(line.substr(comma + 1)));
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    rows.push_back(std::move(f));
   }
-  return h;
+  FRDP_THROW_UNLESS(!rows.empty(), Str(path, ": empty (no header row)"));
+  return rows;
+}
+
+// The column `name` of a CSV's rows (header first) as numbers.
+std::vector<double> CsvColumn(const std::vector<std::vector<std::string>>& rows,
+                              const std::string& name, const std::string& path) {
+  const auto& head = rows.front();
+  const auto it = std::find(head.begin(), head.end(), name);
+  FRDP_THROW_UNLESS(it != head.end(), Str(path, ": no column '", name, "'"));
+  const size_t col = static_cast<size_t>(it - head.begin());
+  std::vector<double> v;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    if (rows[r].empty()) continue;  // a blank line
+    FRDP_THROW_UNLESS(col < rows[r].size(),
+                      Str(path, ":", r + 1, ": no value in column '", name, "'"));
+    v.push_back(CsvNumber(rows[r][col], path, static_cast<int>(r + 1), name));
+  }
+  return v;
+}
+
+// convergence.csv: the change after each sweep (its second column); none for a run
+// without one (frdp frpi).
+std::vector<double> ReadHistory(const std::string& path) {
+  if (!std::filesystem::exists(path)) return {};
+  const auto rows = ReadCsv(path);
+  FRDP_THROW_UNLESS(rows.front().size() >= 2, Str(path, ": expected two columns"));
+  return CsvColumn(rows, rows.front()[1], path);
 }
 
 // trace.csv of an `frdp frpi` run: (cumulative sweeps, FR count) per iteration.
 plots::SizeCurve ReadTrace(const std::string& path) {
   plots::SizeCurve c;
   c.label = "FRPI: FR region {F^pi > 0}";
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) head.push_back(f);
-  }
-  const auto col = [&](const std::string& name) {
-    const auto it = std::find(head.begin(), head.end(), name);
-    FRDP_THROW_UNLESS(it != head.end(), Str(path, ": no column '", name, "'"));
-    return static_cast<size_t>(it - head.begin());
-  };
-  const size_t fr = col("fr"), sw = col("cumulative_sweeps");
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    if (f.size() <= std::max(fr, sw)) continue;
-    c.sweeps.push_back(std::stod(f[sw]));
-    c.count.push_back(std::stod(f[fr]));
-  }
+  const auto rows = ReadCsv(path);
+  c.count = CsvColumn(rows, "fr", path);
+  c.sweeps = CsvColumn(rows, "cumulative_sweeps", path);
   return c;
+}
+
+// The figures' directory: absent (then created) or a directory.
+void RequireOutputDirectory(const std::string& dir) {
+  FRDP_THROW_UNLESS(!std::filesystem::exists(dir) || std::filesystem::is_directory(dir),
+                    Str("--out '", dir, "' exists and is not a directory"));
 }
 
 // Up to `k` indices out of [0, n), evenly spread, first and last included.
@@ -79,7 +110,8 @@ std::vector<std::string> WriteFrpiFigures(const std::string& dir, const std::str
                     Str(run, "/fr_history.npy does not hold snapshots of the grid"));
   const NpyArray Fstar = ReadNpy(run + "/F_star.npy");
   FRDP_THROW_UNLESS(Fstar.size() == n, Str(run, "/F_star.npy has the wrong size"));
-  const double star_bound = j.at("risky_bellman").at("solver").at("bound").get<double>();
+  const double star_bound =
+      JsonField(j, run + "/result.json").at("risky_bellman").at("solver").at("bound").number();
   std::vector<double> reference(n);
   for (std::int64_t i = 0; i < n; ++i) reference[i] = Fstar.data[i] > star_bound ? 1.0 : 0.0;
   std::int64_t star_count = 0;
@@ -155,13 +187,15 @@ std::vector<std::string> WriteFrpiFigures(const std::string& dir, const std::str
 PlotReport RunPlot(const PlotRunOptions& a) {
   nlohmann::json j;
   Problem p = LoadRunProblem(a.run, &j);
-  const NpyArray F = ReadNpy(a.run + "/F.npy");
-  FRDP_THROW_UNLESS(F.size() == p.grid.size(),
-                    Str(a.run, "/F.npy has ", F.size(), " values, the grid has ", p.grid.size()));
+  const NpyArray F = ReadNodeArray(a.run, "F.npy", p.grid);
   std::vector<std::int32_t> policy;
   if (p.tabular()) {
-    const NpyArray P = ReadNpy(a.run + "/policy.npy");
-    FRDP_THROW_UNLESS(P.size() == p.grid.size(), Str(a.run, "/policy.npy has the wrong size"));
+    const NpyArray P = ReadNodeArray(a.run, "policy.npy", p.grid);
+    const int actions = p.model->num_actions();
+    for (double v : P.data)
+      FRDP_THROW_UNLESS(
+          v == std::floor(v) && v >= -1 && v < actions,
+          Str(a.run, "/policy.npy holds ", v, ", not an action index in [-1, ", actions - 1, "]"));
     policy.assign(P.data.begin(), P.data.end());
   }
   const Slice slice = FigureSlice(p.grid, a.slice, a.axes);
@@ -169,10 +203,12 @@ PlotReport RunPlot(const PlotRunOptions& a) {
   d.F = &F.data;
   d.policy = &policy;
   // F of an `frdp frpi` run is F^pi, certified by frpi.f_bound; of a solve run, F*.
-  d.bound = j.contains("frpi") ? j.at("frpi").at("f_bound").get<double>()
-                               : j.at("solver").at("bound").get<double>();
+  const JsonField rj(j, a.run + "/result.json");
+  d.bound = rj.contains("frpi") ? rj.at("frpi").at("f_bound").number()
+                                : rj.at("solver").at("bound").number();
   d.history = ReadHistory(a.run + "/convergence.csv");
   const std::string dir = a.out.value_or(a.run + "/figures");
+  RequireOutputDirectory(dir);
   if (!a.levels.empty()) {
     for (double L : a.levels)
       FRDP_THROW_UNLESS(L > 0 && L <= 1, Str("--levels must be in (0, 1], got ", L));

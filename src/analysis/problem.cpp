@@ -4,10 +4,13 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
+#include "analysis/run_json.h"
 #include "common/error.h"
 #include "common/memory.h"
 #include "model/grid_spec.h"
@@ -28,6 +31,9 @@ const TabularModel* Problem::tabular() const {
 
 namespace {
 
+constexpr double kMaxMemoryBudget = 1125899906842624.0;  // 2^50 bytes
+
+// A --max-memory budget: whole bytes, optionally with a k/M/G (10^3, 10^6, 10^9) suffix.
 std::uint64_t ParseBytes(const std::string& s) {
   FRDP_THROW_UNLESS(!s.empty(), "--max-memory is empty");
   double mult = 1;
@@ -41,7 +47,12 @@ std::uint64_t ParseBytes(const std::string& s) {
   const double v = std::strtod(num.c_str(), &end);
   FRDP_THROW_UNLESS(end == num.c_str() + num.size() && !num.empty() && v > 0,
                     Str("--max-memory expects bytes like 8G or 500M, got '", s, "'"));
-  return static_cast<std::uint64_t>(v * mult);
+  const double bytes = v * mult;
+  FRDP_THROW_UNLESS(std::isfinite(bytes) && bytes <= kMaxMemoryBudget,
+                    Str("--max-memory must be at most 2^50 bytes (1.1e15), got '", s, "'"));
+  FRDP_THROW_UNLESS(bytes >= 1 && bytes == std::floor(bytes),
+                    Str("--max-memory must be a whole number of bytes >= 1, got '", s, "'"));
+  return static_cast<std::uint64_t>(bytes);
 }
 
 void CheckKeys(const toml::table& t, const std::string& where,
@@ -75,6 +86,22 @@ template <typename T>
 T Pick(const std::optional<T>& flag, const toml::table& t, const char* key, T def,
        const std::string& where) {
   return flag ? *flag : Get<T>(t, key, std::move(def), where);
+}
+
+// The top-level keys of a config hold the types the header comment shows.
+void CheckConfigTypes(const toml::table& config, const std::string& where) {
+  const auto require = [&](const char* key, bool ok, const char* what) {
+    FRDP_THROW_UNLESS(!config[key] || ok,
+                      Str(where, ": '", key, "' must be ", what, ", got ", config[key].type()));
+  };
+  require("model", config["model"].is_string(), "a string (a model name or model file)");
+  require("grid", config["grid"].is_string() || config["grid"].is_table(),
+          "a string (a grid name or file) or a [grid] table");
+  require("out", config["out"].is_string(), "a string (the run directory)");
+  FRDP_THROW_UNLESS(!config["out"] || !config["out"].value_or(std::string()).empty(),
+                    Str(where, ": 'out' is empty"));
+  require("solver", config["solver"].is_table(), "a [solver] table");
+  require("integrator", config["integrator"].is_table(), "an [integrator] table");
 }
 
 // A config's `model = "path.toml"`: the path as given, else relative to the config's directory.
@@ -112,6 +139,7 @@ Problem ResolveProblem(const ProblemArgs& args) {
       config = toml::table{};
     } else {
       CheckKeys(config, p.config_path, {"model", "grid", "out", "params", "solver", "integrator"});
+      CheckConfigTypes(config, p.config_path);
       const auto m = config["model"].value<std::string>();
       FRDP_THROW_UNLESS(m.has_value(), Str(p.config_path,
                                            ": needs model = \"NAME\" (or [[state]] tables, if it "
@@ -184,7 +212,20 @@ Problem ResolveProblem(const ProblemArgs& args) {
   if (args.max_memory) p.successors.memory_limit = ParseBytes(*args.max_memory);
   if (args.table) p.successors.storage = ParseEnum<TableStorage>(*args.table);
   SetThreads(args.threads);
-  // A file model's expressions must be finite at every node (named if not).
+  // The memory estimate comes before any per-node work, such as the check that a file
+  // model's expressions are finite at every node (named if not).
+  if (const ContinuousModel* c = p.continuous()) {
+    RequireSolveMemory(p.grid, PlanTableLayout(*c, p.grid, p.successors),
+                       p.successors.memory_limit);
+  } else {
+    // A tabular model's outcomes per pair are known only once listed; one per pair is a
+    // lower bound that refuses oversized maps before the listing allocates.
+    TableLayout lower;
+    lower.num_nodes = p.tabular()->num_states();
+    lower.num_actions = p.model->num_actions();
+    lower.K = 1;
+    RequireSolveMemory(p.grid, lower, p.successors.memory_limit);
+  }
   models::CheckFileModelAtNodes(*p.model, p.grid);
 
   p.out = args.out ? *args.out
@@ -198,60 +239,58 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
   FRDP_THROW_UNLESS(fs::is_directory(dir), Str("run '", run_dir, "' is not a directory"));
   FRDP_THROW_UNLESS(fs::is_regular_file(rj),
                     Str("run '", run_dir, "' has no result.json: not a frdp run directory"));
-  nlohmann::json j;
-  try {
-    std::ifstream in(rj);
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw UserError(Str(rj.string(), ": malformed JSON: ", e.what()));
-  }
-  const std::string where = rj.string();
-  try {
-    Problem p;
-    const std::string name = j.at("model").at("name").get<std::string>();
-    // A file model is rebuilt from the text recorded in the run, not from the file, which
-    // may have changed since.
-    std::shared_ptr<const models::ModelFile> model_file;
-    if (j.at("model").contains("file_text"))
-      model_file = models::ParseModelFile(j.at("model").at("file_text").get<std::string>(),
-                                          j.at("model").at("file").get<std::string>());
-    const ModelEntry entry = model_file ? model_file->entry() : FindModel(name);
-    ParamSet params = entry.defaults();
-    params.SetFromJson(j.at("model").at("params"), where);
-    p.model = entry.make(params);
-    if (const TabularModel* tab = p.tabular()) {
-      p.grid = tab->grid();
-    } else {
-      std::vector<Axis> axes;
-      for (const auto& a : j.at("grid").at("axes"))
-        axes.push_back({a.at("name").get<std::string>(), a.at("unit").get<std::string>(),
-                        a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<int>(),
-                        a.at("periodic").get<bool>()});
-      p.grid =
-          Grid(axes, ParseEnum<Interpolation>(j.at("grid").at("interpolation").get<std::string>()),
-               j.at("grid").at("name").get<std::string>());
-      p.successors.integrator.rtol = j.at("integrator").at("rtol").get<double>();
-      p.successors.integrator.atol = j.at("integrator").at("atol").get<double>();
+  nlohmann::json j = ReadJsonFile(rj);
+  const JsonField r(j, rj.string());
+  Problem p;
+  const JsonField model = r.at("model");
+  const std::string name = model.at("name").string();
+  // A file model is rebuilt from the text recorded in the run, not from the file, which
+  // may have changed since.
+  std::shared_ptr<const models::ModelFile> model_file;
+  if (model.contains("file_text"))
+    model_file = models::ParseModelFile(model.at("file_text").string(), model.at("file").string());
+  const ModelEntry entry = model_file ? model_file->entry() : FindModel(name);
+  ParamSet params = entry.defaults();
+  params.SetFromJson(model.at("params").json(), rj.string());
+  p.model = entry.make(params);
+  const JsonField grid = r.at("grid");
+  if (const TabularModel* tab = p.tabular()) {
+    p.grid = tab->grid();
+  } else {
+    std::vector<Axis> axes;
+    const JsonField ja = grid.at("axes");
+    constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+    for (size_t i = 0; i < ja.size(); ++i) {
+      const JsonField a = ja.at(i);
+      axes.push_back({a.at("name").string(), a.at("unit").string(), a.at("lo").number(),
+                      a.at("hi").number(), static_cast<int>(a.at("n").integer(-kIntMax, kIntMax)),
+                      a.at("periodic").boolean()});
     }
-    p.grid_source = j.at("grid").at("source").get<std::string>();
-    if (j.contains("solver")) {
-      const auto& s = j.at("solver");
-      p.solver.method = ParseEnum<Method>(s.at("method").get<std::string>());
-      p.solver.semantics = ParseEnum<Semantics>(s.at("semantics").get<std::string>());
-      p.solver.tol = s.at("tol").get<double>();
-      p.solver.max_sweeps = s.at("max_sweeps").get<std::int64_t>();
-    }
-    p.out = run_dir;
-    *result = std::move(j);
-    return p;
-  } catch (const nlohmann::json::exception& e) {
-    throw UserError(Str(where, ": not a frdp result (", e.what(), ")"));
+    p.grid = Grid(axes, ParseEnum<Interpolation>(grid.at("interpolation").string()),
+                  grid.at("name").string());
+    p.successors.integrator.rtol = r.at("integrator").at("rtol").number();
+    p.successors.integrator.atol = r.at("integrator").at("atol").number();
   }
+  p.grid_source = grid.at("source").string();
+  if (r.contains("solver")) {
+    const JsonField s = r.at("solver");
+    p.solver.method = ParseEnum<Method>(s.at("method").string());
+    p.solver.semantics = ParseEnum<Semantics>(s.at("semantics").string());
+    p.solver.tol = s.at("tol").number();
+    p.solver.max_sweeps = s.at("max_sweeps").integer();
+  }
+  p.out = run_dir;
+  *result = std::move(j);
+  return p;
 }
+
+int MaxThreads() { return std::max(64, 4 * omp_get_num_procs()); }
 
 void SetThreads(std::optional<int> threads) {
   if (!threads) return;
   FRDP_THROW_UNLESS(*threads >= 1, Str("--threads must be >= 1, got ", *threads));
+  FRDP_THROW_UNLESS(*threads <= MaxThreads(), Str("--threads must be <= ", MaxThreads(),
+                                                  " (4 per core, at least 64), got ", *threads));
   omp_set_num_threads(*threads);
 }
 

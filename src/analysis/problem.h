@@ -82,7 +82,10 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result);
 /// Builds the successor table (printing the memory estimate first when `progress` is on).
 SuccessorTable BuildTable(const Problem& p, Progress& progress);
 
-/// Sets the OpenMP thread count; throws UserError unless `threads` >= 1.
+/// The largest --threads accepted: 4 per core, at least 64 (more only oversubscribe, and
+/// OpenMP runtimes fail on very large teams).
+int MaxThreads();
+/// Sets the OpenMP thread count; throws UserError unless 1 <= `threads` <= MaxThreads().
 void SetThreads(std::optional<int> threads);
 
 }  // namespace frdp::analysis

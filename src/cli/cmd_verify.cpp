@@ -7,6 +7,8 @@
 
 #include "analysis/verify_run.h"
 #include "cli/commands.h"
+#include "cli/option_range.h"
+#include "cli/problem_options.h"
 #include "common/error.h"
 #include "io/run_dir.h"
 
@@ -57,7 +59,8 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--samples", opt.simulation.samples,
                   "closed-loop simulations from claimed-FR states (half as many claimed-infeasible "
                   "and boundary-band states)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(1));
   cmd->add_option(
          "--sim-policy", a->sim_policy,
          "action at off-node states: lookahead (argmax_a of the interpolated F at the exact "
@@ -65,27 +68,34 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--horizon-factor", opt.simulation.horizon_factor,
                   "simulate horizon-factor * ln(F_min)/ln(gamma) steps")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Positive());
   cmd->add_option("--max-steps", opt.simulation.max_steps, "cap on the simulation horizon in steps")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(1));
   cmd->add_flag("--no-simulate", a->no_simulate, "skip the closed-loop simulation");
   cmd->add_option("--min-certified", opt.min_certified,
                   "fraction of nodes that must get a certified sign")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(InRange(0.0, 1.0));
   cmd->add_option("--min-success", opt.min_success,
                   "fraction of claimed-FR samples that must reach the goal")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(InRange(0.0, 1.0));
   cmd->add_option("--band-cells", opt.band_cells,
                   "ACC: braking-condition disagreements allowed within this many cells of the "
                   "exact boundary")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(0.0));
   cmd->add_option("--interval-sweeps", opt.intervals.max_sweeps,
                   "interval-iteration tightening sweeps")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(AtLeast(0));
   cmd->add_option("--contraction-pairs", opt.contraction_pairs,
                   "random pairs for the contraction check")
-      ->capture_default_str();
-  cmd->add_option("--threads", a->run.threads, "OpenMP threads, >= 1 (default: all cores)");
+      ->capture_default_str()
+      ->check(AtLeast(0));
+  cmd->add_option("--threads", a->run.threads, ThreadsHelp());
   cmd->add_flag("--quiet,-q", a->run.quiet, "no progress on stderr");
   cmd->footer(
       "Exit codes: 0 every check passed, 1 some check failed its tolerance (named in the "

@@ -1,6 +1,7 @@
 // frdp: a verified dynamic-programming analyser for feasible reachable (FR) regions.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "cli/commands.h"
 #include "common/error.h"
@@ -19,6 +20,19 @@ int main(int argc, char** argv) {
   frdp::cli::AddVerifyCommand(app, &exit_code);
   frdp::cli::AddFrpiCommand(app, &exit_code);
   frdp::cli::AddLearnCommand(app, &exit_code);
+  // An unknown first word is named, with the known subcommands (CLI11 would only say one
+  // is required).
+  std::string known;
+  bool found = false;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    known += (known.empty() ? "" : ", ") + sub->get_name();
+    found = found || (argc > 1 && sub->check_name(argv[1]));
+  }
+  if (argc > 1 && argv[1][0] != '-' && !found) {
+    std::fprintf(stderr, "frdp: error: unknown subcommand '%s' (known: %s)\n", argv[1],
+                 known.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

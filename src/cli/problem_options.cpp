@@ -25,23 +25,31 @@ void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* a) {
                   "risky-Bellman sweep: auto (the vectorised column sweep on "
                   "translation-invariant tables), columns, scalar" +
                       dflt(ToString(solver.kernel)));
-  cmd->add_option("--tol", a->tol,
-                  "stop when the residual ||F - D F||_inf <= tol" + dflt(Short(solver.tol)));
-  cmd->add_option("--max-sweeps", a->max_sweeps, "sweep limit" + dflt(solver.max_sweeps));
+  cmd->add_option(
+      "--tol", a->tol,
+      "stop when the residual ||F - D F||_inf <= tol, in (0, inf)" + dflt(Short(solver.tol)));
+  cmd->add_option("--max-sweeps", a->max_sweeps,
+                  "sweep limit, in [1, 2^63)" + dflt(solver.max_sweeps));
   cmd->add_option("--semantics", a->semantics,
                   "expected or sure: E[F(x')] replaced by the worst successor" +
                       dflt(ToString(solver.semantics)));
-  cmd->add_option("--rtol", a->rtol, "ODE relative tolerance" + dflt(Short(integrator.rtol)));
-  cmd->add_option("--atol", a->atol, "ODE absolute tolerance" + dflt(Short(integrator.atol)));
+  cmd->add_option("--rtol", a->rtol,
+                  "ODE relative tolerance, in (0, inf)" + dflt(Short(integrator.rtol)));
+  cmd->add_option("--atol", a->atol,
+                  "ODE absolute tolerance, in (0, inf)" + dflt(Short(integrator.atol)));
   cmd->add_option("--max-memory", a->max_memory,
-                  "refuse runs whose memory estimate exceeds this (bytes, or with k/M/G suffix); "
-                  "default: MemAvailable");
-  cmd->add_option("--threads", a->threads, "OpenMP threads, >= 1 (default: all cores)");
+                  "refuse runs whose memory estimate exceeds this: whole bytes, or with a k/M/G "
+                  "suffix, in [1, 2^50] bytes; default: MemAvailable");
+  cmd->add_option("--threads", a->threads, ThreadsHelp());
   cmd->add_option("--table", a->table,
                   "successor storage: auto (translation-invariant where the model's drift-free "
                   "axes allow it), explicit, invariant" +
                       dflt(ToString(SuccessorOptions{}.storage)));
   cmd->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
+}
+
+std::string ThreadsHelp() {
+  return Str("OpenMP threads, in [1, ", analysis::MaxThreads(), "] (default: all cores)");
 }
 
 }  // namespace frdp::cli

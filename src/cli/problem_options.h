@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 #include "analysis/problem.h"
 
@@ -10,5 +11,8 @@ namespace frdp::cli {
 
 /// Registers the shared options on a subcommand; absent ones stay unset in `*args`.
 void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* args);
+
+/// The help of every --threads option: its range [1, analysis::MaxThreads()].
+std::string ThreadsHelp();
 
 }  // namespace frdp::cli

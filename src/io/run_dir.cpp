@@ -1,9 +1,14 @@
 #include "io/run_dir.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "common/error.h"
 
@@ -24,7 +29,52 @@ fs::path Target(const std::string& final_path) {
   }
   return p;
 }
+// The pid of a temporary ".NAME.tmp-PID" or ".NAME.tmp-PID.old" of run NAME, else 0.
+pid_t TemporaryPid(const std::string& entry, const std::string& name, bool* old) {
+  const std::string prefix = "." + name + ".tmp-";
+  if (!entry.starts_with(prefix)) return 0;
+  std::string rest = entry.substr(prefix.size());
+  *old = rest.ends_with(".old");
+  if (*old) rest.resize(rest.size() - 4);
+  if (rest.empty() || rest.find_first_not_of("0123456789") != std::string::npos) return 0;
+  return static_cast<pid_t>(std::strtol(rest.c_str(), nullptr, 10));
+}
+
+bool ProcessAlive(pid_t pid) { return pid == getpid() || kill(pid, 0) == 0 || errno == EPERM; }
+
+// What a killed run at `p` left: its temporary directories are removed, and an old run
+// moved aside by a replace that was killed before the new run took its place is put back.
+void RecoverLeftovers(const fs::path& p) {
+  std::error_code ec;
+  const std::string name = p.filename().string();
+  std::vector<fs::path> dead_tmp, dead_old;
+  for (const auto& e : fs::directory_iterator(p.parent_path(), ec)) {
+    bool old = false;
+    const pid_t pid = TemporaryPid(e.path().filename().string(), name, &old);
+    if (pid <= 0 || ProcessAlive(pid)) continue;
+    (old ? dead_old : dead_tmp).push_back(e.path());
+  }
+  for (const fs::path& o : dead_old) {
+    if (!fs::exists(p, ec) && fs::exists(o / "result.json", ec)) fs::rename(o, p, ec);
+    if (fs::exists(o, ec)) fs::remove_all(o, ec);
+  }
+  for (const fs::path& t : dead_tmp) fs::remove_all(t, ec);
+}
 }  // namespace
+
+bool IsInsideDirectory(const std::string& path, const std::string& dir) {
+  std::error_code ec;
+  const fs::path d = fs::weakly_canonical(fs::absolute(dir), ec);
+  if (ec) return false;
+  const fs::path f = fs::weakly_canonical(fs::absolute(path), ec);
+  if (ec) return false;
+  auto fi = f.begin();
+  for (auto di = d.begin(); di != d.end(); ++di, ++fi) {
+    if (di->empty() && std::next(di) == d.end()) break;  // a trailing separator
+    if (fi == f.end() || *fi != *di) return false;
+  }
+  return true;
+}
 
 void RunDir::ValidateTarget(const std::string& final_path) { Target(final_path); }
 
@@ -35,6 +85,7 @@ RunDir::RunDir(const std::string& final_path) : final_(final_path) {
   fs::create_directories(parent, ec);
   FRDP_THROW_UNLESS(!ec, Str("cannot create directory '", parent.string(), "': ", ec.message()));
   final_ = p.string();
+  RecoverLeftovers(p);
   tmp_ = (parent / Str(".", p.filename().string(), ".tmp-", getpid())).string();
   fs::remove_all(tmp_, ec);
   fs::create_directory(tmp_, ec);

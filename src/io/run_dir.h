@@ -32,6 +32,10 @@ class RunDir {
   bool committed_ = false;
 };
 
+/// True if `path` resolves (symbolic links and "..", followed as far as they exist) to
+/// `dir` itself or to something inside it.
+bool IsInsideDirectory(const std::string& path, const std::string& dir);
+
 /// Writes `text` to `path` atomically (temporary file, then rename).
 void WriteFileAtomic(const std::string& path, const std::string& text);
 
