@@ -11,6 +11,7 @@ function(add_frdp_fuzzer name)
   cmake_parse_arguments(F "" "CORPUS;MUTATIONS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${F_SOURCES})
   target_link_libraries(${name} PRIVATE ${F_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(FRDP_FUZZ)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   else()
@@ -27,3 +28,11 @@ endfunction()
 
 add_frdp_fuzzer(fuzz_npy SOURCES fuzz_npy.cpp LIBS frdp_core CORPUS npy MUTATIONS 20000)
 add_frdp_fuzzer(fuzz_grid SOURCES fuzz_grid.cpp LIBS frdp_core CORPUS grid MUTATIONS 5000)
+add_frdp_fuzzer(fuzz_model_file SOURCES fuzz_model_file.cpp LIBS frdp_core CORPUS model_file
+                MUTATIONS 20000)
+add_frdp_fuzzer(fuzz_config SOURCES fuzz_config.cpp LIBS frdp_analysis CORPUS config
+                MUTATIONS 2000)
+add_frdp_fuzzer(fuzz_check_csv SOURCES fuzz_check_csv.cpp LIBS frdp_check CORPUS check_csv
+                MUTATIONS 3000)
+add_frdp_fuzzer(fuzz_result_json SOURCES fuzz_result_json.cpp LIBS frdp_analysis
+                CORPUS result_json MUTATIONS 4000)
