@@ -63,7 +63,8 @@ void AddCheckCommand(CLI::App& app, int* exit_code) {
                   "fr: learned region {value > level} (an FR function); cost: {value <= level} (a "
                   "feasibility certificate, e.g. FPI's G with level rho, an HJ value)")
       ->capture_default_str();
-  cmd->add_option("--level", a->run.level, "level of the learned region")->capture_default_str();
+  cmd->add_option("--level", a->run.level, "level of the learned region (finite)")
+      ->capture_default_str();
   cmd->add_option("--truth-set", a->run.truth_set,
                   "truth region: fr {F* > 0} or feasible {F* >= 0}, at the certified bound")
       ->capture_default_str();
@@ -77,13 +78,16 @@ void AddCheckCommand(CLI::App& app, int* exit_code) {
                   "slices of frdp plot): named axes fixed at the nearest node, the first two "
                   "others free, every other axis at its node nearest 0 (clamped into the box); "
                   "repeat for several slices (default: the first two axes free)");
-  cmd->add_option("--min-iou", a->run.min_iou, "fail unless IoU >= X");
-  cmd->add_option("--max-unsafe", a->run.max_unsafe, "fail unless unsafe inclusion <= Y");
-  cmd->add_option("--max-missed", a->run.max_missed, "fail unless missed fraction <= Y");
+  cmd->add_option("--min-iou", a->run.min_iou, "fail unless IoU >= X, X in [0, 1]");
+  cmd->add_option("--max-unsafe", a->run.max_unsafe,
+                  "fail unless unsafe inclusion <= Y, Y in [0, 1]");
+  cmd->add_option("--max-missed", a->run.max_missed,
+                  "fail unless missed fraction <= Y, Y in [0, 1]");
   cmd->add_option("--max-hausdorff", a->run.max_hausdorff,
-                  "fail unless the Hausdorff distance on every slice is <= Z (state units)");
-  cmd->add_option("--report", a->run.report, "write the JSON report here");
-  cmd->add_option("--figure", a->run.figure, "write the overlay figure (SVG) here");
+                  "fail unless the Hausdorff distance on every slice is <= Z (state units, >= 0)");
+  cmd->add_option("--report", a->run.report, "write the JSON report here (never inside --truth)");
+  cmd->add_option("--figure", a->run.figure,
+                  "write the overlay figure (SVG) here (never inside --truth)");
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing on success");
   cmd->footer(
       "Exit codes: 0 every threshold passed, 1 a threshold failed (report written), 2 bad "

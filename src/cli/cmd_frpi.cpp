@@ -117,24 +117,27 @@ void AddFrpiCommand(CLI::App& app, int* exit_code) {
                       "--direct-max-nodes), iterative, or direct (UMFPACK) (default ",
                       ToString(defaults.evaluation), ")"));
   cmd->add_option("--direct-max-nodes", args->direct_max_free_nodes,
-                  Str("auto's limit on free nodes for the direct solve (default ",
+                  Str("auto's limit on free nodes for the direct solve, >= 0 (default ",
                       defaults.direct_max_free_nodes, ")"));
   cmd->add_option("--max-iterations", args->max_iterations,
-                  Str("FRPI iteration limit (default ", defaults.max_iterations, ")"));
-  cmd->add_option("--evaluation-sweeps", args->evaluation_sweeps,
-                  Str("truncated evaluation (modified policy iteration): at most K sweeps of "
-                      "V^pi and of F^pi per iteration, warm-started; FRPI stops when the policy "
-                      "is stable and both evaluations have converged (default ",
-                      defaults.evaluation_sweeps, ": evaluate fully)"));
-  cmd->add_option("--initial-action", args->initial_action,
-                  "initial policy: this action everywhere (default: the middle index A/2)");
+                  Str("FRPI iteration limit, >= 1 (default ", defaults.max_iterations, ")"));
+  cmd->add_option(
+      "--evaluation-sweeps", args->evaluation_sweeps,
+      Str("truncated evaluation (modified policy iteration): at most K sweeps of "
+          "V^pi and of F^pi per iteration (K >= 0), warm-started; FRPI stops when the policy "
+          "is stable and both evaluations have converged (default ",
+          defaults.evaluation_sweeps, ": evaluate fully)"));
+  cmd->add_option(
+      "--initial-action", args->initial_action,
+      "initial policy: this action everywhere, in [0, A) (default: the middle index A/2)");
   cmd->add_option(
       "--goal-value", args->goal_value,
-      "V at the goal nodes and goal sink (terminal value); default: goal_reward/(1-gamma) "
+      "V at the goal nodes and goal sink (terminal value, finite); default: goal_reward/(1-gamma) "
       "for continuous models (absorbing goal paying r = goal_reward per step), 0 for "
       "tabular ones (FrozenLake pays +1 on the transition into G)");
   cmd->add_option("--penalty", args->penalty,
-                  "violation penalty of the penalty-reward baseline (default max|r|/(1-gamma))");
+                  "violation penalty of the penalty-reward baseline, finite >= 0 (default "
+                  "max|r|/(1-gamma))");
   cmd->add_flag("--sweeps-to-region", args->sweeps_to_region,
                 "also count sweeps until FRPI's and FPI's region estimates stay within 1% of "
                 "their final regions (forces iterative evaluation; prints a table row)");

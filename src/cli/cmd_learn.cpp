@@ -51,19 +51,21 @@ void AddLearnCommand(CLI::App& app, int* exit_code) {
   AddProblemOptions(learn, &a->problem);
   learn->add_option("--learner", a->learner,
                     Str("penalty, fpi or frpi (default ", ToString(d.learner), ")"));
-  learn->add_option("--episodes", a->learn.episodes, Str("episodes (default ", d.episodes, ")"));
+  learn->add_option("--episodes", a->learn.episodes,
+                    Str("episodes, >= 1 (default ", d.episodes, ")"));
   learn->add_option("--seed", a->seed, Str("seed of the std::mt19937_64 (default ", d.seed, ")"));
   learn->add_option("--alpha", a->learn.alpha,
                     Str("learning rate in (0, 1] (default ", d.alpha, ")"));
   learn->add_option("--epsilon", a->learn.epsilon,
-                    Str("exploration probability (default ", d.epsilon, ")"));
+                    Str("exploration probability in [0, 1] (default ", d.epsilon, ")"));
   learn->add_option("--max-steps", a->learn.max_steps,
-                    Str("steps per episode (default ", d.max_steps, ")"));
+                    Str("steps per episode, >= 1 (default ", d.max_steps, ")"));
   learn->add_option(
       "--penalty", a->learn.penalty,
-      Str("penalty learner: reward -penalty on entering a hole (default ", d.penalty, ")"));
+      Str("penalty learner: reward -penalty on entering a hole, finite >= 0 (default ", d.penalty,
+          ")"));
   learn->add_option("--rho", a->learn.rho,
-                    Str("fpi learner: feasibility threshold (default ", d.rho, ")"));
+                    Str("fpi learner: feasibility threshold in (0, 1) (default ", d.rho, ")"));
   learn->footer("Exit codes: 0 done, 2 bad input (nothing written).");
   learn->callback([a, exit_code]() { *exit_code = RunLearn(*a); });
 }
