@@ -136,6 +136,20 @@ TEST_F(BadInput, EstimatesRefuseHugeProblemsBeforeAnyPerNodeWork) {
   fs::remove(map);
 }
 
+TEST_F(BadInput, AnExpressionLibraryErrorNeverAbortsTheProcess) {
+  // A parameter name longer than muParser's identifiers (found by fuzz_model_file): refused or
+  // reported as an internal error, but never std::terminate.
+  std::string text = Slurp(fs::path(FRDP_SOURCE_DIR) / "models/examples/acc.toml");
+  const std::string name = "w_ds" + std::string(120, 'K');
+  text.replace(text.find("w_ds = {"), 4, name);
+  const fs::path model = fs::temp_directory_path() / "frdp-long-name.toml";
+  Spit(model, text);
+  const CliResult r = Frdp("solve " + model.string() + " -q --out " + Out("run"));
+  EXPECT_TRUE(r.code == 2 || r.code == 70) << r.code << "\n" << r.output;
+  EXPECT_TRUE(fs::is_empty(dir_));
+  fs::remove(model);
+}
+
 TEST_F(BadInput, PlotRefusesAnExistingFileAsItsOutputDirectory) {
   const std::string run = SolvedRun();
   Spit(Out("file"), "x");

@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "frdp: internal error: %s\n", e.what());
     return 70;
+  } catch (...) {  // a library's own exception type (muParser's ParserError is no std::exception)
+    std::fprintf(stderr, "frdp: internal error: an exception of unknown type\n");
+    return 70;
   }
   return exit_code;
 }
