@@ -25,34 +25,10 @@ namespace {
 
 using Bytes = std::vector<std::uint8_t>;
 
-const char* const kTokens[] = {"{",
-                               "}",
-                               "(",
-                               ")",
-                               "[",
-                               "]",
-                               ",",
-                               "'",
-                               "\"",
-                               ":",
-                               "=",
-                               "\n",
-                               "-",
-                               "+",
-                               "0",
-                               "1",
-                               "-1",
-                               "True",
-                               "nan",
-                               "inf",
-                               "1e308",
-                               "9999999999999999999",
-                               "4611686018427387904",
-                               "0x10",
-                               "\\",
-                               "#",
-                               "[[",
-                               "]]"};
+const char* const kTokens[] = {"{",    "}",     "(",  ")",   "[",    "]",     ",",    "'",
+                               "\"",   ":",     "=",  "\n",  "-",    "+",     "0",    "1",
+                               "-1",   "True",  "nan", "inf", "1e308", "9999999999999999999",
+                               "4611686018427387904", "0x10", "\\",   "#",     "[[",   "]]"};
 
 Bytes Mutate(const Bytes& seed, std::mt19937_64& rng) {
   Bytes b = seed;
@@ -121,10 +97,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--mutations")
-      mutations = std::stol(argv[i + 1]);
-    else if (flag == "--seed")
-      seed = std::stoull(argv[i + 1]);
+    if (flag == "--mutations") mutations = std::stol(argv[i + 1]);
+    else if (flag == "--seed") seed = std::stoull(argv[i + 1]);
     else {
       std::fprintf(stderr, "unknown option %s\n", flag.c_str());
       return 2;
