@@ -88,8 +88,9 @@ Symbols SymbolsOf(const ModelFileDef& d) {
 void CheckNames(const ModelFileDef& d) {
   std::map<std::string, std::string> seen;  // name → what
   const auto add = [&](const std::string& name, const std::string& what, const std::string& where) {
-    FRDP_THROW_UNLESS(IsIdentifier(name),
-                      Str(where, ": ", what, " '", name, "' is not a name (letters, digits, _)"));
+    FRDP_THROW_UNLESS(IsIdentifier(name), Str(where, ": ", what, " '", name,
+                                              "' is not a name (letters, digits, _; at most ",
+                                              kMaxNameLength, " characters)"));
     FRDP_THROW_UNLESS(name != "pi" || what == "parameter",
                       Str(where, ": ", what, " '", name, "' hides the constant pi"));
     const auto it = seen.find(name);

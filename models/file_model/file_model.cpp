@@ -250,9 +250,9 @@ void FileModel::CheckAtNodes(const Grid& grid) const {
     const std::unique_ptr<ModelWorkspace> ws = NewWorkspace();
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < N; ++i) {
-      std::array<double, kMaxStates> x, f;
+      std::array<double, kMaxDim> x, f;
       std::array<double, kMaxConstraints> h;
-      std::array<int, kMaxStates> multi;
+      std::array<int, kMaxDim> multi;
       grid.Point(i, x.data());
       grid.Multi(i, multi.data());
       bool ok = true;
@@ -277,7 +277,7 @@ void FileModel::CheckAtNodes(const Grid& grid) const {
   if (bad == N) return;
 
   // Name the expression, the node and the action.
-  std::array<double, kMaxStates> x;
+  std::array<double, kMaxDim> x;
   grid.Point(bad, x.data());
   std::string node;
   for (int k = 0; k < n_; ++k) node += Str(k ? ", " : "", state_[k].name, " = ", Short(x[k], 10));

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "grid/limits.h"
 #include "model/params.h"  // also forward-declares toml::table
 
 namespace frdp::models {
@@ -87,7 +88,6 @@ struct ModelFileDef {
 };
 namespace file_model {
 
-constexpr int kMaxStates = 16;       // successors.cpp keeps points in std::array<double, 16>
 constexpr int kMaxConstraints = 32;  // ContinuousModel::Violates keeps h in std::array<.., 32>
 constexpr std::int64_t kMaxActions = 100000;
 
@@ -97,8 +97,14 @@ inline std::string Join(const std::vector<std::string>& v, const std::string& se
   return s;
 }
 
+/// muParser's longest variable name.
+inline constexpr std::size_t kMaxNameLength = 100;
+
+/// A name muParser accepts as a variable: letters, digits and _, not starting with a digit,
+/// at most kMaxNameLength characters.
 inline bool IsIdentifier(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  if (s.empty() || s.size() > kMaxNameLength || std::isdigit(static_cast<unsigned char>(s[0])))
+    return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   });

@@ -105,7 +105,8 @@ class Reader {
     for (const auto& [name, node] : InFileOrder(*pt)) {
       const std::string what = "parameter '" + name + "'";
       FRDP_THROW_UNLESS(IsIdentifier(name),
-                        Str(At(*node), ": ", what, " is not a name (letters, digits, _)"));
+                        Str(At(*node), ": ", what, " is not a name (letters, digits, _; at most ",
+                            kMaxNameLength, " characters)"));
       FRDP_THROW_UNLESS(name != "gamma" && name != "dt",
                         Str(At(*node), ": ", name, " is a top-level key, not a [params] entry"));
       const toml::node* value = node;
@@ -154,8 +155,8 @@ class Reader {
       d_->states.push_back(s);
     }
     FRDP_THROW_UNLESS(
-        d_->states.size() <= kMaxStates,
-        Str(d_->path, ": ", d_->states.size(), " states; frdp supports at most ", kMaxStates));
+        d_->states.size() <= kMaxDim,
+        Str(d_->path, ": ", d_->states.size(), " states; frdp supports at most ", kMaxDim));
   }
 
   void Inputs(const toml::table& root) {
