@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -80,6 +81,44 @@ TEST_F(Cli, KernelOptionChoosesTheSweepAndBothAgree) {
   }
   ASSERT_EQ(F[0].size(), F[1].size());
   for (size_t i = 0; i < F[0].size(); ++i) ASSERT_NEAR(F[0][i], F[1][i], bound[0] + bound[1]) << i;
+}
+
+// `frdp models` lists every model's actions in the order policy.npy indexes them.
+TEST_F(Cli, ModelsListsTheActionsInPolicyIndexOrder) {
+  const CliResult r = Frdp("models");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("actions, in policy.npy's index order: u = 0: -1, 1: -0.9, 2: -0.8"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("20: 1\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(T1, T2) = 0: ("), std::string::npos) << r.output;
+}
+
+// --interpolation gives the same run as a grid file that names the interpolation.
+TEST_F(Cli, InterpolationOptionEqualsAGridFileThatNamesIt) {
+  ExpectRefused("solve acc --grid acc-coarse --interpolation cubic",
+                "unknown interpolation 'cubic' (expected multilinear or simplex)");
+  ExpectRefused("solve frozen-lake --interpolation simplex",
+                "model 'frozen-lake' is tabular: its grid has no interpolation");
+  std::ifstream in(std::string(FRDP_SOURCE_DIR) + "/grids/acc-coarse.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "interpolation = \"multilinear\"";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "interpolation = \"simplex\"");
+  std::ofstream(Out("simplex.toml")) << text;
+  const CliResult a = Frdp(
+      "solve acc --grid acc-coarse --interpolation simplex -q --no-figures "
+      "--out " +
+      Out("flag"));
+  ASSERT_EQ(a.code, 0) << a.output;
+  const CliResult b =
+      Frdp("solve acc --grid " + Out("simplex.toml") + " -q --no-figures --out " + Out("file"));
+  ASSERT_EQ(b.code, 0) << b.output;
+  std::ifstream ja(Out("flag") + "/result.json");
+  const nlohmann::json j = nlohmann::json::parse(ja);
+  EXPECT_EQ(j["grid"]["interpolation"], "simplex");
+  EXPECT_EQ(j["successors"]["stencil_size"], 3);
+  EXPECT_EQ(frdp::ReadNpy(Out("flag") + "/F.npy").data, frdp::ReadNpy(Out("file") + "/F.npy").data);
 }
 
 TEST_F(Cli, NumpyLoadsTheArraysWithNoHelp) {

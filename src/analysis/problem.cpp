@@ -186,6 +186,13 @@ Problem ResolveProblem(const ProblemArgs& args) {
     p.grid_source = g;
   }
 
+  if (args.interpolation) {
+    FRDP_THROW_UNLESS(!p.tabular(), Str("model '", model_name,
+                                        "' is tabular: its grid has no interpolation; drop "
+                                        "--interpolation"));
+    p.grid = Grid(p.grid.axes(), ParseEnum<Interpolation>(*args.interpolation), p.grid.name());
+  }
+
   // Solver and integrator options: defaults, config, then flags.
   const std::string sw = p.config_path + " [solver]";
   const std::string iw = p.config_path + " [integrator]";

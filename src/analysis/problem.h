@@ -53,9 +53,10 @@ struct ProblemArgs {
   std::optional<double> tol;
   std::optional<std::int64_t> max_sweeps;
   std::optional<double> rtol, atol;
-  std::optional<std::string> max_memory;  // bytes with optional k/M/G suffix; else MemAvailable
-  std::optional<std::string> table;       // TableStorage's names
-  std::optional<int> threads;             // OpenMP threads (>= 1); else all cores
+  std::optional<std::string> max_memory;     // bytes with optional k/M/G suffix; else MemAvailable
+  std::optional<std::string> table;          // TableStorage's names
+  std::optional<std::string> interpolation;  // Interpolation's names; else the grid's
+  std::optional<int> threads;                // OpenMP threads (>= 1); else all cores
   bool quiet = false;
 };
 

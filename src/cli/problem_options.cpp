@@ -45,6 +45,9 @@ void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* a) {
                   "successor storage: auto (translation-invariant where the model's drift-free "
                   "axes allow it), explicit, invariant" +
                       dflt(ToString(SuccessorOptions{}.storage)));
+  cmd->add_option("--interpolation", a->interpolation,
+                  "off-node values: multilinear (2^n corners) or simplex (Kuhn, n+1 corners); "
+                  "default: the grid's (a grid file's `interpolation`, else multilinear)");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
 }
 
