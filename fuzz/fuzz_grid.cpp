@@ -1,14 +1,11 @@
 // Fuzz target: grid spec files (model/grid_spec.h) for the ACC and quadrotor models, as
 // `frdp solve --grid FILE` reads them.
-#include <unistd.h>
-
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 
 #include "common/error.h"
+#include "fuzz_util.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 
@@ -17,11 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       frdp::MakeModel("acc", frdp::FindModel("acc").defaults());
   static const std::unique_ptr<frdp::Model> quad =
       frdp::MakeModel("quad-hover", frdp::FindModel("quad-hover").defaults());
-  static const std::string path = (std::filesystem::temp_directory_path() /
-                                   ("frdp-fuzz-grid-" + std::to_string(::getpid()) + ".toml"))
-                                      .string();
-  std::ofstream(path, std::ios::binary | std::ios::trunc)
-      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  const std::string path = frdp::fuzz::WriteInput(data, size, "grid", "grid.toml");
   for (const frdp::Model* m : {acc.get(), quad.get()}) {
     try {
       const frdp::Grid g = frdp::LoadGrid(path, *m);

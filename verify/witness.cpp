@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "common/error.h"
+#include "control/controller.h"
 
 namespace frdp::verify {
 
@@ -22,33 +23,6 @@ std::string WitnessOptions::Invalid() const {
     return Str("witness exploration share must be in [0, 1], got ", explore);
   return "";
 }
-
-namespace {
-
-enum class Fate { kGoal, kDropped, kAlive };
-
-// Where a sample lands: out of the box or violating (dropped), in the goal, or alive.
-// Periodic coordinates are wrapped in place.
-Fate Classify(const ContinuousModel& model, const Grid& grid, double* x, ModelWorkspace* ws) {
-  if (grid.OutsideFace(x) >= 0) return Fate::kDropped;
-  grid.Wrap(x);
-  if (model.Violates(x, ws)) return Fate::kDropped;
-  return model.InGoal(x, ws) ? Fate::kGoal : Fate::kAlive;
-}
-
-// The grid cell of a point (its nearest node), the beam's diversity key.
-std::int64_t CellKey(const Grid& grid, const double* x) {
-  std::int64_t key = 0;
-  for (int d = 0; d < grid.dim(); ++d) {
-    const Axis& a = grid.axis(d);
-    const int i =
-        std::clamp(static_cast<int>(std::lround((x[d] - a.lo) / a.spacing())), 0, a.n - 1);
-    key += grid.stride(d) * i;
-  }
-  return key;
-}
-
-}  // namespace
 
 Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const double* F,
                       const double* x0, const WitnessOptions& o, std::uint64_t seed,
@@ -86,9 +60,10 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
         if (w.integrations >= o.budget) break;
         flow.Step(&beam[b * n], model.actions()[a].data(), dt, x1.data());
         ++w.integrations;
-        const Fate fate = Classify(model, grid, x1.data(), ws);
-        if (fate == Fate::kDropped) continue;
-        if (fate == Fate::kGoal) {
+        control::Outcome fate;
+        const double score = control::SuccessorValue(model, ws, grid, F, x1.data(), &fate);
+        if (fate == control::Outcome::kViolation || fate == control::Outcome::kLeftBox) continue;
+        if (fate == control::Outcome::kGoal) {
           w.actions = {a};
           for (std::int64_t k = beam_id[b]; tree[k].parent >= 0; k = tree[k].parent)
             w.actions.push_back(tree[k].action);
@@ -97,8 +72,7 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
           w.found = true;
           return w;
         }
-        const double score = grid.Interpolate(x1.data(), F);
-        const std::int64_t key = CellKey(grid, x1.data());
+        const std::int64_t key = control::NearestNode(grid, x1.data());
         auto [it, fresh] = best_in_cell.try_emplace(key, cand.size());
         if (!fresh) {
           if (cand[it->second].score >= score) continue;
@@ -147,10 +121,10 @@ bool ReplayWitness(const ContinuousModel& model, const Grid& grid, const double*
   for (std::size_t k = 0; k < actions.size(); ++k) {
     if (actions[k] < 0 || actions[k] >= model.num_actions()) return false;
     flow.Step(x.data(), model.actions()[actions[k]].data(), model.dt(), x1.data());
-    const Fate fate = Classify(model, grid, x1.data(), ws.get());
+    const control::Outcome fate = control::SuccessorOutcome(model, ws.get(), grid, x1.data());
     x.swap(x1);
-    if (fate == Fate::kDropped) return false;
-    if (fate == Fate::kGoal) {
+    if (fate == control::Outcome::kViolation || fate == control::Outcome::kLeftBox) return false;
+    if (fate == control::Outcome::kGoal) {
       if (x_end) *x_end = x;
       return k + 1 == actions.size();
     }

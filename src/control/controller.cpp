@@ -8,23 +8,25 @@
 
 namespace frdp::control {
 
+Outcome SuccessorOutcome(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                         double* x) {
+  if (grid.OutsideFace(x) >= 0) return Outcome::kLeftBox;
+  grid.Wrap(x);
+  if (model.Violates(x, ws)) return Outcome::kViolation;
+  return model.InGoal(x, ws) ? Outcome::kGoal : kNotTerminal;
+}
+
 double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
                       const double* F, double* x, Outcome* terminal) {
-  if (grid.OutsideFace(x) >= 0) {
-    *terminal = Outcome::kLeftBox;
-    return -1;
+  *terminal = SuccessorOutcome(model, ws, grid, x);
+  switch (*terminal) {
+    case Outcome::kGoal:
+      return 1;
+    case kNotTerminal:
+      return grid.Interpolate(x, F);
+    default:
+      return -1;  // violation, left the box
   }
-  grid.Wrap(x);
-  if (model.Violates(x, ws)) {
-    *terminal = Outcome::kViolation;
-    return -1;
-  }
-  if (model.InGoal(x, ws)) {
-    *terminal = Outcome::kGoal;
-    return 1;
-  }
-  *terminal = kNotTerminal;
-  return grid.Interpolate(x, F);
 }
 
 std::int64_t NearestNode(const Grid& grid, const double* x) {

@@ -55,8 +55,12 @@ struct EnumNames<control::Outcome> {
 }  // namespace frdp
 namespace frdp::control {
 
-/// Value of a successor as the grid sees it (SPEC §2): exact g and c at x' (leaving the
-/// box on a non-periodic axis violates), else the interpolated F(x'). Wraps x in place.
+/// What a successor is as the grid sees it (SPEC §2): left the box on a non-periodic axis,
+/// violating, in the goal (violation wins), or not terminal. Wraps x in place.
+Outcome SuccessorOutcome(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                         double* x);
+/// Value of a successor as the grid sees it: +1 in the goal, -1 violating or out of the box
+/// (SuccessorOutcome), else the interpolated F(x'). Wraps x in place.
 double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
                       const double* F, double* x, Outcome* terminal);
 
