@@ -13,5 +13,6 @@ target_sources(frdp_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/expression_evaluator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/file_model.cpp
 )
-target_compile_definitions(frdp_core PRIVATE FRDP_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/frozen_lake.cpp TARGET_DIRECTORY frdp_core
+  PROPERTIES COMPILE_DEFINITIONS FRDP_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(frdp_core PUBLIC muparser::muparser)

@@ -50,7 +50,10 @@ if(FRDP_SIMD_KERNELS AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
 endif()
 target_include_directories(frdp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}
   ${SUITESPARSE_INCLUDE_DIR})
-target_compile_definitions(frdp_core PRIVATE FRDP_GRID_DIR="${FRDP_GRID_DIR}")
+# The source paths only where they are used, so that other files' compile lines (and ccache
+# hits across checkouts) do not depend on where the tree lives.
+set_source_files_properties(model/grid_spec.cpp PROPERTIES
+  COMPILE_DEFINITIONS FRDP_GRID_DIR="${FRDP_GRID_DIR}")
 target_link_libraries(frdp_core PUBLIC
   Eigen3::Eigen
   SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
