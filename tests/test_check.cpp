@@ -344,6 +344,74 @@ TEST_F(Check, SliceSpecsNameTheAxisTheyGetWrong) {
   EXPECT_THROW(frdp::ParseSliceAxes(g, "x,x"), frdp::UserError);
 }
 
+// On a graded axis a node stands for its own volume (half of each neighbouring interval, the
+// whole adjacent one at a box end): the metrics are ratios of volumes, computed here from the
+// axis' nodes as result.json records them, and they differ from the node-count ratios.
+TEST_F(Check, OnAGradedAxisTheMetricsAreRatiosOfNodeVolumes) {
+  WriteText(Out("graded.toml"), R"(model = "acc"
+[[axis]]
+name = "ds"
+lo = -10.0
+hi = 10.0
+n = 41
+[[axis]]
+name = "dv"
+lo = -5.0
+hi = 5.0
+n = 21
+grade = {at = 0.0, ratio = 4.0}
+)");
+  const TruthRun t = Solve("graded", "acc --grid " + Out("graded.toml"));
+  const nlohmann::json grid = ReadJson(t.dir + "/result.json")["grid"]["axes"];
+  std::vector<std::vector<double>> nodes(2);
+  for (int d = 0; d < 2; ++d) {
+    if (grid[d].contains("nodes")) {
+      nodes[d] = grid[d]["nodes"].get<std::vector<double>>();
+    } else {
+      const double lo = grid[d]["lo"], hi = grid[d]["hi"];
+      const int n = grid[d]["n"];
+      for (int i = 0; i < n; ++i) nodes[d].push_back(lo + (hi - lo) * i / (n - 1));
+    }
+  }
+  ASSERT_EQ(nodes[1].size(), 21u);
+  auto width = [](const std::vector<double>& x, size_t i) {
+    if (i == 0) return x[1] - x[0];
+    if (i + 1 == x.size()) return x[i] - x[i - 1];
+    return (x[i + 1] - x[i - 1]) / 2;
+  };
+  // Learned: the truth region widened by every node with |dv| <= 1 (fine cells) and by the
+  // outermost dv rows (coarse cells): the two errors weigh alike in nodes, not in volume.
+  std::vector<double> L(t.F.size());
+  double T = 0, Lv = 0, LT = 0, U = 0, LI = 0;
+  std::int64_t Tn = 0, LTn = 0, Un = 0;
+  const size_t n1 = nodes[1].size();
+  for (size_t i = 0; i < t.F.size(); ++i) {
+    const size_t a = i / n1, b = i % n1;
+    const double dv = nodes[1][b];
+    const bool truth_in = t.F[i] > t.b, infeasible = t.F[i] < -t.b;
+    const bool learned_in = truth_in || std::abs(dv) <= 1.0 || b == 0 || b + 1 == n1;
+    L[i] = learned_in ? 1.0 : -1.0;
+    const double w = width(nodes[0], a) * width(nodes[1], b);
+    T += truth_in * w, Lv += learned_in * w, LT += (truth_in && learned_in) * w;
+    U += (truth_in || learned_in) * w, LI += (learned_in && infeasible) * w;
+    Tn += truth_in, LTn += truth_in && learned_in, Un += truth_in || learned_in;
+  }
+  ASSERT_GT(LI, 0);
+  const CliResult r = Frdp("check --truth " + t.dir + " --learned " +
+                           Npy("learned.npy", t.shape, L) + " --report " + Out("r.json"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json rep = ReadJson(Out("r.json"));
+  EXPECT_NEAR(rep["metrics"]["iou"].get<double>(), LT / U, 1e-12);
+  EXPECT_NEAR(rep["metrics"]["unsafe_inclusion"].get<double>(), LI / Lv, 1e-12);
+  EXPECT_NEAR(rep["metrics"]["missed_fraction"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(rep["volumes"]["truth_region"].get<double>(), T, 1e-9 * T);
+  EXPECT_NEAR(rep["volumes"]["learned_region"].get<double>(), Lv, 1e-9 * Lv);
+  EXPECT_EQ(rep["volumes"]["weighted_by_node_volume"], true);
+  // The node counts are still reported, and their ratio is not the metric.
+  EXPECT_EQ(rep["counts"]["truth_region"], Tn);
+  EXPECT_GT(std::abs(double(LTn) / double(Un) - LT / U), 1e-3);
+}
+
 TEST_F(Check, EmptyRegionsFollowTheDocumentedConventions) {
   frdp::check::Counts c;
   EXPECT_EQ(c.Iou(), 1.0);

@@ -427,6 +427,49 @@ TEST_F(VerifyCommand, PassesOnAnAccCoarseRunAndTouchesOnlyVerifyJson) {
   fs::remove_all(dir);
 }
 
+// On a graded Δv axis the braking check's areas are sums of the disagreeing nodes' own
+// volumes (half of each neighbouring interval per axis, the whole adjacent one at a box end),
+// recounted here from F.npy, result.json's node list and the exact discrete-time condition.
+TEST_F(VerifyCommand, WeighsTheBrakingDisagreementsOfAGradedGridByTheirNodeVolumes) {
+  const std::string dir = TempDir("acc-graded");
+  const std::string spec = dir + "-grid.toml";
+  std::ofstream(spec) << "model = \"acc\"\n[[axis]]\nname = \"ds\"\nlo = -10.0\nhi = 10.0\n"
+                         "n = 41\n[[axis]]\nname = \"dv\"\nlo = -5.0\nhi = 5.0\nn = 21\n"
+                         "grade = {at = 0.0, ratio = 4.0}\n";
+  SolveOnce("acc --grid " + spec, dir);
+  std::string out;
+  ASSERT_EQ(RunFrdp("verify " + dir + " -q --no-simulate", &out), 0) << out;
+  const auto r = ReadJson(dir + "/result.json");
+  const std::vector<double> dv = r["grid"]["axes"][1]["nodes"].get<std::vector<double>>();
+  ASSERT_EQ(dv.size(), 21u);
+  const double b = r["sets"]["zero_tol"].get<double>();
+  const NpyArray F = ReadNpy(dir + "/F.npy");
+  auto width = [](const std::vector<double>& x, size_t i) {
+    if (i == 0) return x[1] - x[0];
+    if (i + 1 == x.size()) return x[i] - x[i - 1];
+    return (x[i + 1] - x[i - 1]) / 2;
+  };
+  const AccParams p;  // the model's defaults
+  double area = 0;
+  std::int64_t nodes = 0;
+  for (size_t i = 0; i < F.data.size(); ++i) {
+    const size_t a = i / dv.size(), c = i % dv.size();
+    const double ds = -10.0 + 0.5 * static_cast<double>(a);
+    if ((F.data[i] > b) == AccFeasibleDiscrete(ds, dv[c], p)) continue;
+    area += 0.5 * width(dv, c);
+    ++nodes;
+  }
+  ASSERT_GT(nodes, 0);
+  nlohmann::json c;
+  ASSERT_TRUE(FindCheck(ReadJson(dir + "/verify.json"), "acc_braking", &c));
+  EXPECT_EQ(c["details"]["unsafe_nodes"].get<std::int64_t>() +
+                c["details"]["conservative_nodes"].get<std::int64_t>(),
+            nodes);
+  EXPECT_NEAR(c["details"]["disagreement_area"].get<double>(), area, 1e-9 * area);
+  fs::remove_all(dir);
+  fs::remove(spec);
+}
+
 // ACC's exact checks belong to the built-in model's type: the same dynamics as a model
 // file named "acc" (models/examples/acc.toml) declare no exact reference and get none.
 TEST_F(VerifyCommand, GivesTheAccExactChecksToTheBuiltInAccOnlyNotToAModelFileNamedAcc) {

@@ -19,10 +19,19 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
   p.goal_dv = P.Double("goal_dv");
   p.num_actions = static_cast<int>(P.Int("num_actions"));
   const double gamma = in.model->gamma();
-  const double h_ds = grid.axis(0).spacing(), h_dv = grid.axis(1).spacing();
+  // On a graded grid areas are sums of node volumes (Grid::NodeVolume) and a "cell" is the
+  // node's own width; on a uniform one count × cell volume, as always.
+  const std::int64_t n_dv = grid.axis(1).n;
+  const bool uniform = grid.uniform();
   const double cell = grid.cell_volume();
+  double h_dv_max = 0;
+  for (int j = 0; j < n_dv; ++j) h_dv_max = std::max(h_dv_max, grid.axis(1).node_width(j));
+  auto area = [&](std::int64_t count, double volume_sum) {
+    return uniform ? count * cell : volume_sum;
+  };
   std::int64_t unsafe = 0, conservative = 0, cont_unsafe = 0, cont_conservative = 0,
                outside_band = 0;
+  double unsafe_area = 0, conservative_area = 0, cont_area = 0;
   double worst_cells = 0;
   json worst = nullptr;
   std::vector<double> x(2);
@@ -31,10 +40,15 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
     const bool fr = F[i] > b_s;
     const bool exact = AccFeasibleDiscrete(x[0], x[1], p);
     const bool cont = AccFeasibleContinuous(x[0], x[1], p);
+    const double area = grid.NodeVolume(i);
     cont_unsafe += fr && !cont;
     cont_conservative += !fr && cont;
+    if (fr != cont) cont_area += area;
     if (fr == exact) continue;
     (fr ? unsafe : conservative)++;
+    (fr ? unsafe_area : conservative_area) += area;
+    const double h_ds = grid.axis(0).node_width(static_cast<int>(i / n_dv));
+    const double h_dv = grid.axis(1).node_width(static_cast<int>(i % n_dv));
     // Distance to the exact boundary in cells: the braking margin m(x) changes by at most
     // h_ds + |Δv| h_dv / u_max (+ h_dv²/2u) per cell, so |m| / that is a cell count.
     const double margin = std::abs(x[0]) > p.ds_max ? std::abs(x[0]) - p.ds_max
@@ -52,18 +66,18 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
   rep.Add(
       Make("acc_braking", outside_band == 0,
            Str("grid FR vs discrete-time braking condition: ", unsafe, " nodes FR but infeasible (",
-               unsafe * cell, " m^2/s), ", conservative, " feasible but not FR (",
-               conservative * cell, " m^2/s); ", outside_band, " disagreements farther than ",
+               area(unsafe, unsafe_area), " m^2/s), ", conservative, " feasible but not FR (",
+               area(conservative, conservative_area), " m^2/s); ", outside_band, " disagreements farther than ",
                opt.band_cells, " cells from the boundary (worst ", worst_cells, " cells)"),
            {{"unsafe_nodes", unsafe},
-            {"unsafe_area", unsafe * cell},
+            {"unsafe_area", area(unsafe, unsafe_area)},
             {"conservative_nodes", conservative},
-            {"conservative_area", conservative * cell},
-            {"disagreement_area", (unsafe + conservative) * cell},
+            {"conservative_area", area(conservative, conservative_area)},
+            {"disagreement_area", area(unsafe + conservative, unsafe_area + conservative_area)},
             {"continuous_condition",
              {{"unsafe_nodes", cont_unsafe},
               {"conservative_nodes", cont_conservative},
-              {"disagreement_area", (cont_unsafe + cont_conservative) * cell}}},
+              {"disagreement_area", area(cont_unsafe + cont_conservative, cont_area)}}},
             {"band_cells", opt.band_cells},
             {"outside_band", outside_band},
             {"worst", worst},
@@ -74,14 +88,16 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
   // Slack: in N steps the grid's interpolation can shift a value by one cell per step in
   // the worst case, but the claim "F ≥ γ^N" with N_min > N + slack is an optimistic error.
   // The default slack is the number of steps the fastest braking needs to cross one cell
-  // of Δv plus one cell of Δs: h_dv/(u_max dt) + 1 (derived from the grid and the action bound).
+  // of Δv plus one cell of Δs: h_dv/(u_max dt) + 1, h_dv the widest Δv cell (derived from
+  // the grid and the action bound).
   const double slack =
-      opt.level_slack_steps > 0 ? opt.level_slack_steps : std::ceil(h_dv / (p.u_max * p.dt)) + 1;
+      opt.level_slack_steps > 0 ? opt.level_slack_steps : std::ceil(h_dv_max / (p.u_max * p.dt)) + 1;
   json levels = json::array();
   std::int64_t optimistic_total = 0;
   const std::vector<double> lv = in.model->default_levels();
   std::vector<std::int64_t> grid_only(lv.size(), 0), exact_only(lv.size(), 0),
       grid_count(lv.size(), 0), exact_count(lv.size(), 0), optimistic(lv.size(), 0);
+  std::vector<double> grid_only_area(lv.size(), 0), exact_only_area(lv.size(), 0);
   double sum_err = 0, max_fast = 0, max_slow = 0;
   std::int64_t compared = 0;
   const int k_max = 5000;
@@ -103,6 +119,7 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
       exact_count[k] += e;
       grid_only[k] += g && !e;
       exact_only[k] += e && !g;
+      if (g != e) (g ? grid_only_area : exact_only_area)[k] += grid.NodeVolume(i);
       if (g && !(nmin >= 0 && nmin <= N + slack)) ++optimistic[k];
     }
   }
@@ -112,8 +129,8 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
                       {"N", std::log(lv[k]) / std::log(gamma)},
                       {"grid_nodes", grid_count[k]},
                       {"exact_lower_bound_nodes", exact_count[k]},
-                      {"grid_only_area", grid_only[k] * cell},
-                      {"exact_only_area", exact_only[k] * cell},
+                      {"grid_only_area", area(grid_only[k], grid_only_area[k])},
+                      {"exact_only_area", area(exact_only[k], exact_only_area[k])},
                       {"optimistic_beyond_slack", optimistic[k]}});
   }
   rep.Add(
@@ -129,7 +146,8 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
             {"mean_step_error", compared ? sum_err / compared : 0.0},
             {"max_grid_faster_steps", max_fast},
             {"max_grid_slower_steps", max_slow}}));
-  summary["acc"] = {{"unsafe_area", unsafe * cell}, {"conservative_area", conservative * cell}};
+  summary["acc"] = {{"unsafe_area", area(unsafe, unsafe_area)},
+                    {"conservative_area", area(conservative, conservative_area)}};
 
   // The simulation against the exact condition: no action sequence saves a start that
   // violates the discrete-time braking condition, so a simulated success from such a start

@@ -78,10 +78,13 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   const double certified = (t.num_nodes() - iv.undecided) / n;
   // The undecided band: its extent along each axis.
   json band = json::object();
+  const bool tabular = in.model->kind() == Model::Kind::kTabular;
+  double undecided_volume = 0;  // node volumes (Grid::NodeVolume); cells count 1 if tabular
   {
     std::vector<double> lo(grid.dim(), 1e300), hi(grid.dim(), -1e300), x(grid.dim());
     for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
       if (!(iv.L[i] <= 0 && iv.U[i] > 0)) continue;
+      undecided_volume += tabular ? 1.0 : grid.NodeVolume(i);
       grid.Point(i, x.data());
       for (int d = 0; d < grid.dim(); ++d) {
         lo[d] = std::min(lo[d], x[d]);
@@ -91,7 +94,6 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
     if (iv.undecided > 0 && iv.bracket_verified)
       for (int d = 0; d < grid.dim(); ++d) band[grid.axis(d).name] = {lo[d], hi[d]};
   }
-  const double cell = in.model->kind() == Model::Kind::kTabular ? 1.0 : grid.cell_volume();
   rep.Add(Make(
       Tag("certified_fraction", tag), certified >= opt.min_certified,
       Str(t.num_nodes() - iv.undecided, " of ", t.num_nodes(), " nodes (", 100 * certified,
@@ -102,7 +104,8 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
        {"certain_not_fr", iv.certain_not_fr},
        {"certain_infeasible", iv.certain_infeasible},
        {"undecided", iv.undecided},
-       {"undecided_volume", iv.undecided * cell},
+       {"undecided_volume", tabular || !grid.uniform() ? undecided_volume
+                                                        : iv.undecided * grid.cell_volume()},
        {"undecided_extent", band},
        {"fraction_certified", certified},
        {"tolerance", opt.min_certified}}));

@@ -236,12 +236,21 @@ CheckReport CompareLearned(const CheckRunOptions& a, const std::string& model,
       {"checks", checks},
       {"verdict", pass ? "pass" : "fail"}};
   if (!csv) {
-    report["volumes"] = {{"cell_volume", cell},
-                         {"truth_region", counts.truth * cell},
-                         {"learned_region", counts.learned * cell},
-                         {"intersection", counts.intersection * cell},
-                         {"unsafe", counts.unsafe * cell},
-                         {"missed", counts.missed * cell}};
+    if (counts.weighted)  // a non-uniform axis: the nodes' own volumes (Grid::NodeVolume)
+      report["volumes"] = {{"cell_volume", nullptr},
+                           {"weighted_by_node_volume", true},
+                           {"truth_region", counts.truth_volume},
+                           {"learned_region", counts.learned_volume},
+                           {"intersection", counts.intersection_volume},
+                           {"unsafe", counts.unsafe_volume},
+                           {"missed", counts.missed_volume}};
+    else
+      report["volumes"] = {{"cell_volume", cell},
+                           {"truth_region", counts.truth * cell},
+                           {"learned_region", counts.learned * cell},
+                           {"intersection", counts.intersection * cell},
+                           {"unsafe", counts.unsafe * cell},
+                           {"missed", counts.missed * cell}};
     nlohmann::json sj = nlohmann::json::array();
     for (const auto& s : slices) sj.push_back(s.ToJson(truth.grid));
     report["slices"] = sj;

@@ -377,16 +377,32 @@ void Counts::Add(Agreement a, bool truth_in, bool truth_infeasible, bool learned
   overclaim += a == Agreement::kOverclaim;
 }
 
+void Counts::AddWeighted(Agreement a, bool truth_in, bool truth_infeasible, bool learned_in,
+                         double volume) {
+  Add(a, truth_in, truth_infeasible, learned_in);
+  weighted = true;
+  if (truth_in) truth_volume += volume;
+  if (learned_in) learned_volume += volume;
+  if (truth_in && learned_in) intersection_volume += volume;
+  if (truth_in || learned_in) union_volume += volume;
+  if (a == Agreement::kUnsafe) unsafe_volume += volume;
+  if (a == Agreement::kMissed) missed_volume += volume;
+}
+
 Counts CompareNodes(const Truth& truth, const std::vector<double>& learned, const LearnedRule& rule,
                     std::vector<Agreement>* classes) {
   FRDP_ASSERT(static_cast<std::int64_t>(learned.size()) == truth.grid.size());
   Counts c;
+  const bool weighted = !truth.tabular && !truth.grid.uniform();
   if (classes) classes->resize(learned.size());
   for (size_t i = 0; i < learned.size(); ++i) {
     const bool t = truth.InRegion(truth.F[i]), inf = truth.Infeasible(truth.F[i]);
     const bool l = rule.Contains(learned[i]);
     const Agreement a = ClassifyAgreement(t, inf, l);
-    c.Add(a, t, inf, l);
+    if (weighted)
+      c.AddWeighted(a, t, inf, l, truth.grid.NodeVolume(static_cast<std::int64_t>(i)));
+    else
+      c.Add(a, t, inf, l);
     if (classes) (*classes)[i] = a;
   }
   return c;

@@ -16,6 +16,10 @@
 //   unsafe inclusion  |L ∩ I| / |L|            (0 when L is empty): the safety-critical error
 //   missed fraction   |T \ L| / |T|            (0 when T is empty)
 //   volumes           count × cell volume      (gridded input; tabular cells count 1)
+// On a grid with a non-uniform axis, |·| of gridded input is the volume (the sum of the
+// nodes' Grid::NodeVolume), not the node count: the finely spaced nodes near a boundary
+// would otherwise weigh as much as the coarse ones far from it. On a uniform grid both
+// give the same metrics, and the counts are used.
 //   Hausdorff         d_H(∂T, ∂L) per 2-D slice between the boundary curves (interior
 //                     level curves, plots/contour.h), Euclidean in the slice's state units;
 //                     gridded input only (scattered points have no contour).
@@ -140,13 +144,31 @@ Agreement ClassifyAgreement(bool truth_in, bool truth_infeasible, bool learned_i
 struct Counts {
   std::int64_t total = 0, truth = 0, infeasible = 0, learned = 0, intersection = 0, unite = 0,
                unsafe = 0, missed = 0, overclaim = 0;
+  /// The classes' volumes (sums of node volumes), kept when `weighted` (CompareNodes on a
+  /// grid with a non-uniform axis); the metrics then use them instead of the counts.
+  bool weighted = false;
+  double truth_volume = 0, learned_volume = 0, intersection_volume = 0, union_volume = 0,
+         unsafe_volume = 0, missed_volume = 0;
   void Add(Agreement a, bool truth_in, bool truth_infeasible, bool learned_in);
-  double Iou() const { return IntersectionOverUnion(intersection, unite); }
-  double UnsafeInclusion() const { return learned == 0 ? 0.0 : double(unsafe) / double(learned); }
-  double MissedFraction() const { return truth == 0 ? 0.0 : double(missed) / double(truth); }
+  /// Add, and `volume` to the volumes of the node's classes.
+  void AddWeighted(Agreement a, bool truth_in, bool truth_infeasible, bool learned_in,
+                   double volume);
+  double Iou() const {
+    if (weighted) return union_volume == 0 ? 1.0 : intersection_volume / union_volume;
+    return IntersectionOverUnion(intersection, unite);
+  }
+  double UnsafeInclusion() const {
+    if (weighted) return learned == 0 ? 0.0 : unsafe_volume / learned_volume;
+    return learned == 0 ? 0.0 : double(unsafe) / double(learned);
+  }
+  double MissedFraction() const {
+    if (weighted) return truth == 0 ? 0.0 : missed_volume / truth_volume;
+    return truth == 0 ? 0.0 : double(missed) / double(truth);
+  }
 };
 
-/// Node-by-node comparison; `classes` (if given) receives one Agreement per node.
+/// Node-by-node comparison; `classes` (if given) receives one Agreement per node. Weighted
+/// by node volumes on a grid with a non-uniform axis (not on a tabular truth).
 Counts CompareNodes(const Truth& truth, const std::vector<double>& learned, const LearnedRule& rule,
                     std::vector<Agreement>* classes = nullptr);
 /// Point-by-point comparison: F interpolated at each point (multilinear on the truth grid;
