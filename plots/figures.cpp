@@ -62,8 +62,8 @@ void DrawBlocks(Svg& svg, const Frame& fr, const Field2D& f, int max_cells, Colo
     int run_start = 0;
     auto flush = [&](int end) {
       if (!run_color.empty())
-        paths.Add(run_color, BlockLo(i, bx), BlockHi(i, bx, f.nx), BlockLo(run_start, by),
-                  BlockHi(end - 1, by, f.ny));
+        paths.Add(run_color, f.EvenX(BlockLo(i, bx)), f.EvenX(BlockHi(i, bx, f.nx)),
+                  f.EvenY(BlockLo(run_start, by)), f.EvenY(BlockHi(end - 1, by, f.ny)));
     };
     for (int j = 0; j < ky; ++j) {
       const std::string c =

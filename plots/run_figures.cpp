@@ -26,6 +26,8 @@ Field2D SliceField(const Grid& g, const std::vector<double>& values, const Slice
   f.y_hi = ay.node(ay.n - 1);
   f.nx = ax.n;
   f.ny = ay.n;
+  f.xs = ax.nodes;  // empty on a uniform axis
+  f.ys = ay.nodes;
   f.v.assign(static_cast<size_t>(ax.n) * ay.n, -std::numeric_limits<double>::infinity());
   std::string desc;
   if (!project_max) {
@@ -87,8 +89,10 @@ std::string FHeatmapSvg(const FHeatmapInput& in) {
     Field2D gf;
     auto setup = [&](Field2D& r) {
       r = f;
-      r.nx = R;
+      r.nx = R;  // a uniform raster of the slice's extent
       r.ny = R;
+      r.xs.clear();
+      r.ys.clear();
       r.v.assign(static_cast<size_t>(R) * R, 0.0);
     };
     for (auto& r : hf) setup(r);

@@ -453,6 +453,7 @@ SliceResult CompareSlice(const Truth& truth, const std::vector<double>& learned,
     f->x_name = X.name, f->x_unit = X.unit, f->y_name = Y.name, f->y_unit = Y.unit;
     f->x_lo = X.lo, f->x_hi = X.node(X.n - 1), f->y_lo = Y.lo, f->y_hi = Y.node(Y.n - 1);
     f->nx = X.n, f->ny = Y.n;
+    f->xs = X.nodes, f->ys = Y.nodes;  // empty on a uniform axis
     f->v.resize(static_cast<size_t>(X.n) * Y.n);
   }
   r.classes.resize(static_cast<size_t>(X.n) * Y.n);

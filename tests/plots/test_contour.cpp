@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -385,6 +386,88 @@ TEST(Export, CsvRoundTripsVertexCounts) {
   }
   EXPECT_EQ(counts.size(), 3u);  // annulus outer + hole, disc
   EXPECT_GT(total, 100u);
+}
+
+
+// ---- non-uniform axes (graded grids): node coordinates listed in Field2D::xs / ys ----
+
+// Nodes on [lo, hi] whose spacing grows geometrically by `q` per cell away from the middle.
+std::vector<double> GradedNodes(double lo, double hi, int n, double q) {
+  std::vector<double> w;  // half the cells, from the middle outwards
+  const int half = (n - 1) / 2;
+  double sum = 0;
+  for (int i = 0; i < half; ++i) w.push_back(std::pow(q, i)), sum += w.back();
+  std::vector<double> x(n);
+  const double mid = (lo + hi) / 2, scale = (hi - lo) / 2 / sum;
+  x[half] = mid;
+  for (int i = 0; i < half; ++i) {
+    x[half + 1 + i] = x[half + i] + w[i] * scale;
+    x[half - 1 - i] = x[half - i] - w[i] * scale;
+  }
+  x.front() = lo, x.back() = hi;
+  return x;
+}
+
+Field2D GradedField(std::vector<double> xs, std::vector<double> ys,
+                    const std::function<double(double, double)>& v) {
+  Field2D f;
+  f.nx = static_cast<int>(xs.size()), f.ny = static_cast<int>(ys.size());
+  f.x_lo = xs.front(), f.x_hi = xs.back(), f.y_lo = ys.front(), f.y_hi = ys.back();
+  for (double x : xs)
+    for (double y : ys) f.v.push_back(v(x, y));
+  f.xs = std::move(xs), f.ys = std::move(ys);
+  return f;
+}
+
+// Linear interpolation along an edge is exact for an affine field in the nodes' own
+// coordinates, so the zero level of x - 0.3 is the line x = 0.3 on any node spacing.
+TEST(Contour, TheLevelOfAnAffineFieldOnGradedAxesIsExact) {
+  const Field2D f = GradedField(GradedNodes(-1, 1, 21, 1.3), GradedNodes(-2, 2, 15, 1.5),
+                                [](double x, double y) { return x - 0.3 + 0 * y; });
+  const auto curves = LevelCurves(f, 0.0);
+  ASSERT_EQ(curves.size(), 1u);
+  double y_lo = 1e9, y_hi = -1e9;
+  for (const Point2& p : curves[0]) {
+    EXPECT_NEAR(p.x, 0.3, 1e-12);
+    y_lo = std::min(y_lo, p.y), y_hi = std::max(y_hi, p.y);
+  }
+  EXPECT_EQ(y_lo, -2.0);
+  EXPECT_EQ(y_hi, 2.0);
+}
+
+// A disc on graded axes: its area within the circle bound of the widest cell.
+TEST(Contour, DiscAreaOnGradedAxesMatchesTheExactCircle) {
+  const double r = 0.8;
+  const std::vector<double> xs = GradedNodes(-1.5, 1.5, 41, 1.08), ys = GradedNodes(-1.3, 1.3, 31, 1.1);
+  const Field2D f = GradedField(xs, ys, [&](double x, double y) { return r - std::hypot(x, y); });
+  EXPECT_NO_THROW(f.Validate());
+  double hx = 0, hy = 0;
+  for (size_t i = 1; i < xs.size(); ++i) hx = std::max(hx, xs[i] - xs[i - 1]);
+  for (size_t i = 1; i < ys.size(); ++i) hy = std::max(hy, ys[i] - ys[i - 1]);
+  const double h = std::max(hx, hy), l2 = hx * hx + hy * hy;
+  const double delta = h * h / (8 * (r - h)) + kEdgeEps * h + 1e-12;
+  const double d = delta + l2 / (4 * (r - delta));
+  const auto regions = SuperlevelRegions(f, 0.0, true);
+  ASSERT_EQ(regions.size(), 1u);
+  EXPECT_LE(std::abs(regions[0].area - kPi * r * r), 4 * kPi * r * d);
+  // The same values drawn as if the nodes were evenly spaced give another area: the
+  // coordinates are what is tested, not the topology alone.
+  Field2D even = f;
+  even.xs.clear(), even.ys.clear();
+  EXPECT_GT(std::abs(SuperlevelRegions(even, 0.0, true)[0].area - kPi * r * r),
+            4 * kPi * r * d);
+}
+
+TEST(Field2D, EvenIndexOfAGradedAxisIsTheNodesPositionAndTheIdentityOnAUniformOne) {
+  const Field2D f = GradedField(GradedNodes(-1, 1, 11, 1.4), {0.0, 1.0},
+                                [](double, double) { return 0.0; });
+  for (int i = 0; i < f.nx; ++i)
+    EXPECT_NEAR(f.EvenX(i), (f.xs[i] + 1) / 2 * 10, 1e-12) << i;
+  EXPECT_NEAR(f.EvenX(2.5), ((f.xs[2] + f.xs[3]) / 2 + 1) / 2 * 10, 1e-12);
+  EXPECT_EQ(f.EvenY(0.25), 0.25);  // ys [0, 1] over 2 nodes is uniform anyway
+  Field2D bad = f;
+  bad.xs[3] = bad.xs[2];
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
 }
 
 }  // namespace
