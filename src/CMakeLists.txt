@@ -23,6 +23,7 @@ add_library(frdp_core STATIC
   solve/column_kernel_generic.cpp
   regions/regions.cpp
   regions/set_comparison.cpp
+  io/csv.cpp
   io/npy.cpp
   io/run_dir.cpp
   frpi/fr_region_identification.cpp

@@ -13,6 +13,7 @@
 #include "analysis/run_record.h"
 #include "baselines/constraint_decay.h"
 #include "common/error.h"
+#include "io/csv.h"
 #include "io/npy.h"
 #include "io/run_dir.h"
 
@@ -22,28 +23,17 @@ namespace {
 // One CSV cell as a finite number; throws UserError naming the file, line and column.
 double CsvNumber(const std::string& cell, const std::string& path, int line,
                  const std::string& column) {
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
+  const std::optional<double> v = ParseCsvNumber(cell);
   FRDP_THROW_UNLESS(
-      !cell.empty() && end == cell.c_str() + cell.size() && std::isfinite(v),
+      v && std::isfinite(*v),
       Str(path, ":", line, ": column '", column, "' is not a finite number: '", cell, "'"));
-  return v;
+  return *v;
 }
 
 // The rows of a run's CSV file as cells; the header row comes first.
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
-  std::ifstream in(path);
-  FRDP_THROW_UNLESS(in.good(), Str(path, ": cannot be read"));
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    rows.push_back(std::move(f));
-  }
-  FRDP_THROW_UNLESS(!rows.empty(), Str(path, ": empty (no header row)"));
+  std::vector<std::vector<std::string>> rows = ReadCsvFile(path);
+  FRDP_THROW_UNLESS(!rows.empty() && !rows.front().empty(), Str(path, ": empty (no header row)"));
   return rows;
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "io/csv.h"
 #include "io/npy.h"
 #include "model/grid_spec.h"
 #include "model/model.h"
@@ -64,35 +65,6 @@ nlohmann::json GridJson(const Grid& g) {
                     {"n", a.n},
                     {"periodic", a.periodic}});
   return {{"axes", axes}, {"interpolation", ToString(g.interpolation())}};
-}
-
-// Parses a whole field as a finite double ("1e-3", " 2 "), else nullopt.
-std::optional<double> ParseNumber(const std::string& s) {
-  const char* b = s.c_str();
-  char* end = nullptr;
-  const double v = std::strtod(b, &end);
-  if (end == b) return std::nullopt;
-  while (*end == ' ' || *end == '\t' || *end == '\r') ++end;
-  if (*end != '\0') return std::nullopt;
-  return v;
-}
-
-std::string Trim(const std::string& s) {
-  const size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const size_t e = s.find_last_not_of(" \t\r");
-  std::string t = s.substr(b, e - b + 1);
-  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
-  return t;
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
 }
 
 }  // namespace
@@ -277,8 +249,8 @@ LearnedPoints LoadLearnedCsv(const std::string& path, const Truth& truth,
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++lineno;
-    if (!Trim(line).empty()) {
-      header = SplitCsv(line);
+    if (!TrimCsvCell(line).empty()) {
+      header = SplitCsvLine(line);
       break;
     }
   }
@@ -328,13 +300,13 @@ LearnedPoints LoadLearnedCsv(const std::string& path, const Truth& truth,
   std::vector<double> x(g.dim());
   while (std::getline(in, line)) {
     ++lineno;
-    if (Trim(line).empty()) continue;
-    const std::vector<std::string> cells = SplitCsv(line);
+    if (TrimCsvCell(line).empty()) continue;
+    const std::vector<std::string> cells = SplitCsvLine(line);
     FRDP_THROW_UNLESS(
         cells.size() == header.size(),
         Str(path, ":", lineno, ": ", cells.size(), " fields, the header has ", header.size()));
     auto number = [&](int c) {
-      const auto v = ParseNumber(cells[c]);
+      const auto v = ParseCsvNumber(cells[c]);
       FRDP_THROW_UNLESS(v, Str(path, ":", lineno, ": column '", header[c], "' value '", cells[c],
                                "' is not a number"));
       FRDP_THROW_UNLESS(std::isfinite(*v), Str(path, ":", lineno, ": column '", header[c],
