@@ -189,9 +189,10 @@ class Mpi : public test_util::CliTest {
     setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);  // containers run the suite as root
     setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   }
-  CliResult Mpirun(int ranks, const std::string& args) {
+  CliResult Mpirun(int ranks, const std::string& args, const std::string& mpirun_flags = "") {
     return test_util::Shell(Str("timeout 300 mpirun -np ", ranks, " --oversubscribe ",
-                                FRDP_MPI_BINARY, " solve ", args, " --threads 1 -q"));
+                                mpirun_flags, " ", FRDP_MPI_BINARY, " solve ", args,
+                                " --threads 1 -q"));
   }
   static std::string Bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -245,6 +246,38 @@ TEST_F(Mpi, TwoRanksOnQuadHoverGiveTheOneProcessRunWithTheSameBlocks) {
   const CliResult r = Mpirun(2, "quad-hover" + grid + Out("mpi"));
   ASSERT_EQ(r.code, 0) << r.output;
   ExpectSameRun("one", "mpi");
+}
+
+// The memory estimate per rank (the refusal's) bounds what the rank adds to its resident
+// size from before its table build to the end of its work (result.json: VmHWM then, less
+// VmRSS before), as tests/test_memory.cpp checks for one process, and is not vacuous. The
+// grid is large enough that the arrays dominate; glibc's mmap threshold is fixed at 1 MB,
+// as there, so that freed arrays of this grid leave the heap as those of large grids do.
+TEST_F(Mpi, EveryRanksMemoryEstimateBoundsItsPeak) {
+  std::ofstream(Out("hover.toml")) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
+                                   << "[[axis]]\nname = \"x\"\nlo = -0.8\nhi = 0.8\nn = 15\n"
+                                   << "[[axis]]\nname = \"z\"\nlo = -0.5\nhi = 0.5\nn = 15\n"
+                                   << "[[axis]]\nname = \"xdot\"\nlo = -1\nhi = 1\nn = 7\n"
+                                   << "[[axis]]\nname = \"zdot\"\nlo = -1\nhi = 1\nn = 7\n"
+                                   << "[[axis]]\nname = \"theta\"\nlo = -0.25\nhi = 0.25\nn = 7\n"
+                                   << "[[axis]]\nname = \"thetadot\"\nlo = -1.5\nhi = 1.5\nn = 7\n";
+  const CliResult r = Mpirun(2, "quad-hover --grid " + Out("hover.toml") + " --no-figures --out " +
+                                    Out("run"),
+                             "-x MALLOC_MMAP_THRESHOLD_=1048576");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json d = Json(Out("run/result.json"))["distributed"];
+  const auto estimate = d["memory_estimate_bytes_per_rank"].get<std::vector<double>>();
+  const auto before = d["rss_before_table_bytes_per_rank"].get<std::vector<double>>();
+  const auto peak = d["peak_rss_bytes_per_rank"].get<std::vector<double>>();
+  ASSERT_EQ(estimate.size(), 2u);
+  ASSERT_EQ(before.size(), 2u);
+  ASSERT_EQ(peak.size(), 2u);
+  for (int q = 0; q < 2; ++q) {
+    ASSERT_GT(before[q], 0) << "rank " << q;
+    const double used = peak[q] - before[q];
+    EXPECT_LE(used, estimate[q]) << "rank " << q;
+    EXPECT_GT(used, 0.5 * estimate[q]) << "rank " << q;
+  }
 }
 
 // Refusals reach every rank: exit 2 from all of them (no hang), one message, nothing

@@ -13,9 +13,9 @@
 
 #include <cstdint>
 #include <fstream>
-#include <sstream>
 #include <string>
 
+#include "common/memory.h"
 #include "solve/column_sweep.h"
 #include "solve/memory_estimate.h"
 #include "solve/solver.h"
@@ -25,20 +25,6 @@ namespace frdp {
 namespace {
 
 using namespace solver_cases;
-
-// A field of /proc/self/status in bytes ("VmRSS", "VmHWM"); -1 if missing.
-double StatusBytes(const std::string& field) {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.rfind(field + ":", 0) != 0) continue;
-    std::istringstream in(line.substr(field.size() + 1));
-    double kb = -1;
-    in >> kb;
-    return kb * 1024;
-  }
-  return -1;
-}
 
 struct Measured {
   double estimate, used;
@@ -66,7 +52,7 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel) {
     std::ofstream reset("/proc/self/clear_refs");  // "5": VmHWM := VmRSS
     reset << "5";
   }
-  const double before = StatusBytes("VmRSS");
+  const double before = ProcessStatusBytes("VmRSS");
   double after = 0;
   {
     Progress quiet(false);
@@ -75,7 +61,7 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel) {
     o.kernel = kernel;
     const FrSolution s = SolveRiskyBellman(t, m.gamma(), o, quiet);
     EXPECT_EQ(s.summary.termination, Termination::kConverged);
-    after = StatusBytes("VmHWM");
+    after = ProcessStatusBytes("VmHWM");
   }
   EXPECT_GT(before, 0);
   return {estimate, after - before};

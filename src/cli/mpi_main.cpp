@@ -28,6 +28,16 @@ int RunDistributed(const frdp::analysis::ProblemArgs& args,
       "exchange, %lld exchanges, estimate %.4g MB on the largest rank\n",
       r.ranks, r.blocks, r.slab_axis.c_str(), r.halo_planes, r.halo_bytes_per_exchange / 1e6,
       static_cast<long long>(r.exchanges), most / 1e6);
+  // Per rank up to 8 ranks, else the rank using most of its estimate (result.json has all).
+  int worst = 0;
+  auto used = [&](int q) { return (r.peak_rss_bytes[q] - r.rss_before_bytes[q]) / r.estimate_bytes[q]; };
+  for (int q = 1; q < r.ranks; ++q)
+    if (used(q) > used(worst)) worst = q;
+  for (int q = 0; q < r.ranks; ++q)
+    if (r.ranks <= 8 || q == worst)
+      std::printf("  rank %d: peak RSS %.4g MB, %.4g MB of it before the table; estimate %.4g MB\n",
+                  q, r.peak_rss_bytes[q] / 1e6, r.rss_before_bytes[q] / 1e6,
+                  r.estimate_bytes[q] / 1e6);
   return code;
 }
 

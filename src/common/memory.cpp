@@ -19,6 +19,19 @@ std::uint64_t AvailableMemoryBytes() {
   return 0;
 }
 
+double ProcessStatusBytes(const std::string& field) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind(field + ":", 0) != 0) continue;
+    std::istringstream in(line.substr(field.size() + 1));
+    double kb = -1;
+    in >> kb;
+    return kb < 0 ? -1 : kb * 1024;
+  }
+  return -1;
+}
+
 std::string FormatBytes(double bytes) {
   char buf[64];
   if (bytes >= 1e9) {

@@ -10,6 +10,10 @@ namespace frdp {
 /// Bytes the kernel reports as available (MemAvailable in /proc/meminfo); 0 if unknown.
 std::uint64_t AvailableMemoryBytes();
 
+/// A size field of /proc/self/status in bytes ("VmRSS": resident now, "VmHWM": the peak
+/// resident size so far); -1 if unknown.
+double ProcessStatusBytes(const std::string& field);
+
 /// "1.23 GB" style formatting.
 std::string FormatBytes(double bytes);
 

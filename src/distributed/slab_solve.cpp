@@ -44,12 +44,16 @@ SlabSolution SolveSlab(const SuccessorTable& local, const SlabPlan& plan,
   SlabSolution out;
   SolveSummary& sum = out.summary;
   sum.kernel = "columns/" + ToString(cs.level());
-  std::vector<double> X(cs.column_values()), next(cs.column_values()), previous;
+  // Two value arrays at any time, as in the one-process column solve (solve/solver.cpp):
+  // X and `next`, which takes the certifying Jacobi outputs and, in between, the
+  // Gauss–Seidel snapshots (a snapshot is dead once its sweep is done, a Jacobi output is
+  // swapped into X at once). The estimate (solve/memory_estimate.h) counts two.
+  std::vector<double> X(cs.column_values()), next;
   {
-    const std::vector<double> X0 = local.InitialValues();
+    const std::vector<double> X0 = local.InitialValues();  // freed before `next`
     cs.ToColumns(X0.data(), X.data());
   }
-  if (nb > 1) previous.resize(cs.column_values());
+  next.resize(cs.column_values());
   std::int64_t gs_sweeps = 0;
   auto exchange = [&](const double* from, double* into) {
     halo.Start(from, into);
@@ -63,14 +67,16 @@ SlabSolution SolveSlab(const SuccessorTable& local, const SlabPlan& plan,
       exchange(Y.data(), Y.data());
       change = cs.GaussSeidelBlocks(gamma, Y.data(), Y.data(), bounds, {0}, reverse);
     } else {
-      // The snapshot of the owned columns is what the other blocks read and what is sent.
-      std::copy(Y.begin() + own_lo * R, Y.begin() + own_hi * R, previous.begin() + own_lo * R);
-      halo.Start(previous.data(), previous.data());
-      change = cs.GaussSeidelBlocks(gamma, Y.data(), previous.data(), bounds, interior, reverse);
+      // The snapshot of the owned columns is what the other blocks read and what is sent;
+      // its halo columns are received.
+      double* previous = next.data();
+      std::copy(Y.begin() + own_lo * R, Y.begin() + own_hi * R, previous + own_lo * R);
+      halo.Start(previous, previous);
+      change = cs.GaussSeidelBlocks(gamma, Y.data(), previous, bounds, interior, reverse);
       halo.Wait();
       ++out.exchanges;
-      change = std::max(
-          change, cs.GaussSeidelBlocks(gamma, Y.data(), previous.data(), bounds, edge, reverse));
+      change =
+          std::max(change, cs.GaussSeidelBlocks(gamma, Y.data(), previous, bounds, edge, reverse));
     }
     return GlobalMax(change, comm);
   };
@@ -83,16 +89,14 @@ SlabSolution SolveSlab(const SuccessorTable& local, const SlabPlan& plan,
   sum.bound = gamma / (1 - gamma) * sum.residual;
   sum.seconds = SecondsSince(start);
   progress.End(Str(sum.sweeps, " sweeps, residual ", sum.residual));
-  next = {};
-  previous = {};
-  exchange(X.data(), X.data());  // the policy's stencils read the halo
+  std::vector<double>().swap(next);  // freed (`next = {}` would keep its capacity)
+  exchange(X.data(), X.data());       // the policy's stencils read the halo
   out.F.resize(local.num_nodes() + 2);
   cs.FromColumns(X.data(), out.F.data());
-  X = {};
+  std::vector<double>().swap(X);
   out.F[local.goal_sink()] = 1.0;
   out.F[local.violation_sink()] = -1.0;
-  std::vector<double> scratch;
-  ApplyRiskyBellman(local, gamma, out.F, scratch, opt.semantics, &out.policy);
+  GreedyRiskyPolicy(local, out.F, opt.semantics, out.policy);  // as SolveRiskyBellman
   out.halo_values = halo.received_values();
   out.halo_wait_seconds = halo.wait_seconds();
   return out;

@@ -164,9 +164,12 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
   const double estimate = EstimateSolveBytes(local) + (rank == 0 ? 13.0 * p.grid.size() : 0.0);
   RequireRankMemory(p, local, estimate, comm);
 
+  // What the rank holds before anything the estimate counts: code, libraries, MPI's
+  // buffers, the threads (StencilReach ran them).
+  const double rss_before = ProcessStatusBytes("VmRSS");
   SuccessorTable table;
   Collectively(comm, [&] { table = BuildSuccessors(model, p.grid, so, progress); });
-  const SlabSolution s = SolveSlab(table, plan, ranges, model.gamma(), p.solver, progress, comm);
+  SlabSolution s = SolveSlab(table, plan, ranges, model.gamma(), p.solver, progress, comm);
   const analysis::TableSummary summary = SumOverRanks(table, p.grid.size(), comm);
   table = {};
 
@@ -193,12 +196,23 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
   }
   GatherOwned(s.F, sol.F.data(), MPI_DOUBLE, ranges, plan, comm);
   GatherOwned(s.policy, sol.policy.data(), MPI_INT32_T, ranges, plan, comm);
+  std::vector<double>().swap(s.F);
+  std::vector<std::int32_t>().swap(s.policy);
   r.report.summary = s.summary;
   r.report.nodes = p.grid.size();
+  // Peak resident size per rank: the other ranks' work ends with the gather, rank 0's with
+  // the regions DescribeSolution labels (read below, before the write).
+  r.rss_before_bytes.resize(ranks);
+  r.peak_rss_bytes.resize(ranks);
+  const double peak = ProcessStatusBytes("VmHWM");
+  MPI_Gather(&rss_before, 1, MPI_DOUBLE, r.rss_before_bytes.data(), 1, MPI_DOUBLE, 0, comm);
+  MPI_Gather(&peak, 1, MPI_DOUBLE, r.peak_rss_bytes.data(), 1, MPI_DOUBLE, 0, comm);
   Collectively(comm, [&] {
     if (rank != 0) return;
+    analysis::SolveOutcome o = analysis::DescribeSolution(std::move(p), summary, std::move(sol));
+    r.peak_rss_bytes[0] = ProcessStatusBytes("VmHWM");
     nlohmann::json reach_json;
-    for (int d : whole.sub_node_axes) reach_json[p.grid.axis(d).name] = reach[d];
+    for (int d : whole.sub_node_axes) reach_json[o.problem.grid.axis(d).name] = reach[d];
     const nlohmann::json extra = {
         {"distributed",
          {{"ranks", ranks},
@@ -210,8 +224,9 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
           {"exchanges", r.exchanges},
           {"halo_wait_s_max", wait_max},
           {"memory_estimate_bytes_per_rank", r.estimate_bytes},
+          {"rss_before_table_bytes_per_rank", r.rss_before_bytes},
+          {"peak_rss_bytes_per_rank", r.peak_rss_bytes},
           {"note", "F bitwise equal to frdp solve --blocks <blocks> on one process"}}}};
-    analysis::SolveOutcome o = analysis::DescribeSolution(std::move(p), summary, std::move(sol));
     o.result.update(extra);
     r.report = analysis::WriteSolveRun(o, options, o.problem.out, SecondsSince(start));
   });

@@ -30,7 +30,10 @@ struct DistributedSolveReport {
   std::string slab_axis;
   std::int64_t halo_bytes_per_exchange = 0;  // all ranks' receives
   std::int64_t exchanges = 0;
-  std::vector<double> estimate_bytes;  // per rank (rank 0: on rank 0 only)
+  // Per rank, on rank 0 only: the memory estimate, the resident size before the table
+  // build (the process's fixed size) and the peak resident size (VmHWM; rank 0's before
+  // the write). The estimate bounds peak - before.
+  std::vector<double> estimate_bytes, rss_before_bytes, peak_rss_bytes;
 };
 
 /// Collective over `comm`; throws UserError on every rank alike.
