@@ -106,6 +106,48 @@ TEST(Slabs, TheHaloCoversEveryStencilOfTheOwnedColumns) {
   }
 }
 
+// StencilReach bounds every stencil along every sub-node axis (not only the slab axis), and
+// HaloByAxis's halo for the slab axis is what PlanSlabs gives an inner rank whose blocks
+// end on hyperplanes: reach planes of plane columns on either side.
+TEST(Slabs, TheReachBoundsEveryStencilAlongEveryAxisAndGivesTheHaloPerAxis) {
+  auto m = Make("quad-hover");  // 13 planes of xdot: the middle third is an inner slab
+  Grid g = UniformGrid(*m, {6, 6, 13, 6, 5, 6}, Interpolation::kSimplex);
+  const Case c{std::move(m), std::move(g)};
+  const SuccessorTable t = Table(c);
+  const TableLayout& l = t.layout();
+  const std::vector<int> reach = StencilReach(c.continuous(), c.grid, l, {}, 0, l.sub_size);
+  const int n = c.grid.dim(), K = t.stencil_size();
+  std::vector<int> most(n, 0), from(n), to(n);
+  std::vector<std::int32_t> idx(K);
+  std::vector<double> w(K);
+  for (std::int64_t i : t.free_nodes()) {
+    c.grid.Multi(i, from.data());
+    for (int a = 0; a < t.num_actions(); ++a) {
+      t.PairStencil(i, a, idx.data(), w.data());
+      for (int k = 0; k < K; ++k) {
+        if (idx[k] >= t.num_nodes() || w[k] == 0) continue;
+        c.grid.Multi(idx[k], to.data());
+        for (int d = 0; d < n; ++d) most[d] = std::max(most[d], std::abs(to[d] - from[d]));
+      }
+    }
+  }
+  const std::vector<HaloCandidate> halo = HaloByAxis(l, c.grid, reach);
+  ASSERT_EQ(halo.size(), l.sub_node_axes.size());
+  const std::int64_t rows = l.num_nodes / l.sub_size;
+  for (const HaloCandidate& h : halo) {
+    EXPECT_GE(h.reach, 1);
+    EXPECT_LE(most[h.axis], h.reach) << c.grid.axis(h.axis).name;
+    EXPECT_EQ(h.plane * c.grid.axis(h.axis).n, l.sub_size);
+    EXPECT_EQ(h.inner_bytes, 16 * h.reach * h.plane * rows);
+  }
+  const int front = l.sub_node_axes.front(), planes = c.grid.axis(front).n;
+  ASSERT_EQ(halo.front().axis, front);
+  const SlabPlan inner = PlanSlabs(l, c.grid, 3, 1, planes, reach[front]);  // a block a plane
+  ASSERT_GT(inner.range.lo, 0) << "reach " << reach[front];
+  ASSERT_LT(inner.range.hi, inner.columns) << "reach " << reach[front];
+  EXPECT_EQ(inner.HaloValues() * 8, halo.front().inner_bytes);
+}
+
 // A slab table: node kinds on all its nodes, and on its owned free nodes the very
 // stencils (as grid nodes) and classes of the whole table; free_nodes lists the owned
 // free nodes only, and only the owned columns were integrated.
@@ -246,6 +288,21 @@ TEST_F(Mpi, TwoRanksOnQuadHoverGiveTheOneProcessRunWithTheSameBlocks) {
   const CliResult r = Mpirun(2, "quad-hover" + grid + Out("mpi"));
   ASSERT_EQ(r.code, 0) << r.output;
   ExpectSameRun("one", "mpi");
+  // The halo per axis: the least one named is the least, and the slab axis's is what the
+  // two ranks received, each (H + f) planes on its one inner side, f in [0, 1) the part
+  // plane the block bounds leave.
+  const nlohmann::json d = Json(Out("mpi/result.json"))["distributed"];
+  ASSERT_EQ(d["halo_by_axis"].size(), 4u);  // xdot, zdot, theta, thetadot
+  const auto bytes = [&](const std::string& axis) {
+    return d["halo_by_axis"][axis]["inner_slab_halo_bytes"].get<std::int64_t>();
+  };
+  const std::string least = d["least_halo_axis"];
+  for (const auto& [axis, h] : d["halo_by_axis"].items()) EXPECT_LE(bytes(least), bytes(axis));
+  const nlohmann::json& slab = d["halo_by_axis"][d["slab_axis"].get<std::string>()];
+  const std::int64_t plane_bytes = slab["plane_columns"].get<std::int64_t>() * 81 * 8;  // 9 x 9 rows
+  const std::int64_t got = d["halo_bytes_per_exchange"];
+  EXPECT_GE(got, bytes(d["slab_axis"]));
+  EXPECT_LT(got, bytes(d["slab_axis"]) + 2 * plane_bytes);
 }
 
 // The memory estimate per rank (the refusal's) bounds what the rank adds to its resident

@@ -28,6 +28,13 @@ int RunDistributed(const frdp::analysis::ProblemArgs& args,
       "exchange, %lld exchanges, estimate %.4g MB on the largest rank\n",
       r.ranks, r.blocks, r.slab_axis.c_str(), r.halo_planes, r.halo_bytes_per_exchange / 1e6,
       static_cast<long long>(r.exchanges), most / 1e6);
+  if (r.least_halo_axis != r.slab_axis)
+    std::printf(
+        "  note: slabs across %s would receive %.4g MB of halo per inner slab and exchange "
+        "against %.4g MB across %s; frdp-mpi cuts across the outermost sub-node axis only "
+        "(README, \"Beyond one machine\")\n",
+        r.least_halo_axis.c_str(), r.least_halo_bytes / 1e6, r.slab_axis_halo_bytes / 1e6,
+        r.slab_axis.c_str());
   // Per rank up to 8 ranks, else the rank using most of its estimate (result.json has all).
   int worst = 0;
   auto used = [&](int q) { return (r.peak_rss_bytes[q] - r.rss_before_bytes[q]) / r.estimate_bytes[q]; };

@@ -62,6 +62,21 @@ SlabPlan PlanSlabs(const TableLayout& whole, const Grid& grid, int ranks, int ra
   return p;
 }
 
+std::vector<HaloCandidate> HaloByAxis(const TableLayout& whole, const Grid& grid,
+                                      const std::vector<int>& reach) {
+  const std::int64_t rows = whole.num_nodes / whole.sub_size;
+  std::vector<HaloCandidate> out;
+  for (int d : whole.sub_node_axes) {
+    HaloCandidate c;
+    c.axis = d;
+    c.reach = reach[d];
+    c.plane = whole.sub_size / grid.axis(d).n;
+    c.inner_bytes = 2 * c.reach * c.plane * rows * 8;
+    out.push_back(c);
+  }
+  return out;
+}
+
 std::vector<int> StencilReach(const ContinuousModel& model, const Grid& grid,
                               const TableLayout& whole, const IntegratorOptions& integrator,
                               std::int64_t own_lo, std::int64_t own_hi) {

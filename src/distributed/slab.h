@@ -54,6 +54,21 @@ bool SlabsApply(const TableLayout& whole);
 SlabPlan PlanSlabs(const TableLayout& whole, const Grid& grid, int ranks, int rank, int blocks,
                    int halo_planes);
 
+/// The halo a slab cut across one sub-node axis would receive per exchange: `reach`
+/// hyperplanes (StencilReach along the axis) of `plane` columns of `rows` nodes on either
+/// side of an inner slab, 2 · reach · plane · rows doubles. PlanSlabs cuts across the
+/// outermost sub-node axis only (the blocks are ranges of the columns' C order, which the
+/// one-process solve with the same blocks shares); these are the alternatives, measured.
+struct HaloCandidate {
+  int axis = -1;
+  int reach = 0;
+  std::int64_t plane = 0;
+  std::int64_t inner_bytes = 0;
+};
+/// One per sub-node axis of `whole`, in axis order; `reach` as StencilReach gives it.
+std::vector<HaloCandidate> HaloByAxis(const TableLayout& whole, const Grid& grid,
+                                      const std::vector<int>& reach);
+
 /// Per grid axis, the most nodes any stencil of the columns [own_lo, own_hi) (grid sub-node
 /// indices) reaches along it in one dt: ceil(max |δ_d| / h_d) + 1 over the successors
 /// x + δ = Φ(x, u) of those sub-nodes and all actions (0 on the drift-free axes). Integrates

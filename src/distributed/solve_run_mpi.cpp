@@ -178,6 +178,16 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
   r.blocks = p.solver.blocks;
   r.halo_planes = H;
   r.slab_axis = p.grid.axis(plan.axis).name;
+  // The halo of a cut across each sub-node axis; the first least one in axis order (the
+  // slab axis, outermost, wins a tie).
+  const std::vector<HaloCandidate> halo = HaloByAxis(whole, p.grid, reach);
+  for (const HaloCandidate& c : halo) {
+    if (c.axis == plan.axis) r.slab_axis_halo_bytes = c.inner_bytes;
+    if (r.least_halo_axis.empty() || c.inner_bytes < r.least_halo_bytes) {
+      r.least_halo_axis = p.grid.axis(c.axis).name;
+      r.least_halo_bytes = c.inner_bytes;
+    }
+  }
   r.exchanges = s.exchanges;
   const std::int64_t halo_bytes = s.halo_values * 8;
   MPI_Allreduce(&halo_bytes, &r.halo_bytes_per_exchange, 1, MPI_INT64_T, MPI_SUM, comm);
@@ -211,14 +221,22 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
     if (rank != 0) return;
     analysis::SolveOutcome o = analysis::DescribeSolution(std::move(p), summary, std::move(sol));
     r.peak_rss_bytes[0] = ProcessStatusBytes("VmHWM");
-    nlohmann::json reach_json;
-    for (int d : whole.sub_node_axes) reach_json[o.problem.grid.axis(d).name] = reach[d];
+    nlohmann::json reach_json, halo_json;
+    for (const HaloCandidate& c : halo) {
+      const std::string& name = o.problem.grid.axis(c.axis).name;
+      reach_json[name] = c.reach;
+      halo_json[name] = {{"reach_planes", c.reach},
+                         {"plane_columns", c.plane},
+                         {"inner_slab_halo_bytes", c.inner_bytes}};
+    }
     const nlohmann::json extra = {
         {"distributed",
          {{"ranks", ranks},
           {"blocks", r.blocks},
           {"slab_axis", r.slab_axis},
           {"stencil_reach", reach_json},
+          {"halo_by_axis", halo_json},
+          {"least_halo_axis", r.least_halo_axis},
           {"halo_planes", H},
           {"halo_bytes_per_exchange", r.halo_bytes_per_exchange},
           {"exchanges", r.exchanges},

@@ -28,6 +28,10 @@ struct DistributedSolveReport {
   analysis::SolveReport report;  // complete on rank 0; elsewhere summary and nodes only
   int ranks = 1, blocks = 1, halo_planes = 0;
   std::string slab_axis;
+  // Of the sub-node axes, the one a cut across would give the least halo (HaloByAxis), and
+  // the halo per exchange of an inner slab across it and across the slab axis.
+  std::string least_halo_axis;
+  std::int64_t least_halo_bytes = 0, slab_axis_halo_bytes = 0;
   std::int64_t halo_bytes_per_exchange = 0;  // all ranks' receives
   std::int64_t exchanges = 0;
   // Per rank, on rank 0 only: the memory estimate, the resident size before the table
