@@ -28,9 +28,16 @@ struct DistributedSolveReport {
   analysis::SolveReport report;  // complete on rank 0; elsewhere summary and nodes only
   int ranks = 1, blocks = 1, halo_planes = 0;
   std::string slab_axis;
+  // Of the sub-node axes, the one a cut across would give the least halo (HaloByAxis), and
+  // the halo per exchange of an inner slab across it and across the slab axis.
+  std::string least_halo_axis;
+  std::int64_t least_halo_bytes = 0, slab_axis_halo_bytes = 0;
   std::int64_t halo_bytes_per_exchange = 0;  // all ranks' receives
   std::int64_t exchanges = 0;
-  std::vector<double> estimate_bytes;  // per rank (rank 0: on rank 0 only)
+  // Per rank, on rank 0 only: the memory estimate, the resident size before the table
+  // build (the process's fixed size) and the peak resident size (VmHWM; rank 0's before
+  // the write). The estimate bounds peak - before.
+  std::vector<double> estimate_bytes, rss_before_bytes, peak_rss_bytes;
 };
 
 /// Collective over `comm`; throws UserError on every rank alike.
