@@ -12,6 +12,8 @@ target_sources(frdp_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/warnings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/expression_evaluator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/file_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/file_model/interval.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/file_model/interval_program.cpp
 )
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/frozen_lake.cpp TARGET_DIRECTORY frdp_core
   PROPERTIES COMPILE_DEFINITIONS FRDP_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

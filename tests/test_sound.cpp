@@ -13,11 +13,13 @@
 #include <vector>
 
 #include "cli_util.h"
+#include "file_model_util.h"
 #include "common/progress.h"
 #include "dynamics/integrator.h"
 #include "io/npy.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
+#include "models/file_model.h"
 #include "sound/bracket.h"
 #include "sound/cell_image.h"
 #include "verify/acc_exact.h"
@@ -37,9 +39,12 @@ struct SoundCase {
 SoundCase Solve(const std::string& model, const Grid* grid, const std::string& grid_name,
                 const std::vector<std::string>& sets = {}, int max_hold = 4) {
   SoundCase s;
-  ParamSet p = FindModel(model).defaults();
+  // A model file by its path (models/examples/...), or a built-in model by its name.
+  const bool file = model.size() > 5 && model.substr(model.size() - 5) == ".toml";
+  const ModelEntry entry = file ? models::ReadModelFile(model)->entry() : FindModel(model);
+  ParamSet p = entry.defaults();
   for (const auto& a : sets) p.SetAssignment(a);
-  s.model = MakeModel(model, p);
+  s.model = file ? entry.make(p) : MakeModel(model, p);
   s.grid = grid ? *grid : LoadGrid(grid_name, *s.model);
   Progress quiet(false);
   s.images =
@@ -108,9 +113,11 @@ std::vector<std::vector<double>> CellPoints(const Grid& g, std::int64_t c, int r
   return pts;
 }
 
-// inner ⊆ exact discrete braking set ⊆ outer, and inner's N ≥ the exact minimum step count.
-void ExpectAccBracketAroundTheExactSet(const std::string& grid_name) {
-  const SoundCase s = Solve("acc", nullptr, grid_name);
+// inner ⊆ exact discrete braking set ⊆ outer, and inner's N ≥ the exact minimum step count
+// (`model`: the built-in acc, or models/examples/acc.toml with its automatic bounds).
+void ExpectAccBracketAroundTheExactSet(const std::string& grid_name,
+                                       const std::string& model = "acc") {
+  const SoundCase s = Solve(model, nullptr, grid_name);
   const verify::AccParams ap;  // the defaults are ACC's defaults
   std::mt19937_64 rng(7);
   std::int64_t checked_in = 0, checked_out = 0;
@@ -145,12 +152,28 @@ void ExpectAccBracketAroundTheExactSet(const std::string& grid_name) {
 TEST(SoundBracketLong, AccFineBracketsTheExactDiscreteBrakingSet) {
   ExpectAccBracketAroundTheExactSet("acc-fine");
 }
+TEST(SoundBracketLong, AccModelFileMediumBracketsTheExactDiscreteBrakingSet) {
+  ExpectAccBracketAroundTheExactSet("acc-medium", Example("acc.toml"));
+}
 #else
 TEST(SoundBracket, AccCoarseBracketsTheExactDiscreteBrakingSet) {
   ExpectAccBracketAroundTheExactSet("acc-coarse");
 }
 TEST(SoundBracket, AccMediumBracketsTheExactDiscreteBrakingSet) {
   ExpectAccBracketAroundTheExactSet("acc-medium");
+}
+TEST(SoundBracket, AccModelFileBracketsTheExactDiscreteBrakingSet) {
+  ExpectAccBracketAroundTheExactSet("acc-coarse", Example("acc.toml"));
+}
+// acc.toml's automatic bounds are exact on its affine f and on its box and |ds| conditions,
+// as the built-in's analytic ones are: the same bracket, cell for cell.
+TEST(SoundBracket, AccModelFileGivesTheBuiltInBracket) {
+  const SoundCase file = Solve(Example("acc.toml"), nullptr, "acc-coarse");
+  const SoundCase built_in = Solve("acc", nullptr, "acc-coarse");
+  EXPECT_EQ(file.bracket.inner_steps, built_in.bracket.inner_steps);
+  EXPECT_EQ(file.bracket.outer_steps, built_in.bracket.outer_steps);
+  EXPECT_EQ(file.bracket.inner_action, built_in.bracket.inner_action);
+  EXPECT_GT(file.bracket.inner_cells, 0);
 }
 TEST(SoundBracket, UndecidedVolumeShrinksFromCoarseToMedium) {
   const SoundCase coarse = Solve("acc", nullptr, "acc-coarse");
@@ -247,6 +270,15 @@ TEST(SoundBracket, QuadHoverInnerControllerReachesTheGoalSafelyInSimulation) {
   ExpectInnerControllerReachesTheGoal(s, 200);
 }
 
+TEST(SoundBracket, UnicycleModelFileInnerControllerReachesTheGoalSafelyInSimulation) {
+  // models/examples/unicycle.toml (three walls, bounds from its expressions) on a grid of
+  // 0.25 m and 2π/24.
+  const Grid g({{"x", "m", 0, 10, 41}, {"y", "m", 0, 10, 41}, {"theta", "rad", -M_PI, M_PI, 24, true}});
+  const SoundCase s = Solve(Example("unicycle.toml"), &g, "");
+  EXPECT_GT(s.bracket.inner_cells, 0);
+  ExpectInnerControllerReachesTheGoal(s, 200);
+}
+
 // States sampled outside the outer region never reach the goal under any action sequence
 // the witness search (verify/witness.h) tries, guided towards the outer region's least M; the
 // same search from inner states finds witnesses (not for all: ACC's goal is small), so it
@@ -339,15 +371,20 @@ TEST_F(SoundCli, CheckSplitsErrorsIntoCertainAndUndecidedAgainstABracketTruth) {
   EXPECT_NE(r.output.find("--semantics sound"), std::string::npos) << r.output;
 }
 
-TEST_F(SoundCli, ModelsWithoutIntervalBoundsAndTabularModelsAreRefused) {
-  const auto file = Frdp("solve " + std::string(FRDP_SOURCE_DIR) +
-                         "/models/examples/unicycle.toml --semantics sound -q -o " + Out("u"));
+TEST_F(SoundCli, ModelFilesWithoutEnclosuresAndTabularModelsAreRefused) {
+  // An assignment in f has no enclosure: the sound mode names it; the grid mode takes it.
+  const std::string path = Out("assign.toml");
+  std::ofstream(path) << Edit("q = \"k*u\"", "q = \"(p = k*u)\"")
+                      << "[grid]\nname = \"toy\"\n[[grid.axis]]\nname = \"p\"\nn = 11\n"
+                         "[[grid.axis]]\nname = \"q\"\nn = 11\n";
+  const auto file = Frdp("solve " + path + " --semantics sound -q -o " + Out("u"));
   EXPECT_EQ(file.code, 2);
-  EXPECT_NE(file.output.find("gives no interval bounds"), std::string::npos) << file.output;
+  EXPECT_NE(file.output.find("assignment"), std::string::npos) << file.output;
+  EXPECT_NE(file.output.find("(p = k*u)"), std::string::npos) << file.output;
+  EXPECT_FALSE(std::filesystem::exists(Out("u")));
   const auto tab = Frdp("solve frozen-lake --semantics sound -q -o " + Out("f"));
   EXPECT_EQ(tab.code, 2);
   EXPECT_NE(tab.output.find("needs a continuous model"), std::string::npos) << tab.output;
-  EXPECT_FALSE(std::filesystem::exists(Out("u")));
 }
 #endif  // FRDP_SOUND_LONG
 

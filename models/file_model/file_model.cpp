@@ -21,6 +21,7 @@
 
 #include "common/error.h"
 #include "models/file_model/expression_evaluator.h"
+#include "models/file_model/interval_program.h"
 #include "models/file_model/model_file_def.h"
 
 namespace frdp::models {
@@ -28,7 +29,7 @@ namespace {
 
 using namespace file_model;
 
-class FileModel final : public ContinuousModel {
+class FileModel final : public ContinuousModel, public IntervalBounds {
  public:
   // `grid` (may be null) sizes the inflate = "cell" obstacles.
   FileModel(std::shared_ptr<const ModelFile> file, const ParamSet& params, const Grid* grid)
@@ -99,6 +100,16 @@ class FileModel final : public ContinuousModel {
     programs_.num_goal = static_cast<int>(g_exprs.size());
     programs_.reward = d.reward.text;
     programs_.reward_in_goal = d.reward_in_goal.text;
+    // The interval programs of the sound mode; a refusal is kept for interval_bounds().
+    try {
+      std::vector<std::string> states;
+      for (const StateDef& s : d.states) states.push_back(s.name);
+      for (const Expr& e : d.rhs) rhs_iv_.emplace_back(e, states, input_names_, constants_);
+      for (const Expr& e : h_exprs) h_iv_.emplace_back(e, states, input_names_, constants_);
+      for (const Expr& e : g_exprs) g_iv_.emplace_back(e, states, input_names_, constants_);
+    } catch (const UserError& e) {
+      interval_refusal_ = e.what();
+    }
   }
 
   std::string description() const override {
@@ -153,6 +164,65 @@ class FileModel final : public ContinuousModel {
     const bool goal = InGoal(x, ws);
     ExpressionWorkspace& w = Of(ws);
     for (int a = 0; a < num_actions(); ++a) r[a] = w.Reward(x, actions_[a].data(), goal);
+  }
+
+  // Interval bounds (model/interval_bounds.h) from the expressions (interval_program.h)
+  // and the shapes; see models/examples/README.md, "The sound mode".
+  const IntervalBounds* interval_bounds() const override {
+    FRDP_THROW_UNLESS(interval_refusal_.empty(), interval_refusal_);
+    return this;
+  }
+  void RhsEnclosure(const double* lo, const double* hi, const double* u, double* flo,
+                    double* fhi) const override {
+    std::array<Interval, kMaxDim> x;
+    for (int k = 0; k < n_; ++k) x[k] = {lo[k], hi[k]};
+    for (int i = 0; i < n_; ++i) {
+      const Interval v = rhs_iv_[i].Enclose(x.data(), u, nullptr);
+      flo[i] = v.lo;
+      fhi[i] = v.hi;
+    }
+  }
+  void JacobianBound(const double* lo, const double* hi, const double* u,
+                     double* L) const override {
+    std::array<Interval, kMaxDim> x, grad;
+    for (int k = 0; k < n_; ++k) x[k] = {lo[k], hi[k]};
+    for (int i = 0; i < n_; ++i) {
+      rhs_iv_[i].Enclose(x.data(), u, grad.data());
+      for (int j = 0; j < n_; ++j) L[i * n_ + j] = i == j ? grad[j].hi : Mag(grad[j]);
+    }
+  }
+  void ConstraintEnclosure(const double* lo, const double* hi, double* hlo,
+                           double* hhi) const override {
+    for (size_t i = 0; i < constraints_.size(); ++i) {
+      const Native& c = constraints_[i];
+      bool first = true;
+      ForEachWrapped(lo, hi, PeriodicUsed(c, h_iv_), [&](const Interval* x) {
+        Interval v = Range(c, h_iv_, x);
+        if (c.slot < 0 && !c.inside) v = -v;
+        hlo[i] = first ? v.lo : std::min(hlo[i], v.lo);
+        hhi[i] = first ? v.hi : std::max(hhi[i], v.hi);
+        first = false;
+      });
+    }
+  }
+  void GoalEnclosure(const double* lo, const double* hi, bool* inside,
+                     bool* meets) const override {
+    *inside = *meets = !goal_.empty();
+    for (const Native& c : goal_) {
+      bool all = true, some = false;
+      ForEachWrapped(lo, hi, PeriodicUsed(c, g_iv_), [&](const Interval* x) {
+        const Interval v = Range(c, g_iv_, x);
+        if (c.slot >= 0) {  // the expression is nonzero
+          all = all && (v.lo > 0 || v.hi < 0);
+          some = some || !IsZero(v);
+        } else {  // s <= 0 (inside) or s >= 0 (outside)
+          all = all && (c.inside ? v.hi <= 0 : v.lo >= 0);
+          some = some || (c.inside ? v.lo <= 0 : v.hi >= 0);
+        }
+      });
+      *inside = *inside && all;
+      *meets = *meets && some;
+    }
   }
 
   const ModelFile& file() const { return *file_; }
@@ -225,6 +295,71 @@ class FileModel final : public ContinuousModel {
     return out;
   }
 
+  // An enclosure over the box x of a condition's expression, or of a shape's s (interval
+  // arithmetic as in interval.h).
+  static Interval Range(const Native& c, const std::vector<IntervalProgram>& programs,
+                        const Interval* x) {
+    if (c.slot >= 0) return programs[c.slot].Enclose(x, nullptr, nullptr);
+    Interval s = c.box ? Interval{-kInf, -kInf} : Interval{-1, -1};
+    for (size_t k = 0; k < c.axes.size(); ++k) {
+      const Interval& v = x[c.axes[k]];
+      if (c.box)
+        s = Max(s, Max(Point(c.a[k]) - v, v - Point(c.b[k])));
+      else
+        s = s + Sqr((v - Point(c.a[k])) / Point(c.b[k]));
+    }
+    return s;
+  }
+
+  // The periodic states a condition reads (bit k: state k).
+  std::uint32_t PeriodicUsed(const Native& c, const std::vector<IntervalProgram>& programs) const {
+    std::uint32_t used = 0;
+    if (c.slot >= 0)
+      used = programs[c.slot].states_used();
+    else
+      for (int k : c.axes) used |= 1u << k;
+    std::uint32_t periodic = 0;
+    for (int k = 0; k < n_; ++k)
+      if (state_[k].periodic) periodic |= 1u << k;
+    return used & periodic;
+  }
+
+  // Calls fn(x) for boxes x that together hold every state of [lo, hi] wrapped into the
+  // state box along the periodic states in `axes` (the model evaluates its conditions at
+  // wrapped states, and a cell or tube box may reach across the seam): per such axis one
+  // piece, or two where the wrapped box crosses the seam, or the whole axis.
+  template <class Fn>
+  void ForEachWrapped(const double* lo, const double* hi, std::uint32_t axes, Fn&& fn) const {
+    std::array<Interval, kMaxDim> x;
+    for (int k = 0; k < n_; ++k) x[k] = {lo[k], hi[k]};
+    Wrapped(x, axes, 0, fn);
+  }
+  template <class Fn>
+  void Wrapped(std::array<Interval, kMaxDim>& x, std::uint32_t axes, int k, Fn& fn) const {
+    while (k < n_ && !(axes >> k & 1)) ++k;
+    if (k == n_) {
+      fn(x.data());
+      return;
+    }
+    const Interval whole{state_[k].lo, state_[k].hi}, box = x[k];
+    const double period = whole.hi - whole.lo;
+    std::array<Interval, 3> pieces;
+    int count = 0;
+    if (box.hi - box.lo >= period) {
+      pieces[count++] = whole;
+    } else {  // shift lo into [L, L + P), outwards; the parts beyond either end wrap around
+      const Interval s = box - Point(period) * Point(std::floor((box.lo - whole.lo) / period));
+      pieces[count++] = {std::max(s.lo, whole.lo), std::min(s.hi, whole.hi)};
+      if (s.hi > whole.hi) pieces[count++] = {whole.lo, (s - Point(period)).hi};
+      if (s.lo < whole.lo) pieces[count++] = {(s + Point(period)).lo, whole.hi};
+    }
+    for (int p = 0; p < count; ++p) {
+      x[k] = pieces[p];
+      Wrapped(x, axes, k + 1, fn);
+    }
+    x[k] = box;
+  }
+
   double Value(const Scalar& s) const { return file_model::Value(s, constants_); }
 
   // The workspace a caller passes is one this model made (NewWorkspace).
@@ -240,6 +375,8 @@ class FileModel final : public ContinuousModel {
   std::vector<std::string> input_names_;
   std::vector<Native> constraints_, goal_;
   Programs programs_;
+  std::vector<IntervalProgram> rhs_iv_, h_iv_, g_iv_;  // per state; per h and goal slot
+  std::string interval_refusal_;                       // why there are no interval bounds
 };
 
 void FileModel::CheckAtNodes(const Grid& grid) const {

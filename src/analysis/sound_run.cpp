@@ -82,7 +82,7 @@ SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& o
                     Str("--semantics sound: model '", model->name(),
                         "' gives no interval bounds of f, its Jacobian, h and g over a box "
                         "(ContinuousModel::interval_bounds); the built-in acc, quad-hover and "
-                        "quad-track give them, model files do not yet"));
+                        "quad-track and model files give them"));
   RunDir::ValidateTarget(p.out);
   Progress progress(!args.quiet);
   RequireMemory(Str("the sound mode's cell images on grid '", p.grid.name(), "'"),

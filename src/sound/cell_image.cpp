@@ -105,6 +105,13 @@ bool TubeEnclosure(const IntervalBounds& b, int n, const double* lo, const doubl
 void GrowthRadius(int n, const double* L, double dt, const double* r0, double* r) {
   // e^{L dt} = e^{−s dt} e^{M dt} with M = L + s I ≥ 0 entrywise, so the series of e^{M dt} r0
   // has non-negative terms; its tail after term k is ≤ term_k · q/(1 − q), q = ‖M dt‖/(k+1).
+  // An unbounded entry (a model whose f may jump inside the tube, model/interval_bounds.h)
+  // bounds nothing: the radius is infinite and the image is the tube.
+  for (int k = 0; k < n * n; ++k)
+    if (!(std::abs(L[k]) < std::numeric_limits<double>::infinity())) {
+      std::fill(r, r + n, std::numeric_limits<double>::infinity());
+      return;
+    }
   double s = 0;
   for (int i = 0; i < n; ++i) s = std::max(s, -L[i * n + i]);
   std::vector<double> M(n * n), term(r0, r0 + n), next(n), sum(r0, r0 + n);
@@ -216,8 +223,13 @@ CellImages::CellImages(const ContinuousModel& model, const Grid& grid,
           }
           std::string where;
           for (int d = 0; d < n; ++d) where += Str(d ? ", " : "", c[d]);
+          bounds->RhsEnclosure(lo.data(), hi.data(), u, x1.data(), x2.data());
+          bool finite = true;
+          for (int d = 0; d < n; ++d) finite = finite && std::isfinite(x1[d]) && std::isfinite(x2[d]);
 #pragma omp critical
-          failure = Str("the cell of node (", where, ") under action ", a / H);
+          failure = Str("the cell of node (", where, ") under action ", a / H,
+                        finite ? "" : " (f has no finite enclosure over the cell itself: an "
+                                      "expression undefined or unbounded on it)");
           continue;
         }
         bounds->JacobianBound(elo.data(), ehi.data(), u, L.data());

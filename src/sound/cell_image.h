@@ -60,7 +60,8 @@ double CellVolume(const Grid& grid, std::int64_t index);
 /// false if no sub-step count up to 64 gives one.
 bool TubeEnclosure(const IntervalBounds& b, int n, const double* lo, const double* hi,
                    const double* u, double dt, double* elo, double* ehi);
-/// r = e^{L dt} r0 for a Metzler L (n×n, row-major), rounded upwards by a relative 1e-12.
+/// r = e^{L dt} r0 for a Metzler L (n×n, row-major), rounded upwards by a relative 1e-12;
+/// infinite if an entry of L is (or is NaN).
 void GrowthRadius(int n, const double* L, double dt, const double* r0, double* r);
 
 /// The images and tubes of every (cell, move), stored relative to the node per value of
