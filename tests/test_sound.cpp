@@ -323,6 +323,7 @@ TEST_F(SoundCli, SolveWritesTheBracketBesideTheInterpolatedAnswer) {
               snd["outer"]["volume"].get<double>() - snd["inner"]["volume"].get<double>(), 1e-9);
   EXPECT_NEAR(snd["box_volume"].get<double>(), 20.0 * 10.0, 1e-9);  // the cells tile the box
   EXPECT_TRUE(snd["assumptions"].contains("integration_error_bound_max"));
+  EXPECT_EQ(snd["assumptions"]["interval_bounds"], "analytic (the built-in model's own)");
   const NpyArray inner = ReadNpy(Out("run/inner.npy")), outer = ReadNpy(Out("run/outer.npy"));
   ASSERT_EQ(inner.shape, (std::vector<std::int64_t>{201, 101}));
   ASSERT_EQ(outer.shape, inner.shape);

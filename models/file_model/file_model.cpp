@@ -1,7 +1,8 @@
 // A ContinuousModel defined by a TOML model file (see file_model.h and
 // models/examples/README.md for the format; the file is read by reader.cpp, its
 // expressions checked by expression_check.cpp and evaluated in the workspace of
-// expression_evaluator.cpp).
+// expression_evaluator.cpp; for the sound mode, compiled once more by interval_program.cpp
+// and enclosed over boxes in the interval arithmetic of interval.cpp).
 //
 // Semantics of the shorthands (s(x) ≤ 0 ⇔ x in the closed shape):
 //   box      s(x) = max_k max(lo_k - x_k, x_k - hi_k)

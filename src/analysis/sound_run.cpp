@@ -11,6 +11,7 @@
 #include "common/memory.h"
 #include "io/npy.h"
 #include "io/run_dir.h"
+#include "models/file_model.h"
 #include "plots/run_figures.h"
 #include "regions/regions.h"
 
@@ -97,6 +98,12 @@ SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& o
     r.bracket = sound::SolveBracket(*model, p.grid, images, p.successors.memory_limit, progress);
     for (std::int64_t c = 0; c < p.grid.size(); ++c) r.box_volume += sound::CellVolume(p.grid, c);
     described = DescribeBracket(r.bracket, images, r.box_volume);
+    described["assumptions"]["interval_bounds"] =
+        models::FileOf(*model) != nullptr
+            ? "from the model file's expressions: interval arithmetic with outward rounding "
+              "(basic operations exact or one ulp out, libm functions 4 ulps out: glibc's "
+              "known maximum errors, measured, not proven) and forward-mode gradients"
+            : "analytic (the built-in model's own)";
     described["memory_estimate_bytes"] =
         sound::CellImages::EstimateBytes(*model, p.grid, sound.max_hold) +
         sound::EstimateBracketBytes(p.grid, images.num_moves(), images.max_cells_met());
