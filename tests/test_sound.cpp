@@ -372,6 +372,17 @@ TEST_F(SoundCli, CheckSplitsErrorsIntoCertainAndUndecidedAgainstABracketTruth) {
   EXPECT_NE(r.output.find("--semantics sound"), std::string::npos) << r.output;
 }
 
+TEST_F(SoundCli, SolvesAModelFileWithItsAutomaticBounds) {
+  const auto r = Frdp("solve " + Example("acc.toml") +
+                      " --grid acc-coarse --semantics sound --no-figures -q -o " + Out("file"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(std::ifstream(Out("file/result.json")));
+  const std::string how = j["sound"]["assumptions"]["interval_bounds"];
+  EXPECT_EQ(how.rfind("from the model file's expressions", 0), 0u) << how;
+  EXPECT_GT(j["sound"]["inner"]["cells"].get<std::int64_t>(), 0);
+  EXPECT_TRUE(std::filesystem::exists(Out("file/inner.npy")));
+}
+
 TEST_F(SoundCli, ModelFilesWithoutEnclosuresAndTabularModelsAreRefused) {
   // An assignment in f has no enclosure: the sound mode names it; the grid mode takes it.
   const std::string path = Out("assign.toml");
