@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -71,6 +72,15 @@ TEST(GrowthRadius, MatchesTheClosedFormOfANilpotentAndADiagonalBound) {
   ExpectUpwardsOf(r[1], 0.02 * std::exp(t));
   ExpectUpwardsOf(r[0],
                   std::exp(-2 * t) * 0.05 + 0.5 * 0.02 * (std::exp(t) - std::exp(-2 * t)) / 3);
+}
+
+// An unbounded Jacobian entry (a model file's f that may jump in the tube) bounds nothing:
+// the radius is infinite, so the image is the tube.
+TEST(GrowthRadius, IsInfiniteWhenAnEntryOfTheBoundIs) {
+  const double L[4] = {0, std::numeric_limits<double>::infinity(), 0, -1}, r0[2] = {0.1, 0.1};
+  double r[2];
+  sound::GrowthRadius(2, L, 0.1, r0, r);
+  EXPECT_TRUE(std::isinf(r[0]) && std::isinf(r[1]));
 }
 
 TEST(TubeEnclosure, HoldsEveryExactAccTrajectoryOverTheStep) {
