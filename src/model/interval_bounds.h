@@ -3,12 +3,15 @@
 // A box is lo[d] ≤ x_d ≤ hi[d] (state_dim() entries each); every bound must hold for every
 // point of the box (an enclosure), and may be loose.
 //
-//   const IntervalBounds* b = model.interval_bounds();   // nullptr: no sound mode
+//   const IntervalBounds* b = model.interval_bounds();   // nullptr: no sound mode (a model
+//                                                        // file may throw UserError instead)
 //   b->RhsEnclosure(lo, hi, u, flo, fhi);                // f(box, u) ⊆ [flo, fhi]
 //   b->JacobianBound(lo, hi, u, L);                      // Metzler bound of ∂f/∂x
 //
-// Rounding: the bounds are computed in double precision with round-to-nearest; src/sound/
-// widens every box it derives by a relative margin far above the rounding error.
+// Rounding: the built-in models compute their bounds in double precision with
+// round-to-nearest; src/sound/ widens every box it derives by a relative margin far above
+// the rounding error. Model files compute theirs with outward rounding
+// (models/file_model/interval.h).
 #pragma once
 
 #include <algorithm>
@@ -56,7 +59,9 @@ class IntervalBounds {
   virtual void RhsEnclosure(const double* lo, const double* hi, const double* u, double* flo,
                             double* fhi) const = 0;
   /// A Metzler bound L (row-major n×n) of the Jacobian over the box:
-  /// L_ii ≥ ∂f_i/∂x_i and L_ij ≥ |∂f_i/∂x_j| (i ≠ j) at every point of the box.
+  /// L_ii ≥ ∂f_i/∂x_i and L_ij ≥ |∂f_i/∂x_j| (i ≠ j) at every point of the box (where f is
+  /// only Lipschitz, of every element of Clarke's generalized Jacobian). An entry may be +∞
+  /// where f may jump inside the box; the growth bound then gives up (sound/cell_image.h).
   virtual void JacobianBound(const double* lo, const double* hi, const double* u,
                              double* L) const = 0;
   /// [hlo_i, hhi_i] ⊇ { h_i(x) : x ∈ box } for every constraint (num_constraints() entries).
