@@ -64,7 +64,13 @@ nlohmann::json DescribeBracket(const sound::Bracket& b, const sound::CellImages&
           {"note",
            "steps the inner controller holds that action (1, 2, 4, ...; "
            "0 where inner_policy is -1)"}}}}},
-      {"timings", {{"images_s", images.seconds()}, {"bracket_s", b.seconds}}}};
+      {"timings",
+       {{"images_s", images.seconds()},
+        {"bracket_s", b.seconds},
+        {"bracket_checks_s", b.checks_seconds},
+        {"bracket_table_s", b.table_seconds},
+        {"bracket_inner_s", b.inner_seconds},
+        {"bracket_outer_s", b.outer_seconds}}}};
 }
 
 SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& options,

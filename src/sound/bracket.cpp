@@ -115,6 +115,7 @@ Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellI
   std::vector<std::uint32_t> remaining(pairs, 0);  // cells met by the image, not covered or won
   std::vector<std::uint32_t> met(pairs, 0);        // cells met by the image
   std::vector<std::int64_t> offset(cells + 1, 0);  // CSR offsets of the predecessor table
+  Bracket out;
 
   progress.Begin("cell and tube checks", cells);
 #pragma omp parallel
@@ -162,13 +163,18 @@ Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellI
     }
   }
   progress.End();
+  auto lap = [t = std::chrono::steady_clock::now()]() mutable {
+    const double s = SecondsSince(t);
+    t = std::chrono::steady_clock::now();
+    return s;
+  };
+  out.checks_seconds = SecondsSince(start);
 
   // The predecessor table, CSR: pred[offset[j] .. offset[j+1]) are the pairs meeting cell j.
   double entries = 0;
   for (std::uint32_t r : met) entries += r;
   RequireMemory(Str("the sound bracket's predecessor table on grid '", grid.name(), "'"),
                 entries * 4 + (cells + 1) * 8.0, memory_limit);
-  Bracket out;
   out.predecessor_entries = static_cast<std::int64_t>(entries);
   std::vector<std::uint32_t> pred(static_cast<std::size_t>(entries));
   {
@@ -186,6 +192,8 @@ Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellI
       });
     }
   }
+
+  out.table_seconds = lap();
 
   // Inner region, by increasing N (Dijkstra with a bucket per N): a move completes when its
   // last uncovered cell is won, with N = hold + that cell's N (the largest, as cells are won
@@ -231,6 +239,8 @@ Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellI
     std::vector<std::pair<std::int64_t, int>>().swap(bucket[steps]);
   }
 
+  out.inner_seconds = lap();
+
   // Outer region.
   out.outer_steps.assign(cells, -1);
   std::vector<std::int64_t> frontier, next;
@@ -259,6 +269,7 @@ Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellI
     }
   });
 
+  out.outer_seconds = lap();
   for (std::int64_t c = 0; c < cells; ++c) {
     const double v = CellVolume(grid, c);
     if (out.inner_steps[c] >= 0) {

@@ -49,6 +49,9 @@ struct Bracket {
   std::int64_t predecessor_entries = 0;  // size of the CSR table
   int inner_layers = 0, outer_layers = 0;
   double seconds = 0;
+  /// Wall seconds per phase: cell and pair checks, predecessor table, inner and outer
+  /// fixed points.
+  double checks_seconds = 0, table_seconds = 0, inner_seconds = 0, outer_seconds = 0;
 };
 
 /// Bytes SolveBracket needs at peak besides the images (an upper bound: every pair meeting
