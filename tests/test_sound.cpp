@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 #include <random>
 #include <vector>
 
@@ -152,6 +153,22 @@ TEST(SoundBracket, AccCoarseBracketsTheExactDiscreteBrakingSet) {
 TEST(SoundBracket, AccMediumBracketsTheExactDiscreteBrakingSet) {
   ExpectAccBracketAroundTheExactSet("acc-medium");
 }
+// The tables are filled in parallel by chunks of cells whose number follows the thread
+// count; the lists, and so the fixed points' tie-breaks, must not depend on it.
+TEST(SoundBracket, TheBracketAndItsControllerDoNotDependOnTheThreadCount) {
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SoundCase one = Solve("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
+  omp_set_num_threads(3);
+  const SoundCase three = Solve("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
+  omp_set_num_threads(threads);
+  EXPECT_GT(one.bracket.inner_cells, 100);
+  EXPECT_EQ(one.bracket.inner_steps, three.bracket.inner_steps);
+  EXPECT_EQ(one.bracket.inner_action, three.bracket.inner_action);
+  EXPECT_EQ(one.bracket.inner_hold, three.bracket.inner_hold);
+  EXPECT_EQ(one.bracket.outer_steps, three.bracket.outer_steps);
+}
+
 TEST(SoundBracket, UndecidedVolumeShrinksFromCoarseToMedium) {
   const SoundCase coarse = Solve("acc", nullptr, "acc-coarse");
   const SoundCase medium = Solve("acc", nullptr, "acc-medium");

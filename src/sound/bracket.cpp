@@ -1,8 +1,12 @@
 #include "sound/bracket.h"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "common/error.h"
 #include "common/memory.h"
@@ -17,7 +21,7 @@ enum PairFlag : std::uint8_t {
   kImageMeetsGoal = 4,
   kMayCover = 8
 };
-constexpr std::uint32_t kCoveredBit = 1u << 31;  // in a predecessor entry: I ∩ C_j ⊆ Goal
+constexpr std::int64_t kMaxPairs = std::int64_t{1} << 31;  // pairs are stored as uint32
 
 // The part of the image [lo, hi] in cell j lies in the goal (so j need not be won).
 bool CoveredByGoal(const Grid& grid, const IntervalBounds& b, std::int64_t j, const double* lo,
@@ -37,36 +41,6 @@ bool CoveredByGoal(const Grid& grid, const IntervalBounds& b, std::int64_t j, co
   bool inside = false, meets = false;
   b.GoalEnclosure(jlo, jhi, &inside, &meets);
   return inside;
-}
-
-// Calls fn(cell) for every cell the box [lo, hi] meets; returns how many.
-template <class Fn>
-std::int64_t ForEachCellMet(const Grid& grid, const double* lo, const double* hi, Fn&& fn) {
-  const int n = grid.dim();
-  CellRange r[kMaxDim];
-  int count[kMaxDim], k[kMaxDim];
-  std::int64_t total = 1;
-  for (int d = 0; d < n; ++d) {
-    r[d] = CellsMet(grid.axis(d), lo[d], hi[d]);
-    count[d] = r[d].count(grid.axis(d));
-    if (count[d] == 0) return 0;
-    total *= count[d];
-    k[d] = 0;
-  }
-  for (std::int64_t t = 0; t < total; ++t) {
-    std::int64_t cell = 0;
-    for (int d = 0; d < n; ++d) {
-      const int an = grid.axis(d).n;
-      const int j = grid.axis(d).periodic ? (((r[d].j0 + k[d]) % an) + an) % an : r[d].j0 + k[d];
-      cell += j * grid.stride(d);
-    }
-    fn(cell);
-    for (int d = n - 1; d >= 0; --d) {  // odometer
-      if (++k[d] < count[d]) break;
-      k[d] = 0;
-    }
-  }
-  return total;
 }
 
 bool AllAtMost(const std::vector<double>& v, double bound) {
@@ -89,110 +63,300 @@ int RunLayers(std::vector<std::int64_t> frontier, std::vector<std::int64_t> next
   return layer;
 }
 
+// Contiguous chunks of cells (a few per thread, handed out dynamically), fixed before the
+// first pass and kept for the fill passes: each chunk counts its entries per target cell,
+// then writes them into its own slice of every list, so the lists come out in pair order
+// (the order a serial fill gives) from a parallel fill.
+constexpr int kChunksPerThread = 4;
+struct Chunks {
+  int count;
+  std::int64_t cells;
+  std::int64_t begin(int t) const { return cells * t / count; }
+};
+
+// A predecessor table in CSR form: entry[offset[j] .. offset[j+1]) are the pairs, in
+// increasing order, whose image meets cell j (of those the table is built for).
+struct PredecessorTable {
+  std::vector<std::int64_t> offset;
+  std::unique_ptr<std::uint32_t[]> entry;  // not zeroed: every slot is written
+};
+
+// Turns per-chunk counts (count[t * cells + j]) into the CSR offsets, and each count into
+// the chunk's first slot in list j relative to offset[j]. Returns the number of entries.
+std::int64_t PlanTable(const Chunks& chunks, std::vector<std::uint32_t>& count,
+                       std::vector<std::int64_t>& offset) {
+  const std::int64_t cells = chunks.cells;
+  offset.assign(cells + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t j = 0; j < cells; ++j) {
+    std::uint32_t run = 0;
+    for (int t = 0; t < chunks.count; ++t) {
+      const std::uint32_t k = count[static_cast<std::size_t>(t) * cells + j];
+      count[static_cast<std::size_t>(t) * cells + j] = run;
+      run += k;
+    }
+    offset[j + 1] = run;
+  }
+  for (std::int64_t j = 0; j < cells; ++j) offset[j + 1] += offset[j];
+  return offset[cells];
+}
+
+// The cell ranges (sound/cell_image.h) of the images on the axes that are not drift-free,
+// per (key, move): they are the same for all cells of a key (same node coordinate on those
+// axes, same relative box), so CellsMet runs once per key there. Empty when no axis is
+// drift-free (every cell its own key).
+struct RangeCache {
+  std::vector<CellRange> range;  // [(key · moves + move) · dim + axis]
+  RangeCache(const Grid& grid, const CellImages& images) {
+    const std::int64_t keys = images.num_keys(), cells = grid.size();
+    if (keys >= cells) return;
+    const int n = grid.dim(), A = images.num_moves();
+    std::vector<std::int64_t> first(keys, -1);  // a cell of each key
+    for (std::int64_t c = 0; c < cells; ++c) {
+      const std::int64_t k = images.Key(c);
+      if (first[k] < 0) first[k] = c;
+    }
+    range.resize(static_cast<std::size_t>(keys) * A * n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < keys; ++k) {
+      double lo[kMaxDim], hi[kMaxDim];
+      for (int a = 0; a < A; ++a) {
+        images.Image(first[k], a, lo, hi);
+        for (int d = 0; d < n; ++d)
+          range[(static_cast<std::size_t>(k) * A + a) * n + d] =
+              CellsMet(grid.axis(d), lo[d], hi[d]);
+      }
+    }
+  }
+};
+
+// Per pair of one cell: the absolute image and tube boxes from the node's coordinates, and
+// the cells the image meets.
+struct CellBoxes {
+  CellBoxes(const CellImages& images, const Grid& grid, const RangeCache& cache)
+      : images(images), grid(grid), cache(cache), n(grid.dim()) {}
+  const CellImages& images;
+  const Grid& grid;
+  const RangeCache& cache;
+  int n;
+  double x[kMaxDim] = {};
+  const double* rel = nullptr;
+  std::int64_t key = 0;
+  void Load(std::int64_t c) {
+    int m[kMaxDim];
+    grid.Multi(c, m);
+    for (int d = 0; d < n; ++d) x[d] = grid.axis(d).node(m[d]);
+    rel = images.RelativeBoxes(c);
+    key = images.Key(c);
+  }
+  // part 0: image, part 1: tube (as CellImages::Image and Tube).
+  void Box(int a, int part, double* lo, double* hi) const {
+    const double* r = rel + static_cast<std::size_t>(a) * 4 * n + part * 2 * n;
+    for (int d = 0; d < n; ++d) {
+      lo[d] = x[d] + r[d];
+      hi[d] = x[d] + r[n + d];
+    }
+  }
+  // Calls fn(cell) for every cell the image [lo, hi] of move a meets (odometer over the axes, the last fastest).
+  template <class Fn>
+  void ForEachCell(int a, const double* lo, const double* hi, Fn&& fn) const {
+    CellRange r[kMaxDim];
+    int count[kMaxDim], k[kMaxDim];
+    const CellRange* cached =
+        cache.range.empty() ? nullptr
+                            : &cache.range[(static_cast<std::size_t>(key) * images.num_moves() + a) * n];
+    for (int d = 0; d < n; ++d) {
+      r[d] = cached && !images.drift_free(d) ? cached[d] : CellsMet(grid.axis(d), lo[d], hi[d]);
+      count[d] = r[d].count(grid.axis(d));
+      if (count[d] == 0) return;
+      k[d] = 0;
+    }
+    auto offset = [&](int d, int kk) {
+      const Axis& ax = grid.axis(d);
+      const int j = ax.periodic ? ((r[d].j0 + kk) % ax.n + ax.n) % ax.n : r[d].j0 + kk;
+      return j * grid.stride(d);
+    };
+    const int last = n - 1;
+    std::int64_t part[kMaxDim + 1];  // part[d]: the offsets of axes < d
+    part[0] = 0;
+    for (int d = 0; d < last; ++d) part[d + 1] = part[d] + offset(d, 0);
+    const bool plain = !grid.axis(last).periodic;
+    const std::int64_t stride = grid.stride(last);
+    while (true) {
+      if (plain) {
+        const std::int64_t b = part[last] + r[last].j0 * stride;
+        for (int kk = 0; kk < count[last]; ++kk) fn(b + kk * stride);
+      } else {
+        for (int kk = 0; kk < count[last]; ++kk) fn(part[last] + offset(last, kk));
+      }
+      int d = last - 1;
+      for (; d >= 0; --d) {
+        if (++k[d] < count[d]) break;
+        k[d] = 0;
+      }
+      if (d < 0) return;
+      for (int e = d; e < last; ++e) part[e + 1] = part[e] + offset(e, k[e]);
+    }
+  }
+};
+
 }  // namespace
 
 double EstimateBracketBytes(const Grid& grid, int num_actions, std::int64_t max_cells_met) {
   const double cells = static_cast<double>(grid.size()), pairs = cells * num_actions;
+  const double chunks = kChunksPerThread * std::max(1, omp_get_max_threads());
+  // Cell and pair arrays, the per-chunk counts of both tables, then the larger table (the
+  // inner one is freed before the outer one is built).
   return cells * (3 * sizeof(std::int32_t) + 1 + sizeof(std::int64_t) * 2) +
-         pairs * (2 * sizeof(std::uint32_t) + 1) +
+         pairs * (sizeof(std::uint32_t) + 1) + 2 * chunks * cells * sizeof(std::uint32_t) +
          pairs * static_cast<double>(max_cells_met) * sizeof(std::uint32_t);
 }
 
 Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellImages& images,
                      std::uint64_t memory_limit, Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
-  const IntervalBounds& b = *model.interval_bounds();
-  const int n = grid.dim(), A = images.num_moves();
-  const int nh = model.num_constraints();
-  const std::int64_t cells = grid.size(), pairs = cells * A;
-  FRDP_THROW_UNLESS(pairs < kCoveredBit,
-                    Str("grid '", grid.name(), "': ", cells, " cells x ", A,
-                        " actions is too many (cell, action) pairs for --semantics sound "
-                        "(at most 2^31 - 1)"));
-  RequireMemory(Str("the sound bracket's cell and pair arrays on grid '", grid.name(), "'"),
-                cells * (3 * 4.0 + 1 + 16) + pairs * 9.0, memory_limit);
-  std::vector<std::uint8_t> cflag(cells, 0), pflag(pairs, 0);
-  std::vector<std::uint32_t> remaining(pairs, 0);  // cells met by the image, not covered or won
-  std::vector<std::uint32_t> met(pairs, 0);        // cells met by the image
-  std::vector<std::int64_t> offset(cells + 1, 0);  // CSR offsets of the predecessor table
-  Bracket out;
-
-  progress.Begin("cell and tube checks", cells);
-#pragma omp parallel
-  {
-    std::vector<double> lo(n), hi(n), hlo(nh), hhi(nh), jlo(n), jhi(n);
-#pragma omp for schedule(static)
-    for (std::int64_t c = 0; c < cells; ++c) {
-      bool in = false, meets = false;
-      CellBox(grid, c, lo.data(), hi.data());
-      b.ConstraintEnclosure(lo.data(), hi.data(), hlo.data(), hhi.data());
-      b.GoalEnclosure(lo.data(), hi.data(), &in, &meets);
-      const bool safe_all = AllAtMost(hhi, 0), safe_meets = AllAtMost(hlo, 0);
-      cflag[c] = (safe_all ? kSafeAll : 0) | (safe_meets ? kSafeMeets : 0) |
-                 (in ? kGoalInside : 0) | (meets ? kGoalMeets : 0);
-      for (int a = 0; a < A; ++a) {
-        const std::int64_t p = c * A + a;
-        std::uint8_t f = 0;
-        images.Tube(c, a, lo.data(), hi.data());
-        if (!std::isfinite(lo[0])) continue;  // a long hold without an enclosure: not offered
-        bool tube_in_box = true;
-        for (int d = 0; d < n; ++d) {
-          const Axis& ax = grid.axis(d);
-          tube_in_box = tube_in_box && (ax.periodic || (ax.lo <= lo[d] && hi[d] <= ax.hi));
-        }
-        b.ConstraintEnclosure(lo.data(), hi.data(), hlo.data(), hhi.data());
-        if (tube_in_box && AllAtMost(hhi, 0)) f |= kTubeSafe;
-        images.Image(c, a, lo.data(), hi.data());
-        b.GoalEnclosure(lo.data(), hi.data(), &in, &meets);
-        b.ConstraintEnclosure(lo.data(), hi.data(), hlo.data(), hhi.data());
-        if ((f & kTubeSafe) && in) f |= kImageInGoal;
-        if (meets && AllAtMost(hlo, 0)) f |= kImageMeetsGoal;
-        if ((f & kTubeSafe) && meets) f |= kMayCover;
-        pflag[p] = f;
-        std::uint32_t uncovered = 0;
-        met[p] = static_cast<std::uint32_t>(
-            ForEachCellMet(grid, lo.data(), hi.data(), [&](std::int64_t j) {
-#pragma omp atomic
-              ++offset[j + 1];
-              if (!((f & kMayCover) &&
-                    CoveredByGoal(grid, b, j, lo.data(), hi.data(), jlo.data(), jhi.data())))
-                ++uncovered;
-            }));
-        remaining[p] = uncovered;
-      }
-    }
-  }
-  progress.End();
-  auto lap = [t = std::chrono::steady_clock::now()]() mutable {
+  auto lap = [t = start]() mutable {
     const double s = SecondsSince(t);
     t = std::chrono::steady_clock::now();
     return s;
   };
-  out.checks_seconds = SecondsSince(start);
-
-  // The predecessor table, CSR: pred[offset[j] .. offset[j+1]) are the pairs meeting cell j.
-  double entries = 0;
-  for (std::uint32_t r : met) entries += r;
-  RequireMemory(Str("the sound bracket's predecessor table on grid '", grid.name(), "'"),
-                entries * 4 + (cells + 1) * 8.0, memory_limit);
-  out.predecessor_entries = static_cast<std::int64_t>(entries);
-  std::vector<std::uint32_t> pred(static_cast<std::size_t>(entries));
-  {
-    for (std::int64_t j = 0; j < cells; ++j) offset[j + 1] += offset[j];
-    std::vector<std::int64_t> fill(offset.begin(), offset.end() - 1);
-    std::vector<double> lo(n), hi(n), jlo(n), jhi(n);
-    for (std::int64_t p = 0; p < pairs; ++p) {  // serial, so every list is in pair order
-      if (met[p] == 0) continue;
-      images.Image(p / A, static_cast<int>(p % A), lo.data(), hi.data());
-      ForEachCellMet(grid, lo.data(), hi.data(), [&](std::int64_t j) {
-        const bool covered =
-            (pflag[p] & kMayCover) &&
-            CoveredByGoal(grid, b, j, lo.data(), hi.data(), jlo.data(), jhi.data());
-        pred[fill[j]++] = static_cast<std::uint32_t>(p) | (covered ? kCoveredBit : 0);
+  const IntervalBounds& b = *model.interval_bounds();
+  const int n = grid.dim(), A = images.num_moves();
+  const int nh = model.num_constraints();
+  const std::int64_t cells = grid.size(), pairs = cells * A;
+  FRDP_THROW_UNLESS(pairs < kMaxPairs,
+                    Str("grid '", grid.name(), "': ", cells, " cells x ", A,
+                        " actions is too many (cell, action) pairs for --semantics sound "
+                        "(at most 2^31 - 1)"));
+  const Chunks chunks{kChunksPerThread * std::max(1, omp_get_max_threads()), cells};
+  const RangeCache cache(grid, images);
+  RequireMemory(Str("the sound bracket's cell and pair arrays on grid '", grid.name(), "'"),
+                cells * (3 * 4.0 + 1 + 16) + pairs * 5.0 + 2.0 * chunks.count * cells * 4,
+                memory_limit);
+  std::vector<std::uint8_t> cflag(cells, 0), pflag(pairs, 0);
+  std::vector<std::uint32_t> remaining(pairs, 0);  // cells met by the image, not covered or won
+  // Entries per (chunk, target cell) of the two tables. The inner table holds the tube-safe
+  // pairs of wholly safe cells whose image is not inside the goal (the only pairs whose
+  // completion can win a cell), with the cells they meet outside the goal. The outer fixed
+  // point (single steps of the cells meeting the safe set and not won at M ≤ 1) scans the
+  // inner table's single steps and a small extra table with the rest of them: the single
+  // steps that are not inner pairs, and the inner pairs' cells inside the goal.
+  std::vector<std::uint32_t> inner_count(static_cast<std::size_t>(chunks.count) * cells, 0);
+  std::vector<std::uint32_t> outer_count(inner_count.size(), 0);
+  auto inner_pair = [&](std::int64_t c, std::uint8_t f) {
+    return (cflag[c] & kSafeAll) && (f & kTubeSafe) && !(f & kImageInGoal);
+  };
+  auto outer_base = [&](std::int64_t c) {  // meets the safe set and M ≤ 1, or not in O at all
+    if (!(cflag[c] & kSafeMeets) || (cflag[c] & kGoalMeets)) return true;
+    for (int a = 0; a < A; a += images.num_holds())
+      if (pflag[c * A + a] & kImageMeetsGoal) return true;
+    return false;
+  };
+  // The entries of cell c's pairs in increasing pair order: inner(j, p) for the inner
+  // table, extra(j, p) for the outer one's extra table (the flags of c are set).
+  auto entries_of = [&](std::int64_t c, CellBoxes& boxes, auto&& inner, auto&& extra) {
+    double lo[kMaxDim], hi[kMaxDim], jlo[kMaxDim], jhi[kMaxDim];
+    const bool outer = !outer_base(c);
+    boxes.Load(c);
+    for (int a = 0; a < A; ++a) {
+      const std::int64_t p = c * A + a;
+      const std::uint8_t f = pflag[p];
+      const bool in_pair = inner_pair(c, f), single = outer && images.hold(a) == 1;
+      if (!in_pair && !single) continue;
+      boxes.Box(a, 0, lo, hi);
+      if (!std::isfinite(lo[0])) continue;
+      boxes.ForEachCell(a, lo, hi, [&](std::int64_t j) {
+        if (in_pair && !((f & kMayCover) && CoveredByGoal(grid, b, j, lo, hi, jlo, jhi)))
+          inner(j, p);
+        else if (single)
+          extra(j, p);
       });
     }
-  }
+  };
 
+  progress.Begin("cell and tube checks", cells);
+#pragma omp parallel
+  {
+    std::vector<double> lo(n), hi(n), hlo(nh), hhi(nh);
+    CellBoxes boxes(images, grid, cache);
+#pragma omp for schedule(dynamic, 1)
+    for (int t = 0; t < chunks.count; ++t) {
+      std::uint32_t* icount = &inner_count[static_cast<std::size_t>(t) * cells];
+      std::uint32_t* ocount = &outer_count[static_cast<std::size_t>(t) * cells];
+      for (std::int64_t c = chunks.begin(t); c < chunks.begin(t + 1); ++c) {
+        bool in = false, meets = false;
+        CellBox(grid, c, lo.data(), hi.data());
+        b.ConstraintEnclosure(lo.data(), hi.data(), hlo.data(), hhi.data());
+        b.GoalEnclosure(lo.data(), hi.data(), &in, &meets);
+        const bool safe_all = AllAtMost(hhi, 0), safe_meets = AllAtMost(hlo, 0);
+        cflag[c] = (safe_all ? kSafeAll : 0) | (safe_meets ? kSafeMeets : 0) |
+                   (in ? kGoalInside : 0) | (meets ? kGoalMeets : 0);
+        boxes.Load(c);
+        for (int a = 0; a < A; ++a) {
+          std::uint8_t f = 0;
+          boxes.Box(a, 1, lo.data(), hi.data());
+          if (!std::isfinite(lo[0])) continue;  // a long hold without an enclosure: not offered
+          bool tube_in_box = true;
+          for (int d = 0; d < n; ++d) {
+            const Axis& ax = grid.axis(d);
+            tube_in_box = tube_in_box && (ax.periodic || (ax.lo <= lo[d] && hi[d] <= ax.hi));
+          }
+          b.ConstraintEnclosure(lo.data(), hi.data(), hlo.data(), hhi.data());
+          if (tube_in_box && AllAtMost(hhi, 0)) f |= kTubeSafe;
+          boxes.Box(a, 0, lo.data(), hi.data());
+          b.GoalEnclosure(lo.data(), hi.data(), &in, &meets);
+          b.ConstraintEnclosure(lo.data(), hi.data(), hlo.data(), hhi.data());
+          if ((f & kTubeSafe) && in) f |= kImageInGoal;
+          if (meets && AllAtMost(hlo, 0)) f |= kImageMeetsGoal;
+          if ((f & kTubeSafe) && meets) f |= kMayCover;
+          pflag[c * A + a] = f;
+        }
+        // remaining (read for inner pairs only): the cells met outside the goal.
+        entries_of(
+            c, boxes,
+            [&](std::int64_t j, std::int64_t p) {
+              ++icount[j];
+              ++remaining[p];
+            },
+            [&](std::int64_t j, std::int64_t) { ++ocount[j]; });
+      }
+    }
+  }
+  progress.End();
+  Bracket out;
+  out.checks_seconds = lap();
+
+  // Both tables from the counts, each chunk writing its own slices.
+  PredecessorTable inner, extra;
+  {
+    const std::int64_t ni = PlanTable(chunks, inner_count, inner.offset);
+    const std::int64_t no = PlanTable(chunks, outer_count, extra.offset);
+    RequireMemory(Str("the sound bracket's predecessor tables on grid '", grid.name(), "'"),
+                  (ni + no) * 4.0, memory_limit);
+    inner.entry.reset(new std::uint32_t[static_cast<std::size_t>(ni)]);
+    extra.entry.reset(new std::uint32_t[static_cast<std::size_t>(no)]);
+#pragma omp parallel
+    {
+      CellBoxes boxes(images, grid, cache);
+#pragma omp for schedule(dynamic, 1)
+      for (int t = 0; t < chunks.count; ++t) {
+        std::uint32_t* islot = &inner_count[static_cast<std::size_t>(t) * cells];
+        std::uint32_t* oslot = &outer_count[static_cast<std::size_t>(t) * cells];
+        for (std::int64_t c = chunks.begin(t); c < chunks.begin(t + 1); ++c)
+          entries_of(
+              c, boxes,
+              [&](std::int64_t j, std::int64_t p) {
+                inner.entry[inner.offset[j] + islot[j]++] = static_cast<std::uint32_t>(p);
+              },
+              [&](std::int64_t j, std::int64_t p) {
+                extra.entry[extra.offset[j] + oslot[j]++] = static_cast<std::uint32_t>(p);
+              });
+      }
+    }
+    std::vector<std::uint32_t>().swap(inner_count);
+    std::vector<std::uint32_t>().swap(outer_count);
+    out.predecessor_entries = ni + no;
+  }
   out.table_seconds = lap();
 
   // Inner region, by increasing N (Dijkstra with a bucket per N): a move completes when its
@@ -227,21 +391,19 @@ Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellI
         out.inner_action[j] = images.action(move);
         out.inner_hold[j] = images.hold(move);
       }
-      for (std::int64_t k = offset[j]; k < offset[j + 1]; ++k) {
-        if (pred[k] & kCoveredBit) continue;
-        const std::uint32_t p = pred[k];
-        if (!(pflag[p] & kTubeSafe) || --remaining[p] != 0) continue;
+      for (std::int64_t k = inner.offset[j]; k < inner.offset[j + 1]; ++k) {
+        const std::uint32_t p = inner.entry[k];
+        if (--remaining[p] != 0) continue;
         const std::int64_t c = p / A;
-        if (out.inner_steps[c] < 0 && (cflag[c] & kSafeAll))
+        if (out.inner_steps[c] < 0)
           offer(c, static_cast<int>(steps) + images.hold(static_cast<int>(p % A)), p % A);
       }
     }
     std::vector<std::pair<std::int64_t, int>>().swap(bucket[steps]);
   }
-
   out.inner_seconds = lap();
 
-  // Outer region.
+  // Outer region, by layers over the single steps of the cells not won at M ≤ 1.
   out.outer_steps.assign(cells, -1);
   std::vector<std::int64_t> frontier, next;
   for (std::int64_t c = 0; c < cells; ++c) {
@@ -249,27 +411,25 @@ Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellI
     if (cflag[c] & kGoalMeets) {
       out.outer_steps[c] = 0;
       frontier.push_back(c);
-      continue;
+    } else if (outer_base(c)) {
+      out.outer_steps[c] = 1;
+      next.push_back(c);
     }
-    for (int a = 0; a < A; a += images.num_holds())
-      if (pflag[c * A + a] & kImageMeetsGoal) {
-        out.outer_steps[c] = 1;
-        next.push_back(c);
-        break;
-      }
   }
   out.outer_layers = RunLayers(frontier, next, [&](std::int64_t j, int layer, auto& won) {
-    for (std::int64_t k = offset[j]; k < offset[j + 1]; ++k) {
-      const std::uint32_t p = pred[k] & ~kCoveredBit;
-      if (images.hold(static_cast<int>(p % A)) != 1) continue;  // O is over single steps
+    auto visit = [&](std::uint32_t p) {
       const std::int64_t c = p / A;
-      if (out.outer_steps[c] >= 0 || !(cflag[c] & kSafeMeets)) continue;
+      if (images.hold(static_cast<int>(p % A)) != 1 || out.outer_steps[c] >= 0 ||
+          !(cflag[c] & kSafeMeets))
+        return;
       out.outer_steps[c] = layer + 1;
       won.push_back(c);
-    }
+    };
+    for (std::int64_t k = inner.offset[j]; k < inner.offset[j + 1]; ++k) visit(inner.entry[k]);
+    for (std::int64_t k = extra.offset[j]; k < extra.offset[j + 1]; ++k) visit(extra.entry[k]);
   });
-
   out.outer_seconds = lap();
+
   for (std::int64_t c = 0; c < cells; ++c) {
     const double v = CellVolume(grid, c);
     if (out.inner_steps[c] >= 0) {

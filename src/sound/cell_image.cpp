@@ -48,18 +48,6 @@ bool PicardStep(const IntervalBounds& b, int n, const double* slo, const double*
 
 }  // namespace
 
-CellRange CellsMet(const Axis& ax, double a, double b) {
-  const double h = ax.spacing();
-  constexpr double kSlack = 1e-9;  // cells touched within rounding count as met
-  CellRange r{static_cast<int>(std::ceil((a - ax.lo) / h - 0.5 - kSlack)),
-              static_cast<int>(std::floor((b - ax.lo) / h + 0.5 + kSlack))};
-  if (!ax.periodic) {
-    r.j0 = std::max(r.j0, 0);
-    r.j1 = std::min(r.j1, ax.n - 1);
-  }
-  return r;
-}
-
 void CellBox(const Grid& grid, std::int64_t index, double* lo, double* hi) {
   int m[kMaxDim];
   grid.Multi(index, m);
@@ -171,6 +159,7 @@ CellImages::CellImages(const ContinuousModel& model, const Grid& grid,
     key_stride_[d] = keys;
     keys *= grid.axis(d).n;
   }
+  num_keys_ = keys;
   const int n = dim_, A = num_moves_, H = static_cast<int>(holds_.size());
   rel_.assign(static_cast<std::size_t>(keys) * A * 4 * n, 0.0);
   max_error_.assign(n, 0.0);

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -49,7 +50,30 @@ struct CellRange {
     return ax.periodic ? std::min(j1 - j0 + 1, ax.n) : j1 - j0 + 1;
   }
 };
-CellRange CellsMet(const Axis& ax, double a, double b);
+/// (Inline, with floor and ceil by integer conversion where the value fits: it runs for
+/// every image the bracket enumerates.)
+inline CellRange CellsMet(const Axis& ax, double a, double b) {
+  const double h = ax.spacing();
+  constexpr double kSlack = 1e-9;  // cells touched within rounding count as met
+  constexpr double kFits = 1e9;
+  const double qa = (a - ax.lo) / h - 0.5 - kSlack, qb = (b - ax.lo) / h + 0.5 + kSlack;
+  auto ceil_int = [](double q) {
+    if (!(std::abs(q) < kFits)) return static_cast<int>(std::ceil(q));
+    const int t = static_cast<int>(q);  // truncation towards zero
+    return t + (q > t ? 1 : 0);
+  };
+  auto floor_int = [](double q) {
+    if (!(std::abs(q) < kFits)) return static_cast<int>(std::floor(q));
+    const int t = static_cast<int>(q);
+    return t - (q < t ? 1 : 0);
+  };
+  CellRange r{ceil_int(qa), floor_int(qb)};
+  if (!ax.periodic) {
+    r.j0 = std::max(r.j0, 0);
+    r.j1 = std::min(r.j1, ax.n - 1);
+  }
+  return r;
+}
 
 /// The clipped cell of node `index` (dim entries each).
 void CellBox(const Grid& grid, std::int64_t index, double* lo, double* hi);
@@ -92,6 +116,17 @@ class CellImages {
   void Tube(std::int64_t index, int a, double* lo, double* hi) const {
     RelativeBox(index, a, 1, lo, hi);
   }
+  /// The boxes of node `index`'s cell relative to the node, per move a at a·4·dim: image lo,
+  /// image hi, tube lo, tube hi (dim entries each); the absolute box adds the node's
+  /// coordinates, as Image and Tube do.
+  const double* RelativeBoxes(std::int64_t index) const {
+    return &rel_[static_cast<std::size_t>(Key(index)) * num_moves_ * 4 * dim_];
+  }
+  /// Cells with the same key (equal coordinates off the drift-free axes) have the same
+  /// relative boxes; keys are 0 .. num_keys() − 1.
+  std::int64_t Key(std::int64_t index) const;
+  std::int64_t num_keys() const { return num_keys_; }
+  bool drift_free(int d) const { return key_stride_[d] == 0; }
   /// The most cells one image can meet (an upper bound, for memory estimates).
   std::int64_t max_cells_met() const { return max_cells_met_; }
   /// The largest integration error bound ε used, per axis (dim entries).
@@ -101,10 +136,10 @@ class CellImages {
   double seconds() const { return seconds_; }
 
  private:
-  std::int64_t Key(std::int64_t index) const;
   void RelativeBox(std::int64_t index, int a, int part, double* lo, double* hi) const;
   const Grid& grid_;
   int dim_, num_moves_ = 0;
+  std::int64_t num_keys_ = 0;
   std::vector<int> holds_;
   std::vector<std::int64_t> key_stride_;  // per axis, 0 on drift-free axes
   // Per (key, action): image lo, hi and tube lo, hi relative to the node, 4·dim doubles.
