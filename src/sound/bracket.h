@@ -24,8 +24,11 @@
 // ⊆ O: the bracket holds for both readings of "safe between samples".
 //
 // Both fixed points run on a worklist: the predecessors of each cell (the (cell, action)
-// pairs whose image meets it, a CSR table) are visited once, when the cell is won; a pair's
-// counter of unwon cells met reaches zero when its last cell is won.
+// pairs whose image meets it, CSR tables filled in parallel with every list in pair order)
+// are visited once, when the cell is won; a pair's counter of unwon cells met reaches zero
+// when its last cell is won. The inner table holds only the pairs that can win a cell and
+// their cells outside the goal; the outer fixed point scans its single steps and a small
+// extra table with the other single steps.
 #pragma once
 
 #include <cstdint>
@@ -46,7 +49,7 @@ struct Bracket {
   std::vector<std::int32_t> outer_steps;
   std::int64_t inner_cells = 0, outer_cells = 0;
   double inner_volume = 0, outer_volume = 0;
-  std::int64_t predecessor_entries = 0;  // size of the CSR table
+  std::int64_t predecessor_entries = 0;  // entries of the inner and the extra outer table
   int inner_layers = 0, outer_layers = 0;
   double seconds = 0;
   /// Wall seconds per phase: cell and pair checks, predecessor table, inner and outer
