@@ -1,6 +1,7 @@
 // The memory estimate (solve/memory_estimate.h) against what a solve uses: the peak resident
 // memory a table build and solve add to this process (VmHWM after resetting it, less VmRSS
-// before) stays below EstimateSolveBytes, for the column sweep and the scalar sweep, on ACC
+// before) stays below EstimateSolveBytes, for the column sweep (float64 and float32 values)
+// and the scalar sweep, on ACC
 // and quadrotor-hover grids large enough that the arrays dominate the allocator's slack.
 // gtest_discover_tests runs every test in its own process, so nothing earlier in the
 // process has raised the peak. glibc serves allocations above its mmap threshold with
@@ -12,6 +13,7 @@
 #include <malloc.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -44,11 +46,12 @@ struct Measured {
   double estimate, used;
 };
 
-Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel) {
+Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
+                         Precision precision = Precision::kFloat64, double tol = 1e-9) {
   const auto& c = dynamic_cast<const ContinuousModel&>(m);
   SuccessorOptions so;
   so.rewards = false;  // as frdp solve builds it
-  const double estimate = EstimateSolveBytes(c, g, so, kernel);
+  const double estimate = EstimateSolveBytes(c, g, so, kernel, precision);
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
   {
     // The process's fixed costs, which the estimate leaves out: the OpenMP threads and
@@ -60,6 +63,8 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel) {
         BuildSuccessors(dynamic_cast<const ContinuousModel&>(*warm), wg, so, quiet);
     SolverOptions o;
     o.kernel = kernel;
+    o.precision = precision;
+    o.tol = tol;
     SolveRiskyBellman(t, warm->gamma(), o, quiet);
   }
   {
@@ -73,11 +78,16 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel) {
     const SuccessorTable t = BuildSuccessors(c, g, so, quiet);
     SolverOptions o;
     o.kernel = kernel;
+    o.precision = precision;
+    o.tol = tol;
     const FrSolution s = SolveRiskyBellman(t, m.gamma(), o, quiet);
     EXPECT_EQ(s.summary.termination, Termination::kConverged);
     after = StatusBytes("VmHWM");
   }
   EXPECT_GT(before, 0);
+  std::printf("%lld nodes: estimate %.2f MB (%.2f B/node), peak added %.2f MB (%.2f B/node)\n",
+              static_cast<long long>(g.size()), estimate / 1e6, estimate / g.size(),
+              (after - before) / 1e6, (after - before) / g.size());
   return {estimate, after - before};
 }
 
@@ -101,6 +111,30 @@ TEST(MemoryEstimate, BoundsThePeakOfAQuadHoverColumnSolve) {
   const auto m = Make("quad-hover");
   const Grid g = UniformGrid(*m, {15, 15, 7, 7, 7, 7}, Interpolation::kSimplex);  // 540 k nodes
   const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto);
+  EXPECT_LE(r.used, r.estimate);
+  EXPECT_GT(r.used, 0.5 * r.estimate);
+}
+
+}  // namespace
+}  // namespace frdp
+
+namespace frdp {
+namespace {
+
+// The float32 column solve (12 bytes of values per node instead of 16): the estimate stays
+// above the peak, and below the float64 solve's by those 4 bytes per node.
+TEST(MemoryEstimate, BoundsThePeakOfAFloat32QuadHoverColumnSolve) {
+  const auto m = solver_cases::Make("quad-hover");
+  const Grid g = UniformGrid(*m, {15, 15, 7, 7, 7, 7}, Interpolation::kSimplex);
+  const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto, Precision::kFloat32, 1e-6);
+  EXPECT_LE(r.used, r.estimate);
+  EXPECT_GT(r.used, 0.5 * r.estimate);
+}
+
+TEST(MemoryEstimate, BoundsThePeakOfAFloat32AccColumnSolve) {
+  const auto m = solver_cases::Make("acc");
+  const Grid g = UniformGrid(*m, {1501, 751}, Interpolation::kMultilinear);
+  const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto, Precision::kFloat32, 1e-6);
   EXPECT_LE(r.used, r.estimate);
   EXPECT_GT(r.used, 0.5 * r.estimate);
 }

@@ -204,7 +204,7 @@ def _call(fn, progress, *args):
 
 def solve(model, grid=None, out=None, progress=True, method=None, semantics=None, tol=None,
           max_sweeps=None, kernel=None, rtol=None, atol=None, max_memory=None, table=None,
-          interpolation=None, threads=None, **params):
+          interpolation=None, threads=None, precision=None, **params):
     """F* by risky-Bellman iteration (eq. 9), as ``frdp solve``; returns a Run.
 
     model: a name ("acc"), a model or config .toml path, or a Model / TabularModel.
@@ -224,7 +224,7 @@ def solve(model, grid=None, out=None, progress=True, method=None, semantics=None
     options = dict(grid=None if grid is None else os.fspath(grid), method=method,
                    semantics=semantics, tol=tol, max_sweeps=max_sweeps, kernel=kernel,
                    rtol=rtol, atol=atol, max_memory=max_memory, table=table,
-                   interpolation=interpolation, threads=threads)
+                   interpolation=interpolation, threads=threads, precision=precision)
     run = Run(_call(_core._solve, progress, core_model, options))
     if out is not None:
         run.save(out)

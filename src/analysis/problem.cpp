@@ -193,7 +193,8 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
   toml::table solver_t, integ_t;
   if (const toml::table* t = config["solver"].as_table()) solver_t = *t;
   if (const toml::table* t = config["integrator"].as_table()) integ_t = *t;
-  CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics", "kernel", "blocks"});
+  CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics", "kernel", "blocks",
+                       "precision"});
   CheckKeys(integ_t, iw, {"rtol", "atol", "between_samples", "between_substeps"});
   // Absent values keep the options structs' defaults.
   SolverOptions& so = p.solver;
@@ -202,6 +203,8 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
       ParseEnum<Semantics>(Pick(args.semantics, solver_t, "semantics", ToString(so.semantics), sw));
   so.kernel =
       ParseEnum<SweepKernel>(Pick(args.kernel, solver_t, "kernel", ToString(so.kernel), sw));
+  so.precision = ParseEnum<Precision>(
+      Pick(args.precision, solver_t, "precision", ToString(so.precision), sw));
   so.tol = Pick(args.tol, solver_t, "tol", so.tol, sw);
   so.max_sweeps = Pick(args.max_sweeps, solver_t, "max_sweeps", so.max_sweeps, sw);
   const std::int64_t blocks = Pick(args.blocks, solver_t, "blocks", std::int64_t{so.blocks}, sw);
@@ -228,7 +231,7 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
     SuccessorOptions no_rewards = p.successors;
     no_rewards.rewards = false;
     RequireSolveMemory(p.grid, PlanTableLayout(*c, p.grid, no_rewards),
-                       p.successors.memory_limit, p.solver.kernel);
+                       p.successors.memory_limit, p.solver.kernel, p.solver.precision);
   } else {
     // A tabular model's outcomes per pair are known only once listed; one per pair is a
     // lower bound that refuses oversized maps before the listing allocates.
@@ -449,12 +452,13 @@ SuccessorTable BuildTable(const Problem& p, Progress& progress) {
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
                  layout.invariant() ? "invariant" : "explicit",
-                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel)).c_str());
+                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision)).c_str());
   if (progress.enabled()) {
     const std::string note = InvarianceNote(*p.continuous(), p.grid);
     if (!note.empty()) std::fprintf(stderr, "[frdp] %s\n", note.c_str());
   }
-  RequireSolveMemory(p.grid, layout, p.successors.memory_limit, p.solver.kernel);
+  RequireSolveMemory(p.grid, layout, p.successors.memory_limit, p.solver.kernel,
+                     p.solver.precision);
   return BuildSuccessors(*p.continuous(), p.grid, p.successors, progress);
 }
 

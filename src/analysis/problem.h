@@ -14,6 +14,7 @@
 //   max_sweeps = 1000000
 //   semantics = "expected"         # or "sure"
 //   kernel = "auto"                # or "columns", "scalar" (solve/solver.h SweepKernel)
+//   precision = "float64"          # or "float32" (column kernel; solve/solver.h Precision)
 //   [integrator]                   # IntegratorOptions (dynamics/integrator.h)
 //   rtol = 1e-10
 //   atol = 1e-12
@@ -54,7 +55,7 @@ struct ProblemArgs {
   std::optional<std::string> out;   // else config's, else runs/<model>-<grid>
   // A task layout file (safety/layout.h): its parameters are set before the sets.
   std::optional<std::string> layout;
-  std::optional<std::string> method, semantics, kernel;  // SolverOptions' names
+  std::optional<std::string> method, semantics, kernel, precision;  // SolverOptions' names
   std::optional<double> tol;
   std::optional<std::int64_t> max_sweeps;
   std::optional<std::int64_t> blocks;  // SolverOptions::blocks

@@ -133,6 +133,8 @@ nlohmann::json DescribeSolve(const SolverOptions& o, const SolveSummary& s) {
       {"bound_definition", "||F - F_fixed_point||_inf <= gamma/(1-gamma) * residual"},
       {"seconds", s.seconds}};
   if (o.blocks > 0) j["blocks"] = o.blocks;  // absent: the automatic choice
+  // Absent: float64. Float32 sweeps are certified in float64 (the bound is F's).
+  if (o.precision != Precision::kFloat64) j["precision"] = ToString(o.precision);
   return j;
 }
 

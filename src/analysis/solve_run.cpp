@@ -59,7 +59,8 @@ SolveOutcome DescribeSolution(Problem p, const TableSummary& table, FrSolution s
   j["solver"] = DescribeSolve(p.solver, o.solution.summary);
   j["sets"] = o.regions.ToJson();
   if (const ContinuousModel* c = p.continuous())
-    j["memory_estimate_bytes"] = EstimateSolveBytes(*c, p.grid, p.successors, p.solver.kernel);
+    j["memory_estimate_bytes"] = EstimateSolveBytes(*c, p.grid, p.successors, p.solver.kernel,
+                                                   p.solver.precision);
   o.nodes = p.grid.size();
   o.successors_s = table.stats.seconds;
   o.problem = std::move(p);

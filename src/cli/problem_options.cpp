@@ -28,6 +28,12 @@ void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* a) {
                   "risky-Bellman sweep: auto (the vectorised column sweep on "
                   "translation-invariant tables), columns, scalar" +
                       dflt(ToString(solver.kernel)));
+  cmd->add_option("--precision", a->precision,
+                  "value arrays of the column solve: float64, or float32 (float32 Gauss-Seidel "
+                  "sweeps, float64 certification of the F written; 12 instead of 16 bytes per "
+                  "node; stalls near residual 1e-7: pair with --tol 1e-6 or so, else it ends "
+                  "precision_limit with the bound reached)" +
+                      dflt(ToString(solver.precision)));
   cmd->add_option(
       "--tol", a->tol,
       "stop when the residual ||F - D F||_inf <= tol, in (0, inf)" + dflt(Short(solver.tol)));

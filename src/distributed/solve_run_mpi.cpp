@@ -128,6 +128,8 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
     if (rank == 0) RunDir::ValidateTarget(problem->out);
     const ContinuousModel* c = problem->continuous();
     const std::string one = "; it runs on one process: frdp solve";
+    FRDP_THROW_UNLESS(problem->solver.precision == Precision::kFloat64,
+                      Str("frdp-mpi sweeps float64 values only (precision float32", one, ")"));
     FRDP_THROW_UNLESS(c, Str("frdp-mpi solves continuous models, not tabular '",
                              problem->model->name(), "'", one));
     problem->successors.rewards = false;  // F* needs no rewards

@@ -47,14 +47,30 @@ struct ColumnKernelArgs {
 // from cur) and returns max_r |new - old| with old = cur's column s. Stencil entry k reads
 // column col_k from `cur` when blk_lo <= col_k < blk_hi, else from `prev`. `acc` is
 // scratch of `rows` doubles. out_col may be cur's column s itself (in place).
+// Three forms per instruction set: float64 values; float32 values (read widened, Q in
+// float64, the new value rounded to nearest float32, the change that of the stored value);
+// float32 values read and the float64 result written (the certifying application of a
+// float32 solve).
 using ColumnKernelFn = double (*)(const ColumnKernelArgs&, double gamma, std::int64_t s,
                                   const double* cur, const double* prev, std::int64_t blk_lo,
                                   std::int64_t blk_hi, double* out_col, double* acc);
-double ColumnKernelGeneric(const ColumnKernelArgs&, double, std::int64_t, const double*,
-                           const double*, std::int64_t, std::int64_t, double*, double*);
-double ColumnKernelAvx2(const ColumnKernelArgs&, double, std::int64_t, const double*,
-                        const double*, std::int64_t, std::int64_t, double*, double*);
-double ColumnKernelAvx512(const ColumnKernelArgs&, double, std::int64_t, const double*,
-                          const double*, std::int64_t, std::int64_t, double*, double*);
+using ColumnKernelF32Fn = double (*)(const ColumnKernelArgs&, double gamma, std::int64_t s,
+                                     const float* cur, const float* prev, std::int64_t blk_lo,
+                                     std::int64_t blk_hi, float* out_col, double* acc);
+using ColumnKernelF32To64Fn = double (*)(const ColumnKernelArgs&, double gamma, std::int64_t s,
+                                         const float* cur, const float* prev,
+                                         std::int64_t blk_lo, std::int64_t blk_hi,
+                                         double* out_col, double* acc);
+#define FRDP_DECLARE_COLUMN_KERNELS(Name)                                                      \
+  double Name(const ColumnKernelArgs&, double, std::int64_t, const double*, const double*,     \
+              std::int64_t, std::int64_t, double*, double*);                                   \
+  double Name##F32(const ColumnKernelArgs&, double, std::int64_t, const float*, const float*,  \
+                   std::int64_t, std::int64_t, float*, double*);                               \
+  double Name##F32To64(const ColumnKernelArgs&, double, std::int64_t, const float*,            \
+                       const float*, std::int64_t, std::int64_t, double*, double*);
+FRDP_DECLARE_COLUMN_KERNELS(ColumnKernelGeneric)
+FRDP_DECLARE_COLUMN_KERNELS(ColumnKernelAvx2)
+FRDP_DECLARE_COLUMN_KERNELS(ColumnKernelAvx512)
+#undef FRDP_DECLARE_COLUMN_KERNELS
 
 }  // namespace frdp::internal

@@ -20,10 +20,10 @@ inline double Min(double a, double b) { return a < b ? a : b; }
 
 // acc[r] = max(acc[r], Σ_k w_k c_k[r]) for r in [lo, hi): the expected Q of one action on a
 // run of rows whose pairs all use the stencil.
-template <int K>
-inline void SegmentExpected(double* __restrict acc, const double* const* c, const double* w,
+template <int K, typename T>
+inline void SegmentExpected(double* __restrict acc, const T* const* c, const double* w,
                             int64_t lo, int64_t hi) {
-  const double* __restrict p[K];
+  const T* __restrict p[K];
   double ww[K];
   for (int k = 0; k < K; ++k) {
     p[k] = c[k];
@@ -31,54 +31,57 @@ inline void SegmentExpected(double* __restrict acc, const double* const* c, cons
   }
 #pragma GCC ivdep
   for (int64_t r = lo; r < hi; ++r) {
-    double q = ww[0] * p[0][r];
-    for (int k = 1; k < K; ++k) q += ww[k] * p[k][r];
+    double q = ww[0] * double(p[0][r]);
+    for (int k = 1; k < K; ++k) q += ww[k] * double(p[k][r]);
     acc[r] = Max(acc[r], q);
   }
 }
 
-inline void SegmentExpectedAnyK(double* __restrict acc, const double* const* c, const double* w,
-                                int K, int64_t lo, int64_t hi) {
+template <typename T>
+inline void SegmentExpectedAnyK(double* __restrict acc, const T* const* c, const double* w, int K,
+                                int64_t lo, int64_t hi) {
   for (int64_t r = lo; r < hi; ++r) {
-    double q = w[0] * c[0][r];
-    for (int k = 1; k < K; ++k) q += w[k] * c[k][r];
+    double q = w[0] * double(c[0][r]);
+    for (int k = 1; k < K; ++k) q += w[k] * double(c[k][r]);
     acc[r] = Max(acc[r], q);
   }
 }
 
 // Sure semantics: Q = min(1, min over the stencil's positive-weight entries); the plan lists
 // those entries first and repeats the first one into the remaining slots (min is idempotent).
-template <int K>
-inline void SegmentSure(double* __restrict acc, const double* const* c, int64_t lo, int64_t hi) {
-  const double* __restrict p[K];
+template <int K, typename T>
+inline void SegmentSure(double* __restrict acc, const T* const* c, int64_t lo, int64_t hi) {
+  const T* __restrict p[K];
   for (int k = 0; k < K; ++k) p[k] = c[k];
 #pragma GCC ivdep
   for (int64_t r = lo; r < hi; ++r) {
     double q = 1.0;
-    for (int k = 0; k < K; ++k) q = Min(q, p[k][r]);
+    for (int k = 0; k < K; ++k) q = Min(q, double(p[k][r]));
     acc[r] = Max(acc[r], q);
   }
 }
 
-inline void SegmentSureAnyK(double* __restrict acc, const double* const* c, int K, int64_t lo,
+template <typename T>
+inline void SegmentSureAnyK(double* __restrict acc, const T* const* c, int K, int64_t lo,
                             int64_t hi) {
   for (int64_t r = lo; r < hi; ++r) {
     double q = 1.0;
-    for (int k = 0; k < K; ++k) q = Min(q, c[k][r]);
+    for (int k = 0; k < K; ++k) q = Min(q, double(c[k][r]));
     acc[r] = Max(acc[r], q);
   }
 }
 
 // Rows [lo, hi) whose stencil crosses the seam of the trailing periodic axis (P nodes):
 // entry k of row r reads c_k[r] or, where r % P + step_k >= P, c_k[r - P].
-inline void SegmentWrapped(double* __restrict acc, const double* const* c, const double* w,
+template <typename T>
+inline void SegmentWrapped(double* __restrict acc, const T* const* c, const double* w,
                            const int32_t* step, int K, bool sure, int64_t P, int64_t lo,
                            int64_t hi) {
   for (int64_t r = lo; r < hi; ++r) {
     const int64_t m = r % P;
     double q = sure ? 1.0 : 0.0;
     for (int k = 0; k < K; ++k) {
-      const double v = c[k][m + step[k] >= P ? r - P : r];
+      const double v = double(c[k][m + step[k] >= P ? r - P : r]);
       q = sure ? Min(q, v) : q + w[k] * v;
     }
     acc[r] = Max(acc[r], q);
@@ -90,8 +93,8 @@ inline void SegmentConstant(double* __restrict acc, double v, int64_t lo, int64_
   for (int64_t r = lo; r < hi; ++r) acc[r] = Max(acc[r], v);
 }
 
-template <int K, bool kSure>
-inline void Segment(double* acc, const double* const* c, const double* w, int Kr, int64_t lo,
+template <int K, bool kSure, typename T>
+inline void Segment(double* acc, const T* const* c, const double* w, int Kr, int64_t lo,
                     int64_t hi) {
   if (lo >= hi) return;
   if constexpr (K == 0) {
@@ -101,9 +104,9 @@ inline void Segment(double* acc, const double* const* c, const double* w, int Kr
       SegmentExpectedAnyK(acc, c, w, Kr, lo, hi);
     }
   } else if constexpr (kSure) {
-    SegmentSure<K>(acc, c, lo, hi);
+    SegmentSure<K, T>(acc, c, lo, hi);
   } else {
-    SegmentExpected<K>(acc, c, w, lo, hi);
+    SegmentExpected<K, T>(acc, c, w, lo, hi);
   }
 }
 
@@ -113,13 +116,17 @@ inline void Segment(double* acc, const double* const* c, const double* w, int Kr
 // when done: in Gauss–Seidel (out_col in place) later chunks of the column read it.
 constexpr int64_t kRowChunk = 256;
 
-template <int K, bool kSure>
-double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* cur,
-              const double* prev, int64_t blk_lo, int64_t blk_hi, double* out_col, double* acc) {
+// In: the type of the values read (double, or float in a float32 sweep); Out: the type of the
+// values written (out_col). Q is computed in double either way; a float32 output is rounded
+// to nearest, and the change returned is that of the stored value.
+template <int K, bool kSure, typename In, typename Out>
+double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const In* cur, const In* prev,
+              int64_t blk_lo, int64_t blk_hi, Out* out_col, double* acc) {
   const int64_t R = p.rows;
   const int Kr = p.K;
-  const double* c[frdp::kMaxStencil];
-  const double* old = cur + s * p.stride;
+  const In* c[frdp::kMaxStencil];
+  const In* old = cur + s * p.stride;
+  const bool in_place = static_cast<const void*>(out_col) == static_cast<const void*>(old);
   double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   const int64_t chunks = (R + kRowChunk - 1) / kRowChunk;
   const int32_t t_lo = p.term_ptr[s], t_hi = p.term_ptr[s + 1];
@@ -139,8 +146,8 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
       }
     }
     if (lo > t_lo && p.term_end[lo - 1] >= r1) {
-      if (out_col != old)
-        for (int64_t q = r0; q < r1; ++q) out_col[q] = old[q];
+      if (!in_place)
+        for (int64_t q = r0; q < r1; ++q) out_col[q] = static_cast<Out>(old[q]);
       continue;
     }
     for (int64_t r = r0; r < r1; ++r) acc[r] = -1.0 / 0.0;
@@ -149,7 +156,7 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
       const int32_t* col = (kSure ? p.sure_col : p.col) + e * Kr;
       const int32_t* row = (kSure ? p.sure_row : p.row) + e * Kr;
       for (int k = 0; k < Kr; ++k) {
-        const double* base = (col[k] >= blk_lo && col[k] < blk_hi) ? cur : prev;
+        const In* base = (col[k] >= blk_lo && col[k] < blk_hi) ? cur : prev;
         c[k] = base + static_cast<int64_t>(col[k]) * p.stride + row[k];
       }
       const double* w = p.w + e * Kr;
@@ -159,7 +166,7 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
         const int64_t b = p.run_begin[j] > r0 ? p.run_begin[j] : r0;
         const int64_t en = p.run_end[j] < r1 ? p.run_end[j] : r1;
         if (en <= b) continue;
-        Segment<K, kSure>(acc, c, w, Kr, pos, b);
+        Segment<K, kSure, In>(acc, c, w, Kr, pos, b);
         if (p.run_cls[j] == 3) {
           const int32_t* step = (kSure ? p.sure_step : p.step) + e * Kr;
           SegmentWrapped(acc, c, w, step, Kr, kSure, p.period, b, en);
@@ -168,7 +175,7 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
         }
         pos = en;
       }
-      Segment<K, kSure>(acc, c, w, Kr, pos, r1);
+      Segment<K, kSure, In>(acc, c, w, Kr, pos, r1);
     }
     // The chunk's new values: terminal rows keep theirs, the others take γ max_a Q; written
     // at once (in place for Gauss–Seidel, so later chunks of this column read them).
@@ -176,45 +183,74 @@ double Column(const ColumnKernelArgs& p, double gamma, int64_t s, const double* 
     for (int32_t j = p.term_ptr[s]; j < p.term_ptr[s + 1]; ++j) {
       const int64_t b = p.term_begin[j] > r0 ? p.term_begin[j] : r0;
       const int64_t en = p.term_end[j] < r1 ? p.term_end[j] : r1;
-      for (int64_t r = b; r < en; ++r) acc[r] = old[r];
+      for (int64_t r = b; r < en; ++r) acc[r] = double(old[r]);
+    }
+    if constexpr (sizeof(Out) < sizeof(double)) {
+#pragma GCC ivdep
+      for (int64_t r = r0; r < r1; ++r) acc[r] = double(static_cast<Out>(acc[r]));
     }
     // max |new - old| in 8 lanes (a form the vectoriser takes without -ffast-math).
     int64_t r = r0;
     for (; r + 8 <= r1; r += 8)
-      for (int l = 0; l < 8; ++l) lane[l] = Max(lane[l], __builtin_fabs(acc[r + l] - old[r + l]));
-    for (; r < r1; ++r) lane[0] = Max(lane[0], __builtin_fabs(acc[r] - old[r]));
-    for (int64_t q = r0; q < r1; ++q) out_col[q] = acc[q];
+      for (int l = 0; l < 8; ++l)
+        lane[l] = Max(lane[l], __builtin_fabs(acc[r + l] - double(old[r + l])));
+    for (; r < r1; ++r) lane[0] = Max(lane[0], __builtin_fabs(acc[r] - double(old[r])));
+    for (int64_t q = r0; q < r1; ++q) out_col[q] = static_cast<Out>(acc[q]);
   }
   double change = 0;
   for (int l = 0; l < 8; ++l) change = Max(change, lane[l]);
   return change;
 }
 
-template <bool kSure>
-double ColumnAnySize(const ColumnKernelArgs& p, double gamma, int64_t s, const double* cur,
-                     const double* prev, int64_t blk_lo, int64_t blk_hi, double* out_col,
-                     double* acc) {
+template <bool kSure, typename In, typename Out>
+double ColumnAnySize(const ColumnKernelArgs& p, double gamma, int64_t s, const In* cur,
+                     const In* prev, int64_t blk_lo, int64_t blk_hi, Out* out_col, double* acc) {
   switch (p.K) {
-    case 1: return Column<1, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
-    case 2: return Column<2, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
-    case 3: return Column<3, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
-    case 4: return Column<4, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
-    case 5: return Column<5, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
-    case 7: return Column<7, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
-    case 8: return Column<8, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
-    default: return Column<0, kSure>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 1: return Column<1, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 2: return Column<2, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 3: return Column<3, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 4: return Column<4, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 5: return Column<5, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 7: return Column<7, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    case 8: return Column<8, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+    default: return Column<0, kSure, In, Out>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
   }
 }
 
+template <typename In, typename Out>
+double Dispatch(const ColumnKernelArgs& p, double gamma, int64_t s, const In* cur, const In* prev,
+                int64_t blk_lo, int64_t blk_hi, Out* out_col, double* acc) {
+  return p.sure ? ColumnAnySize<true>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc)
+                : ColumnAnySize<false>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+}
+
 }  // namespace
+
+#define FRDP_KERNEL_CAT2(a, b) a##b
+#define FRDP_KERNEL_CAT(a, b) FRDP_KERNEL_CAT2(a, b)
 
 namespace frdp::internal {
 
 double FRDP_COLUMN_KERNEL_NAME(const ColumnKernelArgs& p, double gamma, std::int64_t s,
                                const double* cur, const double* prev, std::int64_t blk_lo,
                                std::int64_t blk_hi, double* out_col, double* acc) {
-  return p.sure ? ColumnAnySize<true>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc)
-                : ColumnAnySize<false>(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+  return Dispatch(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+}
+
+double FRDP_KERNEL_CAT(FRDP_COLUMN_KERNEL_NAME, F32)(const ColumnKernelArgs& p, double gamma,
+                                                     std::int64_t s, const float* cur,
+                                                     const float* prev, std::int64_t blk_lo,
+                                                     std::int64_t blk_hi, float* out_col,
+                                                     double* acc) {
+  return Dispatch(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
+}
+
+double FRDP_KERNEL_CAT(FRDP_COLUMN_KERNEL_NAME, F32To64)(const ColumnKernelArgs& p, double gamma,
+                                                         std::int64_t s, const float* cur,
+                                                         const float* prev, std::int64_t blk_lo,
+                                                         std::int64_t blk_hi, double* out_col,
+                                                         double* acc) {
+  return Dispatch(p, gamma, s, cur, prev, blk_lo, blk_hi, out_col, acc);
 }
 
 }  // namespace frdp::internal

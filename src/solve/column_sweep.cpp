@@ -106,11 +106,20 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
   FRDP_THROW_UNLESS(SimdLevelSupported(level),
                     Str("SIMD level ", ToString(level), " is not supported by this build or CPU"));
   level_ = level;
-  kernel_ = internal::ColumnKernelGeneric;
+#define FRDP_USE_KERNELS(Name)                  \
+  kernel_ = internal::Name;                     \
+  kernel_f32_ = internal::Name##F32;            \
+  kernel_f32_to_64_ = internal::Name##F32To64;
+  FRDP_USE_KERNELS(ColumnKernelGeneric)
 #if defined(FRDP_X86_KERNELS)
-  if (level == SimdLevel::kAvx2) kernel_ = internal::ColumnKernelAvx2;
-  if (level == SimdLevel::kAvx512) kernel_ = internal::ColumnKernelAvx512;
+  if (level == SimdLevel::kAvx2) {
+    FRDP_USE_KERNELS(ColumnKernelAvx2)
+  }
+  if (level == SimdLevel::kAvx512) {
+    FRDP_USE_KERNELS(ColumnKernelAvx512)
+  }
 #endif
+#undef FRDP_USE_KERNELS
   const TableLayout& layout = t.layout();
   const std::int64_t S = layout.sub_size, R = t.num_nodes() / S;
   const int A = t.num_actions(), K = t.stencil_size();
@@ -276,14 +285,20 @@ namespace {
 constexpr std::int64_t kTile = 64;
 }
 
-void ColumnSweep::ToColumns(const double* F, double* Ft) const {
+template <typename T>
+void ColumnSweep::ToColumnsOf(const double* F, T* Ft) const {
   const std::int64_t S = columns_, R = args_.rows, st = args_.stride;
 #pragma omp parallel for schedule(static) collapse(2)
   for (std::int64_t r0 = 0; r0 < R; r0 += kTile)
     for (std::int64_t s0 = 0; s0 < S; s0 += kTile)
       for (std::int64_t s = s0; s < std::min(S, s0 + kTile); ++s)
-        for (std::int64_t r = r0; r < std::min(R, r0 + kTile); ++r) Ft[s * st + r] = F[NodeOf(s, r)];
+        for (std::int64_t r = r0; r < std::min(R, r0 + kTile); ++r)
+          Ft[s * st + r] = static_cast<T>(F[NodeOf(s, r)]);
 }
+
+void ColumnSweep::ToColumns(const double* F, double* Ft) const { ToColumnsOf(F, Ft); }
+
+void ColumnSweep::ToColumns(const double* F, float* Yt) const { ToColumnsOf(F, Yt); }
 
 void ColumnSweep::FromColumns(const double* Ft, double* F) const {
   const std::int64_t S = columns_, R = args_.rows, st = args_.stride;
@@ -309,29 +324,79 @@ double ColumnSweep::Jacobi(double gamma, const double* Ft, double* Gt, std::int6
   return change;
 }
 
+double ColumnSweep::JacobiToNodes(double gamma, const float* Yt, double* G) const {
+  const std::int64_t S = columns_, R = args_.rows;
+  // Tiles of up to 64 columns, computed into a per-thread buffer of at most
+  // max(rows, 8192) doubles (what the memory estimate leaves to the process's slack, as the
+  // kernel's own row scratch) and written out row by row (runs of consecutive nodes when
+  // the drift-free axes lead).
+  const std::int64_t tile = std::clamp<std::int64_t>(8192 / std::max<std::int64_t>(R, 1), 1, kTile);
+  const std::int64_t tiles = (S + tile - 1) / tile;
+  double change = 0;
+#pragma omp parallel reduction(max : change)
+  {
+    std::vector<double> acc(R), buf(tile * R);
+#pragma omp for schedule(static)
+    for (std::int64_t q = 0; q < tiles; ++q) {
+      const std::int64_t s0 = q * tile, s1 = std::min(S, s0 + tile);
+      for (std::int64_t s = s0; s < s1; ++s)
+        change = std::max(change, kernel_f32_to_64_(args_, gamma, s, Yt, Yt, 0, S,
+                                                    buf.data() + (s - s0) * R, acc.data()));
+      for (std::int64_t r = 0; r < R; ++r)
+        for (std::int64_t s = s0; s < s1; ++s) G[NodeOf(s, r)] = buf[(s - s0) * R + r];
+    }
+  }
+  return change;
+}
+
 std::vector<std::int64_t> ColumnSweep::UniformBlocks(std::int64_t columns, int blocks) {
   std::vector<std::int64_t> bounds(blocks + 1);
   for (int b = 0; b <= blocks; ++b) bounds[b] = columns * b / blocks;
   return bounds;
 }
 
+namespace {
+
+template <typename T>
+void Snapshot(const T* Ft, T* prev, std::int64_t n) {
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) prev[i] = Ft[i];
+}
+
+std::vector<int> AllBlocks(int blocks) {
+  std::vector<int> all(blocks);
+  for (int b = 0; b < blocks; ++b) all[b] = b;
+  return all;
+}
+
+}  // namespace
+
 double ColumnSweep::GaussSeidel(double gamma, double* Ft, double* prev, int blocks,
                                 bool reverse) const {
   FRDP_ASSERT(blocks >= 1);
-  if (blocks > 1) {
-    const std::int64_t n = column_values();
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) prev[i] = Ft[i];
-  }
-  std::vector<int> all(blocks);
-  for (int b = 0; b < blocks; ++b) all[b] = b;
-  return GaussSeidelBlocks(gamma, Ft, blocks > 1 ? prev : Ft, UniformBlocks(columns_, blocks), all,
-                           reverse);
+  if (blocks > 1) Snapshot(Ft, prev, column_values());
+  return GaussSeidelBlocks(gamma, Ft, blocks > 1 ? prev : Ft, UniformBlocks(columns_, blocks),
+                           AllBlocks(blocks), reverse);
+}
+
+double ColumnSweep::GaussSeidel(double gamma, float* Yt, float* prev, int blocks,
+                                bool reverse) const {
+  FRDP_ASSERT(blocks >= 1);
+  if (blocks > 1) Snapshot(Yt, prev, column_values());
+  return GaussSeidelOn(kernel_f32_, gamma, Yt, blocks > 1 ? prev : Yt,
+                       UniformBlocks(columns_, blocks), AllBlocks(blocks), reverse);
 }
 
 double ColumnSweep::GaussSeidelBlocks(double gamma, double* Ft, const double* other,
                                       const std::vector<std::int64_t>& bounds,
                                       const std::vector<int>& which, bool reverse) const {
+  return GaussSeidelOn(kernel_, gamma, Ft, other, bounds, which, reverse);
+}
+
+template <typename T, typename Kernel>
+double ColumnSweep::GaussSeidelOn(Kernel kernel, double gamma, T* Ft, const T* other,
+                                  const std::vector<std::int64_t>& bounds,
+                                  const std::vector<int>& which, bool reverse) const {
   internal::ColumnKernelArgs args = args_;
   args.reverse = reverse;
   const int n = static_cast<int>(which.size());
@@ -344,8 +409,8 @@ double ColumnSweep::GaussSeidelBlocks(double gamma, double* Ft, const double* ot
       const std::int64_t lo = bounds[which[q]], hi = bounds[which[q] + 1];
       for (std::int64_t k = lo; k < hi; ++k) {
         const std::int64_t s = reverse ? lo + hi - 1 - k : k;
-        change = std::max(change, kernel_(args, gamma, s, Ft, other, lo, hi,
-                                          Ft + s * args.stride, acc.data()));
+        change = std::max(change, kernel(args, gamma, s, Ft, other, lo, hi,
+                                         Ft + s * args.stride, acc.data()));
       }
     }
   }

@@ -109,6 +109,8 @@ class ColumnSweep {
   /// num_nodes entries).
   void ToColumns(const double* F, double* Ft) const;
   void FromColumns(const double* Ft, double* F) const;
+  /// The same into float32 columns (each value rounded to nearest).
+  void ToColumns(const double* F, float* Yt) const;
   /// Gt = D* Ft (terminal nodes copied) on the columns [lo, hi) (default all); returns
   /// ‖Gt - Ft‖∞ there.
   double Jacobi(double gamma, const double* Ft, double* Gt, std::int64_t lo = 0,
@@ -121,6 +123,13 @@ class ColumnSweep {
   /// `reverse`: each block's columns, and each column's row chunks, last to first.
   double GaussSeidel(double gamma, double* Ft, double* prev, int blocks,
                      bool reverse = false) const;
+  /// The same sweep on float32 columns: each new value is computed in float64 from the
+  /// float32 values and stored rounded to nearest; the change is that of the stored values.
+  double GaussSeidel(double gamma, float* Yt, float* prev, int blocks, bool reverse = false) const;
+  /// G = D* Yt computed in float64 from float32 columns, written in node order (num_nodes
+  /// entries of G; sinks not written) without a float64 column array (a tile of columns
+  /// per thread); returns ‖G - Yt‖∞ exactly as the float64 Jacobi would on Yt widened.
+  double JacobiToNodes(double gamma, const float* Yt, double* G) const;
   /// The same sweep on the blocks [bounds[b], bounds[b+1]) for b in `which` only, reading
   /// the columns outside a block from `other` (the snapshot, or Ft itself where no other
   /// block of this sweep writes them). Blocks are independent within a sweep: any subset,
@@ -132,8 +141,16 @@ class ColumnSweep {
   std::pair<std::int64_t, std::int64_t> ReadColumns(std::int64_t lo, std::int64_t hi) const;
 
  private:
+  template <typename T, typename Kernel>
+  double GaussSeidelOn(Kernel kernel, double gamma, T* Ft, const T* other,
+                       const std::vector<std::int64_t>& bounds, const std::vector<int>& which,
+                       bool reverse) const;
+  template <typename T>
+  void ToColumnsOf(const double* F, T* Ft) const;
   internal::ColumnKernelArgs args_;
   internal::ColumnKernelFn kernel_ = nullptr;
+  internal::ColumnKernelF32Fn kernel_f32_ = nullptr;
+  internal::ColumnKernelF32To64Fn kernel_f32_to_64_ = nullptr;
   SimdLevel level_ = SimdLevel::kGeneric;
   std::int64_t columns_ = 0;
   std::int64_t period_ = 0;  // nodes of the trailing periodic axis, 0 if none

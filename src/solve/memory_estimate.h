@@ -14,14 +14,18 @@
 
 namespace frdp {
 
-/// Bytes one solve on a table of this layout with this sweep kernel needs at peak.
-double EstimateSolveBytes(const TableLayout& layout, SweepKernel kernel = SweepKernel::kAuto);
+/// Bytes one solve on a table of this layout with this sweep kernel and value precision
+/// (float32 applies to the column kernel only) needs at peak.
+double EstimateSolveBytes(const TableLayout& layout, SweepKernel kernel = SweepKernel::kAuto,
+                          Precision precision = Precision::kFloat64);
 /// The same for the layout BuildSuccessors will choose (PlanTableLayout).
 double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
-                          const SuccessorOptions& options, SweepKernel kernel = SweepKernel::kAuto);
+                          const SuccessorOptions& options, SweepKernel kernel = SweepKernel::kAuto,
+                          Precision precision = Precision::kFloat64);
 /// Throws UserError (naming the grid, the estimate and the limit) when the solve would not
 /// fit in `memory_limit` bytes (0 = MemAvailable).
 void RequireSolveMemory(const Grid& grid, const TableLayout& layout, std::uint64_t memory_limit,
-                        SweepKernel kernel = SweepKernel::kAuto);
+                        SweepKernel kernel = SweepKernel::kAuto,
+                        Precision precision = Precision::kFloat64);
 
 }  // namespace frdp

@@ -139,6 +139,56 @@ FrSolution IterateColumns(const SuccessorTable& t, double gamma, const SolverOpt
   return s;
 }
 
+// The same solve with float32 columns (SolverOptions::precision, solver.h): float32
+// Gauss–Seidel sweeps in place, float64 certifications G = D* Y written straight into the
+// returned node-order array. Value arrays alive together: Y (4 bytes per node) and either
+// the sweeps' float32 snapshot (4, blocks > 1) or G (8): the snapshot is freed before each
+// certification and made again after a failed one.
+FrSolution IterateColumnsF32(const SuccessorTable& t, double gamma, const SolverOptions& opt,
+                             Progress& progress, const std::string& what,
+                             std::vector<double> F_start) {
+  CheckArguments(opt, gamma);
+  FRDP_THROW_UNLESS(opt.method == Method::kGaussSeidel,
+                    "precision float32 runs Gauss-Seidel sweeps: use --method gauss-seidel or "
+                    "--precision float64");
+  const auto start = std::chrono::steady_clock::now();
+  FrSolution s;
+  SolveSummary& sum = s.summary;
+  const ColumnSweep cs(t, opt.semantics, opt.simd);
+  sum.kernel = "columns/" + ToString(cs.level()) + "/float32";
+  std::vector<float> Y(cs.column_values()), snapshot;
+  {
+    const std::vector<double> F0 = StartValues(t, std::move(F_start));
+    cs.ToColumns(F0.data(), Y.data());
+  }
+  const int blocks = ColumnBlocks(t, cs.columns(), opt.blocks);
+  const std::int64_t n = t.num_nodes();
+  std::int64_t gs_sweeps = 0;
+  progress.Begin(what);
+  // The change of a float32 sweep at the values' resolution: 4 units in the last place of
+  // values below 1 in magnitude (ulp 2^-24 on [0.5, 1)).
+  constexpr double kResolution = 4.0 / (1 << 24);
+  CertifiedLoop(
+      opt, sum,
+      [&]() {
+        std::vector<double>().swap(s.F);
+        if (blocks > 1 && snapshot.empty()) snapshot.resize(cs.column_values());
+        const bool reverse = (gs_sweeps++ % 2) == 1;
+        return cs.GaussSeidel(gamma, Y.data(), snapshot.data(), blocks, reverse);
+      },
+      [&]() {
+        std::vector<float>().swap(snapshot);
+        s.F.resize(n + 2);
+        return cs.JacobiToNodes(gamma, Y.data(), s.F.data());
+      },
+      HistoryHooks(sum, progress), kResolution);
+  Finish(gamma, start, progress, sum);
+  std::vector<float>().swap(Y);
+  s.F[t.goal_sink()] = 1.0;
+  s.F[t.violation_sink()] = -1.0;
+  return s;
+}
+
 }  // namespace
 
 int ColumnBlocks(const SuccessorTable& t, std::int64_t columns, int requested) {
@@ -158,9 +208,15 @@ FrSolution SolveRiskyBellman(const SuccessorTable& t, double gamma, const Solver
       "solver kernel 'columns' needs a translation-invariant successor table with the "
       "drift-free axes leading (and at most one periodic one trailing); use "
       "--kernel auto or scalar");
+  FRDP_THROW_UNLESS(columns || opt.precision == Precision::kFloat64,
+                    "precision float32 needs the column kernel (a translation-invariant "
+                    "successor table with the drift-free axes leading); use --precision "
+                    "float64 here");
   const std::string what = "risky Bellman " + ToString(opt.method);
-  FrSolution s = columns ? IterateColumns(t, gamma, opt, progress, what, std::move(F_start))
-                         : Iterate(
+  FrSolution s = columns && opt.precision == Precision::kFloat32
+                     ? IterateColumnsF32(t, gamma, opt, progress, what, std::move(F_start))
+                 : columns ? IterateColumns(t, gamma, opt, progress, what, std::move(F_start))
+                           : Iterate(
                                t, gamma, opt, progress, what, std::move(F_start),
                                [&](const auto& read, std::int64_t i) {
                                  return gamma * MaxQRead(t, read, i, sem, nullptr);

@@ -54,6 +54,24 @@ struct EnumNames<SweepKernel> {
                                                      {SweepKernel::kColumns, "columns"}};
 };
 
+// The value arrays of the column solve. Float64: every sweep in float64. Float32: the
+// Gauss–Seidel sweeps hold float32 columns (Q computed in float64, each new value rounded
+// to nearest), and every certification is one float64 application G = D* Y of the operator
+// to the float32 values Y widened, written in node order: the residual r = ‖G - Y‖∞ and the
+// bound γ/(1-γ)·r are exact for the float64 G returned, as in float64. The arrays are 12
+// bytes per node at peak instead of 16 (solve/memory_estimate.h), but float32 values stall
+// at a residual of about their resolution (a few 1e-8 for |F| < 1, times 1/(1-γ)·…; see
+// bench/README.md): a tol below what they reach ends with Termination::kPrecisionLimit and
+// the bound of the residual reached, never a claim of tol. Column kernel and Gauss–Seidel
+// only.
+enum class Precision { kFloat64, kFloat32 };
+template <>
+struct EnumNames<Precision> {
+  static constexpr std::string_view kWhat = "precision";
+  static constexpr EnumName<Precision> kTable[] = {{Precision::kFloat64, "float64"},
+                                                   {Precision::kFloat32, "float32"}};
+};
+
 struct SolverOptions {
   Method method = Method::kGaussSeidel;
   SweepKernel kernel = SweepKernel::kAuto;
@@ -66,16 +84,21 @@ struct SolverOptions {
   /// or column). The distributed solve (src/distributed/) with this many blocks in all gives
   /// F bitwise equal to the one-process solve with the same n.
   int blocks = 0;
+  Precision precision = Precision::kFloat64;  // SolveRiskyBellman's column solve only
   /// False (with the reason in *why) if an option is out of range.
   bool IsValid(std::string* why) const;
 };
 
-enum class Termination { kConverged, kMaxSweeps };
+// kPrecisionLimit: a float32 solve whose values stopped improving above tol (the bound is
+// that of the residual reached).
+enum class Termination { kConverged, kMaxSweeps, kPrecisionLimit };
 template <>
 struct EnumNames<Termination> {
   static constexpr std::string_view kWhat = "termination";
-  static constexpr EnumName<Termination> kTable[] = {{Termination::kConverged, "converged"},
-                                                     {Termination::kMaxSweeps, "max_sweeps"}};
+  static constexpr EnumName<Termination> kTable[] = {
+      {Termination::kConverged, "converged"},
+      {Termination::kMaxSweeps, "max_sweeps"},
+      {Termination::kPrecisionLimit, "precision_limit"}};
 };
 
 /// How a certified solve ended (Ceres' Solver::Summary): of F*, F^π, V^π, V* or a baseline.

@@ -7,7 +7,8 @@
 // first, halved after each failed attempt) one Jacobi application certifies: its change is
 // the residual r and its output is kept, so ‖returned X - fixed point‖∞ ≤ γ/(1-γ)·r. If
 // max_sweeps runs out, a last Jacobi application certifies whatever X is. Every operator
-// application counts as a sweep.
+// application counts as a sweep. CertifiedLoop is the same rule on any storage (the float32
+// column solve: float32 sweeps, float64 certifications, a stop where float32 stalls).
 //
 //   SweepLoopHooks hooks;
 //   hooks.on_values = [&](const std::vector<double>& X) { trace(X); };
@@ -55,40 +56,71 @@ inline SweepLoopHooks HistoryHooks(SolveSummary& sum, Progress& progress) {
   return hooks;
 }
 
-/// `gs(X)`: one Gauss–Seidel sweep in place, returns its change. `jacobi(X, out)`: out = T X,
-/// returns ‖out - X‖∞. Sets the summary's termination, sweeps and residual; the bound is the
-/// caller's.
-template <typename GsSweep, typename JacobiApply>
-void CertifiedSweepLoop(const SolverOptions& opt, SolveSummary& sum, std::vector<double>& X,
-                        std::vector<double>& next, GsSweep&& gs, JacobiApply&& jacobi,
-                        const SweepLoopHooks& hooks = {}) {
-  auto certify = [&]() {
-    sum.residual = jacobi(X, next);
+/// The loop on values in any storage. `gs()`: one Gauss–Seidel sweep of the iterate in
+/// place, returns its change. `certify()`: one operator application to the iterate whose
+/// output is what the solve returns (and, in float64, the next iterate), returns its change
+/// r = ‖T X - X‖∞. `resolution` > 0: the iterate is stored at that resolution (float32), so
+/// a sweep change at or below it also tries a certification, and once such a certification
+/// fails to halve the residual of the previous one the loop stops as kPrecisionLimit (the
+/// bound then is that of the residual reached, never of tol). Sets the summary's
+/// termination, sweeps and residual; the bound is the caller's.
+template <typename GsSweep, typename Certify>
+void CertifiedLoop(const SolverOptions& opt, SolveSummary& sum, GsSweep&& gs, Certify&& certify,
+                   const SweepLoopHooks& hooks = {}, double resolution = 0) {
+  auto certify_step = [&]() {
+    sum.residual = certify();
     ++sum.sweeps;
-    X.swap(next);
-    if (hooks.on_values) hooks.on_values(X);
     return sum.residual <= opt.tol;
   };
   double certify_below = opt.tol;
-  bool converged = false;
-  while (!converged && sum.sweeps < opt.max_sweeps) {
+  double last_floor_residual = HUGE_VAL;
+  bool converged = false, stalled = false;
+  while (!converged && !stalled && sum.sweeps < opt.max_sweeps) {
     double change;
     if (opt.method == Method::kJacobi) {
-      converged = certify();
+      converged = certify_step();
       change = sum.residual;
     } else {
-      change = gs(X);
+      change = gs();
       ++sum.sweeps;
-      if (hooks.on_values) hooks.on_values(X);
-      if (change <= certify_below) {
-        converged = certify();
+      if (change <= std::max(certify_below, resolution)) {
+        converged = certify_step();
+        if (!converged && change <= resolution) {
+          stalled = sum.residual > 0.5 * last_floor_residual;
+          last_floor_residual = std::min(last_floor_residual, sum.residual);
+        }
         certify_below = std::min(change, certify_below) / 2;
       }
     }
     if (hooks.on_sweep) hooks.on_sweep(change, sum.sweeps);
   }
-  if (!converged) certify();
-  sum.termination = converged ? Termination::kConverged : Termination::kMaxSweeps;
+  if (!converged && !stalled) certify_step();
+  sum.termination = converged ? Termination::kConverged
+                    : stalled ? Termination::kPrecisionLimit
+                              : Termination::kMaxSweeps;
+}
+
+/// The loop on float64 values X in whatever layout the path keeps them. `gs(X)`: one
+/// Gauss–Seidel sweep in place, returns its change. `jacobi(X, out)`: out = T X, returns
+/// ‖out - X‖∞; a certification keeps its output as X.
+template <typename GsSweep, typename JacobiApply>
+void CertifiedSweepLoop(const SolverOptions& opt, SolveSummary& sum, std::vector<double>& X,
+                        std::vector<double>& next, GsSweep&& gs, JacobiApply&& jacobi,
+                        const SweepLoopHooks& hooks = {}) {
+  CertifiedLoop(
+      opt, sum,
+      [&]() {
+        const double change = gs(X);
+        if (hooks.on_values) hooks.on_values(X);
+        return change;
+      },
+      [&]() {
+        const double r = jacobi(X, next);
+        X.swap(next);
+        if (hooks.on_values) hooks.on_values(X);
+        return r;
+      },
+      hooks);
 }
 
 /// One serial Gauss–Seidel sweep X[i] ← update(X.data(), i) over the free nodes in order;
