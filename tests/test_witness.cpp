@@ -4,12 +4,16 @@
 // witness it reports replays.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include "acc_coarse_run.h"
 #include "common/progress.h"
 #include "dynamics/successors.h"
 #include "model/grid_spec.h"
+#include "models/file_model.h"
 #include "model/registry.h"
 #include "solve/solver.h"
 #include "verify/acc_exact.h"
@@ -46,11 +50,20 @@ const AccCoarse& Fixture() {
   return f;
 }
 
+// The default search from 20 states that are exactly FR (discrete braking margin >= 0.02 m)
+// but that acc-coarse claims infeasible.
+const WitnessSearch& DefaultSearchOfExactlyFeasible() {
+  static const WitnessSearch s = SearchWitnesses(
+      Fixture().acc, Fixture().grid, Fixture().solution.F,
+      Fixture().ClaimedInfeasible(true, 0.02, 20), {});
+  return s;
+}
+
 TEST(WitnessSearch, FindsWitnessesWhereTheCoarseGridWronglyClaimsInfeasible) {
   const AccCoarse& f = Fixture();
   const auto starts = f.ClaimedInfeasible(true, 0.02, 20);
   ASSERT_EQ(starts.size(), 20u) << "acc-coarse should misclassify states near the boundary";
-  const WitnessSearch s = SearchWitnesses(f.acc, f.grid, f.solution.F, starts, {});
+  const WitnessSearch& s = DefaultSearchOfExactlyFeasible();
   EXPECT_EQ(s.found, static_cast<std::int64_t>(starts.size()))
       << "exactly FR states (discrete braking margin >= 0.02 m) without a witness";
   AccParams p;
@@ -93,6 +106,118 @@ TEST(WitnessSearch, ReplayRefusesSequencesThatDoNotEndInTheGoal) {
   EXPECT_FALSE(ReplayWitness(f.acc, f.grid, starts[0].data(), a, {}));
 }
 
+TEST(WitnessSearch, TheLooseSearchFindsThePlantedWitnessesOfTheStrictOne) {
+  // acc's flow (ds' = dv, dv' = -u) is a quadratic in t, which ERKStep's 4th-order table
+  // integrates exactly at any tolerance: searching at 1e-6 and at the run's 1e-10 must find
+  // a witness from the same exactly-FR starts, and each must replay at 1e-12.
+  const AccCoarse& f = Fixture();
+  const auto starts = f.ClaimedInfeasible(true, 0.02, 20);
+  WitnessOptions strict;
+  strict.search_rtol = 0;
+  const WitnessSearch& loose = DefaultSearchOfExactlyFeasible();
+  const WitnessSearch exact = SearchWitnesses(f.acc, f.grid, f.solution.F, starts, strict);
+  EXPECT_EQ(loose.found, static_cast<std::int64_t>(starts.size()));
+  EXPECT_EQ(exact.found, static_cast<std::int64_t>(starts.size()));
+  EXPECT_EQ(loose.searched_again, 0);
+  IntegratorOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-14;
+  for (const Witness& w : loose.witnesses)
+    EXPECT_TRUE(ReplayWitness(f.acc, f.grid, w.x0.data(), w.actions, tight));
+  WitnessOptions o;
+  o.integrator.rtol = 1e-4;  // a run looser than the search's own tolerance: kept
+  EXPECT_EQ(o.SearchIntegrator().rtol, 1e-4);
+  EXPECT_EQ(WitnessOptions{}.SearchIntegrator().rtol, 1e-6);
+  EXPECT_EQ(WitnessOptions{}.SearchIntegrator().atol, 1e-8);
+}
+
+TEST(WitnessSearch, WithoutRevisitsTheBeamStillFindsThePlantedWitnesses) {
+  // The closed set of cells (a successor may not re-enter a cell an earlier beam held)
+  // against the search that may: both find all 20 exactly-FR starts of acc-coarse, and the
+  // closed set spends no more integrations on the exactly infeasible ones.
+  const AccCoarse& f = Fixture();
+  const auto feasible = f.ClaimedInfeasible(true, 0.02, 20);
+  const auto infeasible = f.ClaimedInfeasible(false, 0.0, 30);
+  WitnessOptions open;
+  open.revisit = true;
+  EXPECT_EQ(DefaultSearchOfExactlyFeasible().found, 20);
+  EXPECT_EQ(SearchWitnesses(f.acc, f.grid, f.solution.F, feasible, open).found, 20);
+  WitnessOptions closed_budget, open_budget = open;
+  closed_budget.budget = open_budget.budget = 20000;
+  const WitnessSearch closed =
+      SearchWitnesses(f.acc, f.grid, f.solution.F, infeasible, closed_budget);
+  const WitnessSearch reopen =
+      SearchWitnesses(f.acc, f.grid, f.solution.F, infeasible, open_budget);
+  EXPECT_EQ(closed.found, 0);
+  EXPECT_EQ(reopen.found, 0);
+  EXPECT_LE(closed.integrations, reopen.integrations);
+}
+
+// A harmonic oscillator p' = q, q' = -p with one action and dt = 1 from (1, 0): the exact
+// orbit is the unit circle, (cos k, -sin k) after k steps. At a tolerance of 1e3 ERKStep's
+// state after one step lies off the circle by ~3e-4; a goal box of half-width 1e-4 around
+// that state excludes the circle. The loose search proposes the one-step "witness", the
+// replay at 1e-12 refuses it, and the search at the run's tolerances (which cannot find one:
+// the true orbit never meets the box) decides.
+std::string OscillatorText(double p, double q, double half) {
+  char goal[200];
+  std::snprintf(goal, sizeof goal, "inside_box = { p = [%.12f, %.12f], q = [%.12f, %.12f] }",
+                p - half, p + half, q - half, q + half);
+  return std::string(R"(name = "oscillator"
+dt = 1.0
+gamma = 0.9
+[[state]]
+name = "p"
+lo = -2.0
+hi = 2.0
+[[state]]
+name = "q"
+lo = -2.0
+hi = 2.0
+[[action]]
+name = "u"
+values = [0]
+[dynamics]
+p = "q"
+q = "-p"
+[[goal]]
+)") + goal + "\n";
+}
+
+TEST(WitnessSearch, AProposalOfTheLooseSearchCountsOnlyIfTheStrictReplayConfirmsIt) {
+  WitnessOptions o;
+  o.horizon = 20;
+  o.search_rtol = 1e3;
+  o.revisit = true;  // one action: the orbit re-enters its cells
+  const std::vector<std::vector<double>> starts = {{1.0, 0.0}};
+  double loose[2];
+  {
+    const auto file = models::ParseModelFile(OscillatorText(0, 0, 0.1), "oscillator.toml");
+    const auto model = file->entry().make(file->entry().defaults());
+    FlowIntegrator flow(dynamic_cast<const ContinuousModel&>(*model), o.SearchIntegrator());
+    const double u = 0;
+    flow.Step(starts[0].data(), &u, 1.0, loose);
+  }
+  const double off_circle = 1 - std::hypot(loose[0], loose[1]);
+  ASSERT_GT(off_circle, 2e-4) << "the loose step should miss the unit circle";
+  const auto file = models::ParseModelFile(OscillatorText(loose[0], loose[1], 1e-4), "osc.toml");
+  const auto model = file->entry().make(file->entry().defaults());
+  const auto& m = dynamic_cast<const ContinuousModel&>(*model);
+  ASSERT_TRUE(m.InGoal(loose, nullptr));
+  const Grid grid({{"p", "", -2, 2, 9}, {"q", "", -2, 2, 9}});
+  const std::vector<double> F(grid.size(), 0.0);
+  const WitnessSearch s = SearchWitnesses(m, grid, F, starts, o);
+  EXPECT_EQ(s.searched_again, 1);
+  EXPECT_EQ(s.found, 0);
+  EXPECT_FALSE(s.witnesses[0].found);
+  EXPECT_EQ(s.witnesses[0].end, SearchEnd::kHorizon);  // the strict search's end
+  EXPECT_EQ(s.witnesses[0].steps, 20);
+  o.search_rtol = 0;
+  const WitnessSearch strict = SearchWitnesses(m, grid, F, starts, o);
+  EXPECT_EQ(strict.searched_again, 0);
+  EXPECT_EQ(strict.found, 0);
+}
+
 TEST(WitnessSearch, RefusesInvalidOptionsNamingThem) {
   WitnessOptions o;
   o.beam = 0;
@@ -100,6 +225,9 @@ TEST(WitnessSearch, RefusesInvalidOptionsNamingThem) {
   o = {};
   o.explore = 1.5;
   EXPECT_EQ(o.Invalid(), "witness exploration share must be in [0, 1], got 1.5");
+  o = {};
+  o.search_rtol = -1;
+  EXPECT_EQ(o.Invalid(), "witness search tolerance must be 0 or a finite number > 0, got -1");
 }
 
 }  // namespace

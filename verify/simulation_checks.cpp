@@ -34,6 +34,9 @@ void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::
   d["beam"] = wo.beam;
   d["horizon_steps"] = wo.horizon;
   d["budget_integrations"] = wo.budget;
+  d["revisit_cells"] = wo.revisit;
+  d["search_rtol"] = wo.SearchIntegrator().rtol;
+  d["replay_rtol"] = wo.integrator.rtol / 100;
   rep.Add(
       Make("witness_infeasible", n > 0 && fraction <= opt.max_witness,
            Str(with, " of ", n, " claimed-infeasible samples (", 100 * fraction,

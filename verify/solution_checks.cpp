@@ -18,6 +18,9 @@ json NodeJson(const Grid& grid, std::int64_t i) {
   return j;
 }
 
+// The self-consistency check factorises D^π directly up to this many free nodes.
+constexpr std::int64_t kSelfConsistencyDirectMaxFreeNodes = 20000;
+
 // The checks that apply to any value array with its greedy policy.
 void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::string& tag,
                  Semantics sem, const std::vector<double>& F,
@@ -56,7 +59,8 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
                 {"worst_node", NodeJson(grid, rr.worst_node)},
                 {"a_posteriori_bound", rr.bound},
                 {"a_posteriori_bound_definition", "||F - F*||_inf <= (r + eps)/(1 - gamma)"}}));
-  timer.Lap("residual");
+  json& secs = sum["seconds"];
+  secs["residual"] = timer.Lap("residual");
 
   // bound and intervals
   const IntervalResult iv = CertifyIntervals(t, gamma, F, sem, opt.intervals, op_policy);
@@ -106,7 +110,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
        {"undecided_extent", band},
        {"fraction_certified", certified},
        {"tolerance", opt.min_certified}}));
-  timer.Lap("interval iteration");
+  secs["interval_iteration"] = timer.Lap("interval iteration");
 
   // region_labels
   {
@@ -137,12 +141,13 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   if (gr.bad_index > 0) return;  // the policy checks below need valid actions
 
   // self_consistency: F^π by a method other than the solver's (frpi/fr_region_identification.h:
-  // the direct sparse LU for the expected semantics on up to kDirectSolveMaxFreeNodes free
-  // nodes, beyond which the LU's fill-in on 6-D stencils exhausts memory; otherwise
-  // FR-operator iteration in parallel blocks). Sure semantics (small tabular models): Jacobi
-  // to 1e-13. Large expected-semantics runs: block Gauss–Seidel to 1e-10 (Jacobi would need
-  // ~ln(1e-13)/ln(gamma) sweeps); the tolerance below uses the measured residual r_pi of the
-  // result either way.
+  // the direct sparse LU for the expected semantics on up to
+  // kSelfConsistencyDirectMaxFreeNodes free nodes; otherwise the FR operator D^π iterated
+  // in parallel blocks). Sure semantics (small tabular models): Jacobi to 1e-13. Larger
+  // expected-semantics runs: block Gauss–Seidel on D^π from F to 1e-13 (the LU's fill-in
+  // on 3-D stencils made it 10x slower there than this, and beyond 200,000 free nodes on
+  // 6-D ones it exhausts memory); the tolerance below uses the measured residual r_pi of
+  // the result either way, so the start changes the time, not what is certified.
   EvaluationOptions eo;
   eo.solver.semantics = sem;
   eo.solver.tol = sem == Semantics::kSure ? 1e-13 : 1e-10;
@@ -150,6 +155,13 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   eo.parallel_blocks = true;
   eo.keep_lu_solution = true;
   std::vector<double> Fpi;
+  if (sem == Semantics::kExpected &&
+      static_cast<std::int64_t>(t.free_nodes().size()) > kSelfConsistencyDirectMaxFreeNodes) {
+    eo.evaluation = Evaluation::kIterative;
+    eo.solver.tol = 1e-13;
+    eo.solver.max_sweeps = 100000;
+    Fpi = F;  // a warm start: the bound below holds from any start
+  }
   const bool direct = EvaluatePolicy(FrSystem(t, gamma, policy), eo, Fpi).direct;
   std::vector<double> DFpi;
   const double r_pi = ApplyFrOperator(t, gamma, policy, Fpi, DFpi, sem);
@@ -171,7 +183,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
        {"fpi_residual", r_pi},
        {"max_abs_fpi", fpi_abs},
        {"region_changes", region_diff}}));
-  timer.Lap("self-consistency (F^pi)");
+  secs["self_consistency"] = timer.Lap("self-consistency (F^pi)");
 
   // contraction
   const ContractionResult cr =
@@ -185,7 +197,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
             {"max_ratio_bellman", cr.max_ratio_bellman},
             {"max_ratio_policy", cr.max_ratio_policy},
             {"max_excess", cr.max_excess}}));
-  timer.Lap("contraction");
+  secs["contraction"] = timer.Lap("contraction");
 
   // forward_invariance of {F^π > 0} under π
   const InvarianceResult inv = CheckInvariance(t, Fpi, policy, sem, b_s);

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <random>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "common/error.h"
 #include "control/controller.h"
@@ -21,7 +22,19 @@ std::string WitnessOptions::Invalid() const {
   if (budget < 1) return Str("witness budget must be >= 1 integration, got ", budget);
   if (!(explore >= 0 && explore <= 1))
     return Str("witness exploration share must be in [0, 1], got ", explore);
+  if (!(search_rtol == 0 || (search_rtol > 0 && std::isfinite(search_rtol))))
+    return Str("witness search tolerance must be 0 or a finite number > 0, got ", search_rtol);
   return "";
+}
+
+IntegratorOptions WitnessOptions::SearchIntegrator() const {
+  IntegratorOptions loose = integrator;
+  const double scale = search_rtol / integrator.rtol;
+  if (scale > 1) {
+    loose.rtol *= scale;
+    loose.atol *= scale;
+  }
+  return loose;
 }
 
 Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const double* F,
@@ -50,7 +63,15 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
   std::vector<double> next;
   std::vector<Candidate> cand;
   std::unordered_map<std::int64_t, std::size_t> best_in_cell;
-  for (int step = 0; step < o.horizon && !beam_id.empty(); ++step) {
+  // Cells occupied by some beam so far, and each current beam state's cell.
+  std::vector<std::int64_t> beam_cell = {control::NearestNode(grid, x0)};
+  std::unordered_set<std::int64_t> visited(beam_cell.begin(), beam_cell.end());
+  for (int step = 0; step < o.horizon; ++step) {
+    if (beam_id.empty()) {
+      w.end = SearchEnd::kBeamEmpty;
+      return w;
+    }
+    w.steps = step + 1;
     next.clear();
     cand.clear();
     best_in_cell.clear();
@@ -73,9 +94,11 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
           std::reverse(w.actions.begin(), w.actions.end());
           w.x_goal = x1;
           w.found = true;
+          w.end = SearchEnd::kGoal;
           return w;
         }
         const std::int64_t key = control::NearestNode(grid, x1.data());
+        if (!o.revisit && key != beam_cell[b] && visited.count(key)) continue;
         auto [it, fresh] = best_in_cell.try_emplace(key, cand.size());
         if (!fresh) {
           if (cand[it->second].score >= score) continue;
@@ -90,7 +113,10 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
         next.insert(next.end(), x1.begin(), x1.end());
       }
     }
-    if (w.integrations >= o.budget) break;
+    if (w.integrations >= o.budget) {
+      w.end = SearchEnd::kBudget;
+      return w;
+    }
     // The best by F, then a random share of the others.
     const std::size_t keep = std::min<std::size_t>(o.beam, cand.size());
     const std::size_t greedy =
@@ -102,14 +128,18 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
     std::shuffle(order.begin() + greedy, order.end(), rng);
     std::vector<double> kept(keep * n);
     beam_id.assign(keep, 0);
+    beam_cell.assign(keep, 0);
     for (std::size_t k = 0; k < keep; ++k) {
       const Candidate& c = cand[order[k]];
       std::copy(next.begin() + c.at, next.begin() + c.at + n, kept.begin() + k * n);
       beam_id[k] = static_cast<std::int64_t>(tree.size());
       tree.push_back({c.parent, c.action});
+      beam_cell[k] = control::NearestNode(grid, &kept[k * n]);
+      visited.insert(beam_cell[k]);
     }
     beam.swap(kept);
   }
+  w.end = beam_id.empty() ? SearchEnd::kBeamEmpty : SearchEnd::kHorizon;
   return w;
 }
 
@@ -151,8 +181,13 @@ nlohmann::json WitnessSearch::ToJson(const std::vector<std::string>& axis_names,
     list.push_back(
         {{"x0", x0}, {"steps", w.actions.size()}, {"actions", w.actions}, {"x_goal", xg}});
   }
+  std::int64_t ends[4] = {0, 0, 0, 0};
+  for (const Witness& w : witnesses) ++ends[static_cast<int>(w.end)];
   return {{"starts", witnesses.size()},
           {"found", found},
+          {"search_ends",
+           {{"goal", ends[0]}, {"beam_empty", ends[1]}, {"horizon", ends[2]}, {"budget", ends[3]}}},
+          {"searched_again_at_the_run_tolerance", searched_again},
           {"fraction_found", fraction()},
           {"wilson95", {ci.lo, ci.hi}},
           {"integrations", integrations},
@@ -174,24 +209,39 @@ WitnessSearch SearchWitnesses(const ContinuousModel& model, const Grid& grid,
   IntegratorOptions tight = o.integrator;
   tight.rtol /= 100;
   tight.atol /= 100;
-  std::int64_t integrations = 0, found = 0;
-#pragma omp parallel reduction(+ : integrations, found)
+  const IntegratorOptions loose = o.SearchIntegrator();
+  const bool two = loose.rtol != o.integrator.rtol || loose.atol != o.integrator.atol;
+  std::int64_t integrations = 0, found = 0, again = 0;
+#pragma omp parallel reduction(+ : integrations, found, again)
   {
-    FlowIntegrator flow(model, o.integrator);
+    FlowIntegrator flow(model, loose);
+    std::unique_ptr<FlowIntegrator> strict;  // made on the first failed replay
     const std::unique_ptr<ModelWorkspace> ws = model.NewWorkspace();
 #pragma omp for schedule(dynamic, 1)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(starts.size()); ++i) {
       Witness w =
           SearchWitness(model, grid, F.data(), starts[i].data(), o, o.seed + i, flow, ws.get());
       // A witness counts only if a fresh integrator at 100x tighter tolerances reproduces it.
-      if (w.found && !ReplayWitness(model, grid, w.x0.data(), w.actions, tight)) w.found = false;
+      bool replayed = w.found && ReplayWitness(model, grid, w.x0.data(), w.actions, tight);
+      if (w.found && !replayed && two) {
+        if (!strict) strict = std::make_unique<FlowIntegrator>(model, o.integrator);
+        const std::int64_t spent = w.integrations;
+        w = SearchWitness(model, grid, F.data(), starts[i].data(), o, o.seed + i, *strict,
+                          ws.get());
+        w.integrations += spent;
+        w.searched_again = true;
+        replayed = w.found && ReplayWitness(model, grid, w.x0.data(), w.actions, tight);
+      }
+      w.found = replayed;
       integrations += w.integrations;
       found += w.found;
+      again += w.searched_again;
       s.witnesses[i] = std::move(w);
     }
   }
   s.integrations = integrations;
   s.found = found;
+  s.searched_again = again;
   s.ci = WilsonInterval(found, static_cast<std::int64_t>(starts.size()));
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;

@@ -9,9 +9,19 @@
 //   beam_0 = {x0};  beam_{k+1} = the `beam` best of {Φ(x, u) : x ∈ beam_k, u ∈ U}
 // after dropping successors that leave the box or violate, and stopping at the first one in
 // the goal. "Best" is the interpolated F (larger F: later violation, or a nearer goal),
-// keeping one candidate per grid cell so the beam does not collapse onto one path, with a
-// seeded random share of the beam drawn from the rest for exploration. Found witnesses are
-// replayed from x0 by a fresh integrator (ReplayWitness) before they count.
+// keeping one candidate per grid cell (the nearest node) so the beam does not collapse onto
+// one path, with a seeded random share of the beam drawn from the rest for exploration.
+// Unless `revisit`, a successor entering a cell that a state of an earlier beam occupied is
+// dropped (its own parent's cell excepted: a step shorter than a cell stays in it), so a
+// beam circling in a region it cannot leave safely dies instead of filling the horizon, and
+// its room goes to cells not yet tried.
+//
+// Tolerances: the search integrates at search_rtol (or the given tolerances if these are
+// looser), since it only proposes action sequences; a witness counts only once a fresh
+// integrator at 100x tighter tolerances than the given ones replays it (ReplayWitness).
+// A proposal that fails the replay (a path grazing an obstacle within the loose error) is
+// searched again from its start at the given tolerances, as if the loose search had not
+// been made.
 //
 //   WitnessOptions o;                                   // beam 32, 600 steps, seeded
 //   WitnessSearch s = SearchWitnesses(model, grid, F, starts, o);
@@ -36,14 +46,25 @@ struct WitnessOptions {
   std::int64_t budget = 100000;  // integrations per start state
   double explore = 0.25;         // share of the beam drawn at random from the rest
   std::uint64_t seed = 1;        // per start: seed + its index
-  IntegratorOptions integrator;
+  bool revisit = false;          // true: successors may re-enter cells of earlier beams
+  double search_rtol = 1e-6;     // 0: search at `integrator`'s tolerances
+  IntegratorOptions integrator;  // the run's; the replay uses 100x tighter
+  /// The search's integrator: `integrator` with both tolerances scaled up by
+  /// search_rtol / integrator.rtol when that is > 1.
+  IntegratorOptions SearchIntegrator() const;
   /// Empty if valid, else what is wrong.
   std::string Invalid() const;
 };
 
+/// Why a search from one start ended.
+enum class SearchEnd { kGoal, kBeamEmpty, kHorizon, kBudget };
+
 struct Witness {
   std::vector<double> x0;
-  bool found = false;
+  bool found = false;             // replayed at the tight tolerances
+  SearchEnd end = SearchEnd::kHorizon;
+  int steps = 0;                  // beam steps searched
+  bool searched_again = false;    // the loose search's proposal failed the replay
   std::vector<int> actions;       // action index per step, the last one enters the goal
   std::vector<double> x_goal;     // the state on arrival
   std::int64_t integrations = 0;  // spent on this start
@@ -66,6 +87,7 @@ bool ReplayWitness(const ContinuousModel& model, const Grid& grid, const double*
 struct WitnessSearch {
   std::vector<Witness> witnesses;  // one per start, in order
   std::int64_t found = 0;          // replayed witnesses
+  std::int64_t searched_again = 0;  // starts whose loose proposal failed the replay
   std::int64_t integrations = 0;
   Interval ci{0, 1};  // Wilson 95 % for found / starts
   double seconds = 0;
@@ -76,7 +98,7 @@ struct WitnessSearch {
   nlohmann::json ToJson(const std::vector<std::string>& axis_names, int listed) const;
 };
 
-/// Searches every start (OpenMP over starts, one integrator per thread).
+/// Searches every start (OpenMP over starts, one integrator per tolerance per thread).
 WitnessSearch SearchWitnesses(const ContinuousModel& model, const Grid& grid,
                               const std::vector<double>& F,
                               const std::vector<std::vector<double>>& starts,
