@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -263,6 +264,84 @@ TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {
   for (auto c : t.stats().out_of_box_face) faces += c;
   EXPECT_EQ(faces, t.stats().out_of_box);
   EXPECT_LE(t.stats().out_of_box, t.stats().pairs_to_violation);
+}
+
+// ACC with its flow and constraint evaluations counted, optionally made slow, and no
+// drift-free axis when `every_pair` (every pair integrated): a successor build long enough
+// to be cancelled while it runs.
+class CountedAcc final : public ContinuousModel {
+ public:
+  CountedAcc(const ContinuousModel& inner, bool every_pair, int constraint_spin)
+      : ContinuousModel(inner.name(), inner.params()),
+        inner_(inner),
+        every_pair_(every_pair),
+        spin_(constraint_spin) {
+    actions_ = inner.actions();
+  }
+  std::string description() const override { return inner_.description(); }
+  std::vector<StateAxis> state() const override { return inner_.state(); }
+  std::vector<std::string> action_names() const override { return inner_.action_names(); }
+  std::string default_grid() const override { return inner_.default_grid(); }
+  void Rhs(const double* x, const double* u, double* xdot, ModelWorkspace* ws) const override {
+    ++rhs;
+    inner_.Rhs(x, u, xdot, ws);
+  }
+  int num_constraints() const override { return inner_.num_constraints(); }
+  void Constraints(const double* x, double* h, ModelWorkspace* ws) const override {
+    ++constraints;
+    volatile double sink = 0;
+    for (int k = 0; k < spin_; ++k) sink = sink + std::sqrt(static_cast<double>(k));
+    inner_.Constraints(x, h, ws);
+  }
+  bool InGoal(const double* x, ModelWorkspace* ws) const override { return inner_.InGoal(x, ws); }
+  double Reward(const double* x, const double* u, ModelWorkspace* ws) const override {
+    return inner_.Reward(x, u, ws);
+  }
+  std::vector<int> drift_free_axes() const override {
+    return every_pair_ ? std::vector<int>{} : inner_.drift_free_axes();
+  }
+  mutable std::atomic<std::int64_t> rhs = 0, constraints = 0;
+
+ private:
+  const ContinuousModel& inner_;
+  bool every_pair_;
+  int spin_;
+};
+
+TEST(Successors, ACancellationStopsTheParallelPhasesWithinTheItemsUnderWay) {
+  // The observer asks to stop at its first report of the phase; from then on each thread
+  // finishes at most the item it is on (a pair's integration, a node's stencils), so the
+  // evaluations after the request are bounded by the threads, not by the pairs left.
+  const auto acc = Make("acc");
+  const auto& inner = dynamic_cast<const ContinuousModel&>(*acc);
+  const Grid g = LoadGrid("acc-coarse", *acc);
+  const std::int64_t threads = omp_get_max_threads();
+  struct Case {
+    const char* phase;
+    bool every_pair;
+    int spin;
+  };
+  for (const Case c :
+       {Case{"integrating successors", true, 0}, Case{"successor stencils", false, 5000}}) {
+    CountedAcc model(inner, c.every_pair, c.spin);
+    std::atomic<std::int64_t>& counter = c.every_pair ? model.rhs : model.constraints;
+    std::int64_t at_request = -1;
+    Progress progress(
+        [&](const std::string& phase, long long, long long, const std::string&, bool finished) {
+          if (phase != c.phase || finished || at_request >= 0) return false;
+          at_request = counter;
+          return true;
+        });
+    EXPECT_THROW(BuildSuccessors(model, g, {}, progress), Cancelled) << c.phase;
+    ASSERT_GE(at_request, 0) << c.phase << " lasted less than one report";
+    const std::int64_t after = counter - at_request;
+    // A pair's adaptive integration takes well under 2000 right-hand sides; a node's
+    // stencils one constraint evaluation per action (its successor), twice for margin.
+    const std::int64_t bound = c.every_pair ? threads * 2000 : threads * 2 * model.num_actions();
+    EXPECT_LE(after, bound) << c.phase << ": " << after << " evaluations after the request";
+    std::printf("%s: cancelled with %lld evaluations done, %lld after the request\n", c.phase,
+                static_cast<long long>(at_request), static_cast<long long>(after));
+  }
 }
 
 }  // namespace

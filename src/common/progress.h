@@ -25,9 +25,10 @@ class Progress {
 
   /// Receives every report instead of stderr: the phase, units done and total (0 if
   /// unknown), the detail; `finished` on End. Returns true to stop the run: Progress then
-  /// throws Cancelled from the next call made outside an OpenMP parallel region (a phase
-  /// whose updates come from inside one, such as the successor integration, stops at its
-  /// end). Called at most every 0.1 s, on the thread that calls Update.
+  /// throws Cancelled from the next call made outside an OpenMP parallel region; a loop
+  /// whose updates come from inside one (the successor integration and stencils, the
+  /// trajectories of simulate) checks cancelled() per item, skips the rest, and End()
+  /// throws after the region. Called at most every 0.1 s, on the thread that calls Update.
   using Observer = std::function<bool(const std::string& phase, long long done, long long total,
                                       const std::string& detail, bool finished)>;
   explicit Progress(Observer observer) : enabled_(true), observer_(std::move(observer)) {}
@@ -40,6 +41,8 @@ class Progress {
   /// Ends the phase; prints a closing line if the phase took longer than a second.
   void End(const std::string& detail = "");
   bool enabled() const { return enabled_; }
+  /// Whether the observer has asked to stop (safe to read from any thread).
+  bool cancelled() const { return cancelled_; }
 
  private:
   // Forwards to the observer; throws Cancelled once it has asked to stop, if not inside a

@@ -242,7 +242,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
       bool stop;
 #pragma omp atomic read
       stop = failed;
-      if (stop) continue;
+      if (stop || progress.cancelled()) continue;  // a cancellation: End() throws below
       try {
         const std::int64_t s = f / A;
         const int a = static_cast<int>(f % A);
@@ -408,6 +408,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
     };
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < t.free_nodes_.size(); ++k) {
+      if (progress.cancelled()) continue;  // End() throws Cancelled after the region
       const std::int64_t i = t.free_nodes_[k];
       grid.Multi(layout.GridNode(i), multi.data());
       std::int64_t s = -col0;  // the local sub-node
