@@ -105,6 +105,13 @@ TEST_F(SimulateCommand, BadStartsAndTabularRunsAreRefusedWithExitTwo) {
   EXPECT_NE(r.output.find("'x' is not a number"), std::string::npos) << r.output;
   r = Frdp("simulate " + dir_ + "/run --from 50,0");
   EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--from (50, 0) lies outside the grid's box: ds = 50 not in [-10, 10]"),
+            std::string::npos)
+      << r.output;
+  r = Frdp("simulate " + dir_ + "/run --from nan,0");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--from (nan, 0) is not finite on axis 'ds'"), std::string::npos)
+      << r.output;
   r = Frdp("simulate " + dir_ + "/run");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("give --from or --samples"), std::string::npos) << r.output;

@@ -25,8 +25,12 @@ from . import _core, plot  # noqa: F401  (plot imports matplotlib only when call
 from ._core import Axis, Grid, Run as _Run  # noqa: F401  (re-exported types)
 
 __version__ = _core.__version__
-__all__ = ["models", "grids", "Model", "TabularModel", "solve", "Run", "check", "verify",
-           "CheckFailed"]
+__all__ = ["models", "grids", "Model", "TabularModel", "solve", "Run", "Controller",
+           "Simulation", "OUTCOMES", "check", "verify", "CheckFailed"]
+
+#: Outcome codes of a successor or trajectory (outcome.npy of ``frdp simulate``): index →
+#: name. A controller's step with code 3 ("timeout") lands on a state that is not terminal.
+OUTCOMES = ("goal", "violation", "left_box", "timeout", "violation_between_samples")
 
 
 class CheckFailed(AssertionError):
@@ -262,6 +266,7 @@ class Run:
                            "of an frpi run its frpi")
     result = property(lambda self: self._core.result, doc="result.json as a dict")
     model = property(lambda self: self._core.model)
+    gamma = property(lambda self: self._core.gamma, doc="the model's discount factor γ")
     dir = property(lambda self: self._core.dir)
     zero_tol = property(lambda self: self._core.zero_tol,
                         doc="the certified bound b: FR is {F > b}, infeasible {F < -b}")
@@ -291,8 +296,108 @@ class Run:
         return self._core.contour_sets(slice, None if axes is None else list(axes),
                                        project_max, array)
 
+    def controller(self, mode="lookahead"):
+        """The run's state-feedback controller, as ``frdp simulate`` uses it (the same C++).
+
+        mode "lookahead": a(x) = argmax_a V(Φ(x, u_a)), V the interpolated F at the exact
+        successor (+1 goal, -1 violating or out of the box), ties to the first action as the
+        solver breaks them; "table": policy.npy at the node nearest x. Continuous runs only.
+        The result is callable on one state (ndim,) or a batch (k, ndim): ctrl(x) -> (action
+        index, control values u).
+        """
+        return Controller(self, mode)
+
+    def simulate(self, x0=None, steps=1000, samples=0, seed=1, controller="lookahead",
+                 out=None, figure=True, threads=None, progress=True):
+        """Closed-loop trajectories under the run's controller, as ``frdp simulate``.
+
+        x0: one start (ndim,) or k starts (k, ndim); samples: also this many seeded uniform
+        starts from the claimed FR region (seed). out: also write the files `frdp simulate
+        -o out` writes (states.npy, ..., simulate.json, trajectories.svg unless figure is
+        False). Returns a Simulation (states, actions, F, outcome, length, summary).
+        """
+        starts = None
+        if x0 is not None:
+            starts = np.asarray(x0, dtype=np.float64)
+            if starts.ndim == 1:
+                starts = starts.reshape(1, -1)
+            if starts.ndim != 2:
+                raise ValueError(f"x0 must have shape (ndim,) or (k, ndim), got {starts.shape}")
+        options = dict(steps=int(steps), samples=int(samples), seed=int(seed),
+                       controller=str(controller), threads=threads, figure=bool(figure),
+                       out=None if out is None else os.fspath(out))
+        return Simulation(_call(_core._simulate, progress, self._core, starts, options))
+
     def __repr__(self):
         return f"frdp.Run({self.model!r} on {self.grid.name!r}, dir={self.dir!r})"
+
+
+def _states(x):
+    return np.asarray(x, dtype=np.float64)
+
+
+class Controller:
+    """A run's controller (Run.controller): the C++ controller of ``frdp simulate``.
+
+    ctrl(x) -> (action, u): the action index and its control values, for one state (ndim,)
+    (an int and an array (m,)) or k states (k, ndim) (arrays (k,) and (k, m)). ctrl.act(x)
+    adds the successor's value, the successor and its outcome code (frdp.OUTCOMES);
+    ctrl.action_values(x) gives V(Φ(x, u_a)) for every action. A state not finite or outside
+    the grid's box raises ValueError; batches run in parallel with the GIL released.
+    """
+
+    def __init__(self, run, mode="lookahead"):
+        if not isinstance(run, Run):
+            raise TypeError(f"Controller: run must be a frdp.Run, got {type(run).__name__}")
+        self._core = _core.Controller(run._core, str(mode))
+        self.run = run
+
+    def __call__(self, x):
+        a = self._core.act(_states(x))
+        return a["action"], a["u"]
+
+    def act(self, x):
+        """dict of action, u, value (V of the successor), next (the successor, wrapped),
+        outcome (its code in frdp.OUTCOMES; 3 = not terminal)."""
+        return self._core.act(_states(x))
+
+    def action_values(self, x):
+        return self._core.action_values(_states(x))
+
+    mode = property(lambda self: self._core.mode)
+    actions = property(lambda self: np.asarray(self._core.actions),
+                       doc="control values of each action, (A, m)")
+    action_names = property(lambda self: self._core.action_names)
+    integrations = property(lambda self: self._core.integrations,
+                            doc="flow integrations so far (A per lookahead state, 1 per table)")
+
+    def __repr__(self):
+        return f"frdp.Controller({self.mode!r}, {self.run!r})"
+
+
+class Simulation:
+    """Trajectories of Run.simulate: the arrays ``frdp simulate`` writes.
+
+    states (n, steps+1, ndim), NaN after a trajectory ended; actions (n, steps) int32, -1
+    after the end; F (n, steps+1) V along the way; outcome (n,) codes (frdp.OUTCOMES),
+    outcomes their names; length (n,) steps played; summary simulate.json as a dict.
+    """
+
+    def __init__(self, d):
+        self.states = d["states"]
+        self.F = d["F"]
+        self.actions = d["actions"].astype(np.int32)
+        self.outcome = d["outcome"].astype(np.int8)
+        self.length = d["length"].astype(np.int64)
+        self.outcomes = [OUTCOMES[k] for k in self.outcome]
+        self.summary = d["summary"]
+        self.dir = d["dir"]
+
+    def __len__(self):
+        return self.states.shape[0]
+
+    def __repr__(self):
+        return f"frdp.Simulation({len(self)} trajectories, {self.summary['outcomes']})"
 
 
 def _slice_spec(slice):

@@ -191,6 +191,7 @@ PYBIND11_MODULE(_core, m) {
 
   python::BindGrid(m);
   python::BindRun(m);
+  python::BindControl(m);
 
   m.def("_solve", &Solve, py::arg("model"), py::arg("options"), py::arg("report"));
   m.def("_load", [](const std::string& dir) { return python::LoadRun(dir); });

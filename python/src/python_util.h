@@ -65,5 +65,6 @@ auto WithProgress(const py::object& report, Body&& body) {
 
 void BindGrid(py::module_& m);
 void BindRun(py::module_& m);
+void BindControl(py::module_& m);
 
 }  // namespace frdp::python

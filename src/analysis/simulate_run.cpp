@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -24,8 +25,8 @@ using control::Outcome;
 
 // Seeded uniform draws from the claimed FR region: non-terminal states with F(x) > bound.
 std::vector<std::vector<double>> SampleClaimedFr(const ContinuousModel& model, const Grid& grid,
-                                                 const std::vector<double>& F, double bound,
-                                                 int count, std::uint64_t seed) {
+                                                 const double* F, double bound, int count,
+                                                 std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<std::uniform_real_distribution<double>> coord;
   for (const Axis& a : grid.axes()) coord.emplace_back(a.lo, a.hi);
@@ -36,7 +37,7 @@ std::vector<std::vector<double>> SampleClaimedFr(const ContinuousModel& model, c
     FRDP_THROW_UNLESS(draws < 50000000, Str("no claimed-FR state found in 50000000 draws"));
     for (int d = 0; d < grid.dim(); ++d) x[d] = coord[d](rng);
     if (model.Violates(x.data(), ws.get()) || model.InGoal(x.data(), ws.get())) continue;
-    if (grid.Interpolate(x.data(), F.data()) > bound) out.push_back(x);
+    if (grid.Interpolate(x.data(), F) > bound) out.push_back(x);
   }
   return out;
 }
@@ -61,50 +62,19 @@ SimulatedTrajectory Run(control::Controller& c, const Grid& grid, const double* 
   return t;
 }
 
-void WriteFiles(const SimulateReport& r, const Grid& grid, int steps, const std::string& dir) {
-  const std::int64_t n = r.trajectories.size(), dim = grid.dim(), S = steps;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> states(n * (S + 1) * dim, nan), actions(n * S, -1), values(n * (S + 1), nan),
-      outcome(n), length(n);
-  std::string csv = "trajectory,step";
-  for (const Axis& a : grid.axes()) csv += "," + a.name;
-  csv += ",action,F\n";
-  for (std::int64_t i = 0; i < n; ++i) {
-    const SimulatedTrajectory& t = r.trajectories[i];
-    outcome[i] = static_cast<double>(t.outcome);
-    length[i] = static_cast<double>(t.actions.size());
-    for (size_t k = 0; k < t.states.size(); ++k) {
-      for (int d = 0; d < dim; ++d) states[(i * (S + 1) + k) * dim + d] = t.states[k][d];
-      values[i * (S + 1) + k] = t.values[k];
-      if (k < t.actions.size()) actions[i * S + k] = t.actions[k];
-      csv += Str(i, ",", k);
-      for (int d = 0; d < dim; ++d) csv += Str(",", t.states[k][d]);
-      csv += k < t.actions.size() ? Str(",", t.actions[k]) : std::string(",");
-      csv += Str(",", t.values[k], "\n");
-    }
-  }
-  WriteNpy(dir + "/states.npy", {n, S + 1, dim}, states.data());
-  WriteNpy(dir + "/actions.npy", {n, S}, actions.data());
-  WriteNpy(dir + "/F.npy", {n, S + 1}, values.data());
-  WriteNpy(dir + "/outcome.npy", {n}, outcome.data());
-  WriteNpy(dir + "/length.npy", {n}, length.data());
-  WriteFileAtomic(dir + "/trajectories.csv", csv);
-  WriteFileAtomic(dir + "/simulate.json", r.json.dump(2) + "\n");
-}
-
 // The F slice through the first start (hidden axes at its nearest nodes), every trajectory
 // drawn in its free axes.
-std::string Figure(const Problem& p, const std::vector<double>& F, double bound,
-                   const SimulateReport& r) {
+std::string Figure(const Problem& p, const double* F, double bound, const SimulateReport& r) {
   const Grid& g = p.grid;
   std::string spec;
   for (int d = 2; d < g.dim(); ++d)
     spec += Str(spec.empty() ? "" : ",", g.axis(d).name, "=", r.trajectories[0].states[0][d]);
   const Slice slice = ParseSlice(g, spec, 0, 1);
+  const std::vector<double> values(F, F + g.size());
   plots::FHeatmapInput in{
       *p.model,
       g,
-      F,
+      values,
       bound,
       p.model->default_levels(),
       slice,
@@ -129,46 +99,80 @@ std::string Figure(const Problem& p, const std::vector<double>& F, double bound,
 
 }  // namespace
 
-SimulateReport RunSimulate(const SimulateRunOptions& o) {
+void CheckState(const Grid& grid, const double* x, std::size_t values, const std::string& what) {
+  FRDP_THROW_UNLESS(static_cast<int>(values) == grid.dim(),
+                    Str(what, " has ", values, " values, the model ", grid.dim(), " states"));
+  std::string text;
+  for (int d = 0; d < grid.dim(); ++d) text += Str(d ? ", " : "", x[d]);
+  for (int d = 0; d < grid.dim(); ++d)
+    FRDP_THROW_UNLESS(std::isfinite(x[d]),
+                      Str(what, " (", text, ") is not finite on axis '", grid.axis(d).name, "'"));
+  const int face = grid.OutsideFace(x);
+  if (face < 0) return;
+  const Axis& a = grid.axis(face / 2);
+  throw UserError(Str(what, " (", text, ") lies outside the grid's box: ", a.name, " = ",
+                      x[face / 2], " not in [", a.lo, ", ", a.hi, "]"));
+}
+
+double RunBound(const nlohmann::json& result) {
+  const auto s = result.find("solver");
+  return s != result.end() && s->is_object() ? s->value("bound", 0.0) : 0.0;
+}
+
+SimulateReport Simulate(const SimulateInput& in, const SimulateRunOptions& o, Progress* progress) {
   SetThreads(o.threads);
   FRDP_THROW_UNLESS(o.steps >= 1, Str("--steps must be >= 1, got ", o.steps));
   FRDP_THROW_UNLESS(o.samples >= 0, Str("--samples must be >= 0, got ", o.samples));
-  nlohmann::json result;
-  const Problem p = LoadRunProblem(o.run, &result);
+  const Problem& p = in.problem;
   const ContinuousModel* model = p.continuous();
-  FRDP_THROW_UNLESS(model, Str("run '", o.run, "' is of a tabular model: nothing to simulate"));
+  FRDP_THROW_UNLESS(model, Str("run '", in.run, "' is of a tabular model: nothing to simulate"));
   const Grid& grid = p.grid;
-  std::vector<double> F = ReadNodeArray(o.run, "F.npy", grid).data;
-  const std::vector<std::int32_t> policy = ReadPolicyArray(o.run, "policy.npy", grid);
-  const double bound = result.at("solver").value("bound", 0.0);
-
   std::vector<std::vector<double>> starts = o.starts;
-  for (const auto& x : starts) {
-    FRDP_THROW_UNLESS(static_cast<int>(x.size()) == grid.dim(),
-                      Str("--from has ", x.size(), " values, the model ", grid.dim(), " states"));
-    FRDP_THROW_UNLESS(grid.OutsideFace(x.data()) < 0,
-                      Str("--from state ", x[0], ", ... lies outside the grid's box"));
-  }
-  for (auto& x : SampleClaimedFr(*model, grid, F, bound, o.samples, o.seed)) starts.push_back(x);
+  for (size_t i = 0; i < starts.size(); ++i)
+    CheckState(grid, starts[i].data(), starts[i].size(),
+               starts.size() == 1 ? o.start_name : Str(o.start_name, " ", i));
+  for (auto& x : SampleClaimedFr(*model, grid, in.F, in.bound, o.samples, o.seed))
+    starts.push_back(x);
   FRDP_THROW_UNLESS(!starts.empty(), "nothing to simulate: give --from or --samples");
   for (auto& x : starts) grid.Wrap(x.data());
 
   SimulateReport r;
-  r.trajectories.resize(starts.size());
-  std::int64_t integrations = 0;
+  const std::int64_t n = static_cast<std::int64_t>(starts.size());
+  r.trajectories.resize(n);
+  std::int64_t integrations = 0, done = 0;
+  std::exception_ptr failure;  // an integration failure: rethrown after the region
+  bool stop = false;
+  if (progress) progress->Begin("simulating trajectories", n);
 #pragma omp parallel reduction(+ : integrations)
   {
-    control::Controller c(*model, grid, F.data(), policy.data(), o.controller,
-                          p.successors.integrator);
+    control::Controller c(*model, grid, in.F, in.policy, o.controller, p.successors.integrator);
 #pragma omp for schedule(dynamic, 1)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(starts.size()); ++i)
-      r.trajectories[i] = Run(c, grid, F.data(), starts[i], o.steps);
+    for (std::int64_t i = 0; i < n; ++i) {
+      bool stopped;
+#pragma omp atomic read
+      stopped = stop;
+      if (stopped || (progress && progress->cancelled())) continue;
+      try {
+        r.trajectories[i] = Run(c, grid, in.F, starts[i], o.steps);
+      } catch (...) {  // an exception must not leave an OpenMP region
+#pragma omp critical(frdp_simulate_failure)
+        if (!failure) failure = std::current_exception();
+#pragma omp atomic write
+        stop = true;
+      }
+      std::int64_t now;
+#pragma omp atomic capture
+      now = ++done;
+      if (progress && omp_get_thread_num() == 0) progress->Update(now);
+    }
     integrations += c.integrations();
   }
+  if (failure) std::rethrow_exception(failure);
+  if (progress) progress->End();  // throws Cancelled if the observer asked to stop
   r.integrations = integrations;
 
   nlohmann::json& j = r.json;
-  j["run"] = o.run;
+  j["run"] = in.run;
   j["model"] = model->name();
   j["controller"] = ToString(o.controller);
   j["steps"] = o.steps;
@@ -189,12 +193,72 @@ SimulateReport RunSimulate(const SimulateRunOptions& o) {
   }
   j["outcomes"] = counts;
   j["trajectories"] = traj;
+  return r;
+}
 
+SimulateArrays TrajectoryArrays(const SimulateReport& r, int dim, int steps) {
+  SimulateArrays a;
+  const std::int64_t n = r.trajectories.size(), S = steps;
+  a.n = n, a.steps = S, a.dim = dim;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  a.states.assign(n * (S + 1) * dim, nan);
+  a.actions.assign(n * S, -1);
+  a.values.assign(n * (S + 1), nan);
+  a.outcome.resize(n);
+  a.length.resize(n);
+  for (std::int64_t i = 0; i < n; ++i) {
+    const SimulatedTrajectory& t = r.trajectories[i];
+    a.outcome[i] = static_cast<double>(t.outcome);
+    a.length[i] = static_cast<double>(t.actions.size());
+    for (size_t k = 0; k < t.states.size(); ++k) {
+      for (int d = 0; d < dim; ++d) a.states[(i * (S + 1) + k) * dim + d] = t.states[k][d];
+      a.values[i * (S + 1) + k] = t.values[k];
+      if (k < t.actions.size()) a.actions[i * S + k] = t.actions[k];
+    }
+  }
+  return a;
+}
+
+void WriteSimulation(const SimulateInput& in, const SimulateReport& r, const SimulateRunOptions& o,
+                     const std::string& dir) {
+  const Grid& grid = in.problem.grid;
+  const int dim = grid.dim();
+  const SimulateArrays a = TrajectoryArrays(r, dim, o.steps);
+  std::string csv = "trajectory,step";
+  for (const Axis& ax : grid.axes()) csv += "," + ax.name;
+  csv += ",action,F\n";
+  for (std::int64_t i = 0; i < a.n; ++i) {
+    const SimulatedTrajectory& t = r.trajectories[i];
+    for (size_t k = 0; k < t.states.size(); ++k) {
+      csv += Str(i, ",", k);
+      for (int d = 0; d < dim; ++d) csv += Str(",", t.states[k][d]);
+      csv += k < t.actions.size() ? Str(",", t.actions[k]) : std::string(",");
+      csv += Str(",", t.values[k], "\n");
+    }
+  }
+  fs::create_directories(dir);
+  WriteNpy(dir + "/states.npy", {a.n, a.steps + 1, a.dim}, a.states.data());
+  WriteNpy(dir + "/actions.npy", {a.n, a.steps}, a.actions.data());
+  WriteNpy(dir + "/F.npy", {a.n, a.steps + 1}, a.values.data());
+  WriteNpy(dir + "/outcome.npy", {a.n}, a.outcome.data());
+  WriteNpy(dir + "/length.npy", {a.n}, a.length.data());
+  WriteFileAtomic(dir + "/trajectories.csv", csv);
+  WriteFileAtomic(dir + "/simulate.json", r.json.dump(2) + "\n");
+  if (o.figure && dim >= 2)
+    WriteFileAtomic(dir + "/trajectories.svg", Figure(in.problem, in.F, in.bound, r));
+}
+
+SimulateReport RunSimulate(const SimulateRunOptions& o) {
+  nlohmann::json result;
+  const Problem p = LoadRunProblem(o.run, &result);
+  FRDP_THROW_UNLESS(p.continuous(),
+                    Str("run '", o.run, "' is of a tabular model: nothing to simulate"));
+  const std::vector<double> F = ReadNodeArray(o.run, "F.npy", p.grid).data;
+  const std::vector<std::int32_t> policy = ReadPolicyArray(o.run, "policy.npy", p.grid);
+  const SimulateInput in{p, F.data(), policy.data(), RunBound(result), o.run};
+  SimulateReport r = Simulate(in, o);
   r.dir = o.out.empty() ? (fs::path(o.run) / "simulate").string() : o.out;
-  fs::create_directories(r.dir);
-  WriteFiles(r, grid, o.steps, r.dir);
-  if (o.figure && grid.dim() >= 2)
-    WriteFileAtomic(r.dir + "/trajectories.svg", Figure(p, F, bound, r));
+  WriteSimulation(in, r, o, r.dir);
   return r;
 }
 

@@ -9,7 +9,9 @@
 // Starts: the given states (--from), then `samples` seeded uniform draws from the claimed
 // FR region (non-terminal states of the box with interpolated F > the run's bound).
 // A trajectory stops at its first terminal successor (goal, violation, left the box) or
-// after `steps` steps (outcome timeout). Files in the output directory:
+// after `steps` steps (outcome timeout). Simulate computes without files (the Python
+// package's run.simulate); RunSimulate reads a run directory, simulates and writes
+// (WriteSimulation). Files in the output directory:
 //   states.npy   (n_traj, steps+1, dim)  state k·dt; NaN after the trajectory ended
 //   actions.npy  (n_traj, steps)         action index played at step k; -1 after the end
 //   F.npy        (n_traj, steps+1)       V of each state: interpolated F, ±1 at terminal ones
@@ -25,6 +27,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/problem.h"
+#include "common/progress.h"
 #include "control/controller.h"
 
 namespace frdp::analysis {
@@ -39,6 +43,7 @@ struct SimulateRunOptions {
   std::string out;   // "" = RUN/simulate
   std::optional<int> threads;
   bool figure = true;
+  std::string start_name = "--from";  // how messages name a start (the Python package: x0)
 };
 
 struct SimulatedTrajectory {
@@ -55,8 +60,48 @@ struct SimulateReport {
   nlohmann::json json;  // simulate.json
 };
 
+/// A state given from outside (a start, a controller's query): `values` entries (the grid's
+/// dimension), finite, inside the box (periodic axes count as inside). Throws UserError
+/// naming `what` and the state otherwise.
+void CheckState(const Grid& grid, const double* x, std::size_t values, const std::string& what);
+
+/// The certified bound b of a run's result.json (its solver's "bound"; 0 without one): the
+/// claimed FR region is {F > b}.
+double RunBound(const nlohmann::json& result);
+
+/// What a simulation runs on: a continuous problem, its run's F (grid.size() entries, or
+/// + 2) and policy (grid.size()), the bound, and the run's name for simulate.json.
+struct SimulateInput {
+  const Problem& problem;
+  const double* F;
+  const std::int32_t* policy;
+  double bound = 0;
+  std::string run;
+};
+
+/// Simulates every start of `options` (its `run`, `out` and `figure` unused) and fills
+/// `json` (simulate.json); writes nothing. Reports one unit per trajectory to `progress` if
+/// given; a cancellation there stops the run (Cancelled) after the trajectories under way.
+/// Throws UserError on a tabular problem, a start of the wrong dimension, not finite or
+/// outside the box.
+SimulateReport Simulate(const SimulateInput& in, const SimulateRunOptions& options,
+                        Progress* progress = nullptr);
+
+/// The arrays of the files, as written: states (n, steps+1, dim), actions (n, steps), F
+/// (n, steps+1), outcome (n), length (n), all float64 (NaN / -1 after a trajectory ends).
+struct SimulateArrays {
+  std::int64_t n = 0, steps = 0, dim = 0;
+  std::vector<double> states, actions, values, outcome, length;
+};
+SimulateArrays TrajectoryArrays(const SimulateReport& r, int dim, int steps);
+
+/// Writes the files of a simulation into `dir` (created): the arrays, trajectories.csv,
+/// simulate.json and, if options.figure and the grid has two axes or more, the figure.
+void WriteSimulation(const SimulateInput& in, const SimulateReport& r,
+                     const SimulateRunOptions& options, const std::string& dir);
+
 /// Reads the run, simulates every start and writes the files; throws UserError on a
-/// tabular run, a start of the wrong dimension or outside the box.
+/// tabular run, a start of the wrong dimension, not finite or outside the box.
 SimulateReport RunSimulate(const SimulateRunOptions& options);
 
 }  // namespace frdp::analysis
