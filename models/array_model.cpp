@@ -29,6 +29,7 @@ class ArrayModel final : public TabularModel {
     return s;
   }
   std::vector<std::string> action_names() const override { return {"action"}; }
+  const ArrayModelData& data() const { return d_; }
   std::string default_grid() const override { return ""; }
   Grid grid() const override {
     std::vector<Axis> axes;
@@ -106,6 +107,11 @@ std::unique_ptr<Model> MakeArrayModel(ArrayModelData d) {
           Str("tabular model: the probabilities of P[", s, "][", a, "] sum to ", sum, ", not 1"));
     }
   return std::make_unique<ArrayModel>(std::move(d));
+}
+
+const ArrayModelData* ArrayDataOf(const Model& model) {
+  const auto* m = dynamic_cast<const ArrayModel*>(&model);
+  return m ? &m->data() : nullptr;
 }
 
 }  // namespace frdp::models

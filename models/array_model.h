@@ -36,4 +36,8 @@ struct ArrayModelData {
 /// outcomes are dropped. Axes: "state" (1-D), "row", "col" (2-D), else s0, s1, ...
 std::unique_ptr<Model> MakeArrayModel(ArrayModelData data);
 
+/// The arrays of a model MakeArrayModel made (shape filled in), else null: a run of it
+/// stores them so that it can be loaded back (analysis/run_record.h WriteModelArrays).
+const ArrayModelData* ArrayDataOf(const Model& model);
+
 }  // namespace frdp::models

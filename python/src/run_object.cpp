@@ -157,6 +157,7 @@ void SaveRun(Run& r, const std::string& dir, const std::vector<std::string>& sli
     if (a.dtype == "int8") WriteNpy(path, a.shape, static_cast<const std::int8_t*>(a.data()));
   }
   if (r.arrays.count("F") && r.arrays.count("policy")) WriteRunFigures(r, out, s);
+  analysis::WriteModelArrays(out, *p.model, r.result);
   analysis::WriteResultJson(out, r.result);
   out.Commit();
   r.dir = dir;

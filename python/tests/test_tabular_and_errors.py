@@ -1,4 +1,5 @@
 """TabularModel from Gym's P layout, verify, progress and Ctrl-C, and bad input."""
+import json
 import os
 import signal
 
@@ -66,7 +67,6 @@ def test_verify_gives_the_cli_checks(tmp_path):
     p = cli("verify", tmp_path / "fl", check=False)
     assert p.returncode in (0, 1), p.stderr
     with open(tmp_path / "fl" / "verify.json") as f:
-        import json
         want = json.load(f)
     assert [c["name"] for c in got["checks"]] == [c["name"] for c in want["checks"]]
     assert [c["status"] for c in got["checks"]] == [c["status"] for c in want["checks"]]
@@ -159,3 +159,54 @@ def test_solve_releases_the_gil():
     t.join()
     assert result["run"].summary["termination"] == "converged"
     assert spins > 10000
+
+
+def test_a_tabular_model_run_round_trips_and_the_cli_reads_it(tmp_path):
+    with open(os.path.join(DATA, "frozen_lake", "gym-8x8.txt")) as f:
+        rows = [line.strip() for line in f if line.strip()]
+    cells = np.array([list(r) for r in rows])
+    P = gym_frozen_lake_P(rows)
+    model = frdp.TabularModel(P, goal=(cells == "G").ravel(), unsafe=(cells == "H").ravel(),
+                              shape=cells.shape, gamma=0.95)
+    run = frdp.solve(model, out=tmp_path / "lake", progress=False)
+    back = frdp.Run.load(tmp_path / "lake")
+    for name in ("F", "policy", "region", "F_sure"):
+        assert back.array(name).tobytes() == run.array(name).tobytes(), name
+    assert back.model == "tabular" and back.gamma == 0.95 and back.grid.shape == (8, 8)
+    # The run holds Gym's P itself: outcomes of (s, a) in P's order.
+    info = load_result(tmp_path / "lake")["model"]["arrays"]
+    arr = {k: np.load(tmp_path / "lake" / info[k])
+           for k in ("offsets", "next", "prob", "reward", "goal", "unsafe")}
+    for s in (0, 9, 27, 62):
+        for a in range(4):
+            lo, hi = arr["offsets"][s * 4 + a], arr["offsets"][s * 4 + a + 1]
+            assert list(arr["next"][lo:hi]) == [o[1] for o in P[s][a]]
+            assert list(arr["prob"][lo:hi]) == [o[0] for o in P[s][a]]
+    assert np.array_equal(arr["unsafe"].astype(bool), (cells == "H").ravel())
+    # The model is rebuilt, not only the arrays: verify re-applies its Bellman operator and
+    # finds what it finds on the built-in frozen-lake of the same map (the sure semantics'
+    # certified fraction fails on this map either way).
+    cli("solve", "frozen-lake", "--set", "map=gym-8x8", "--set", "gamma=0.95", "-q",
+        "--no-figures", "--out", tmp_path / "builtin")
+    checks = {}
+    for name in ("lake", "builtin"):
+        p = cli("verify", tmp_path / name, check=False)
+        assert p.returncode in (0, 1) and "unknown model" not in p.stderr, p.stderr
+        checks[name] = [(c["name"], c["status"]) for c in
+                        json.load(open(tmp_path / name / "verify.json"))["checks"]]
+    assert checks["lake"] == checks["builtin"]
+    for r in (back, run):                                      # run: in memory, saved first
+        assert [(c["name"], c["status"]) for c in
+                frdp.verify(r, progress=False)["checks"]] == checks["builtin"]
+    report = tmp_path / "check.json"
+    cli("check", "--truth", tmp_path / "lake", "--learned", tmp_path / "lake" / "F.npy",
+        "--report", report)
+    with open(report) as f:
+        assert json.load(f)["metrics"]["iou"] == 1.0
+    back.save(tmp_path / "again")                              # a loaded run saves its model
+    for k in ("offsets", "next", "prob", "reward", "goal", "unsafe"):
+        f = info[k]
+        assert (tmp_path / "again" / f).read_bytes() == (tmp_path / "lake" / f).read_bytes()
+    (tmp_path / "lake" / info["next"]).unlink()
+    with pytest.raises(ValueError, match="has no model_next.npy"):
+        frdp.Run.load(tmp_path / "lake")

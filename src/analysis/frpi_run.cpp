@@ -474,6 +474,7 @@ std::string WriteFrpiRun(const Problem& p, const FrpiReport& r) {
   j["arrays"] = arrays.info();
   timings["total_s"] = SecondsSince(r.start);
   j["timings"] = timings;
+  WriteModelArrays(dir, *p.model, j);
   WriteResultJson(dir, j);
   dir.Commit();
   return dir.final_path();

@@ -91,6 +91,7 @@ std::string WriteLearnRun(const Problem& p, const LearnReport& r) {
   WriteFileAtomic(dir.Path("episodes.csv"), csv);
   j["arrays"] = arrays.info();
   j["timings"] = {{"total_s", SecondsSince(r.start)}};
+  WriteModelArrays(dir, *p.model, j);
   WriteResultJson(dir, j);
   dir.Commit();
   return dir.final_path();

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "analysis/run_json.h"
+#include "analysis/run_record.h"
 #include "common/error.h"
 #include "common/memory.h"
 #include "model/grid_spec.h"
@@ -360,10 +361,15 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
   std::shared_ptr<const models::ModelFile> model_file;
   if (model.contains("file_text"))
     model_file = models::ParseModelFile(model.at("file_text").string(), model.at("file").string());
-  const ModelEntry entry = model_file ? model_file->entry() : FindModel(name);
-  ParamSet params = entry.defaults();
-  params.SetFromJson(model.at("params").json(), rj.string());
-  p.model = entry.make(params);
+  ParamSet params;
+  if (model.contains("arrays")) {  // a tabular model from arrays: stored in the run
+    p.model = ReadModelArrays(dir, model.json());
+  } else {
+    const ModelEntry entry = model_file ? model_file->entry() : FindModel(name);
+    params = entry.defaults();
+    params.SetFromJson(model.at("params").json(), rj.string());
+    p.model = entry.make(params);
+  }
   const JsonField grid = r.at("grid");
   if (const TabularModel* tab = p.tabular()) {
     p.grid = tab->grid();

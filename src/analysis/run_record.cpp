@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "models/array_model.h"
 #include "models/file_model.h"
 
 namespace fs = std::filesystem;
@@ -138,6 +139,75 @@ nlohmann::json DescribeSolve(const SolverOptions& o, const SolveSummary& s) {
 
 void WriteResultJson(const RunDir& dir, const nlohmann::json& j) {
   WriteFileAtomic(dir.Path("result.json"), j.dump(2) + "\n");
+}
+
+namespace {
+const char* const kModelArrays[] = {"offsets", "next", "prob", "reward", "goal", "unsafe"};
+}  // namespace
+
+void WriteModelArrays(const RunDir& dir, const Model& model, nlohmann::json& j) {
+  const models::ArrayModelData* d = models::ArrayDataOf(model);
+  if (!d) return;
+  nlohmann::json files = {{"states", d->states},
+                          {"actions", d->actions},
+                          {"shape", d->shape},
+                          {"note",
+                           "the transitions of a tabular model given as arrays: outcomes of "
+                           "(s, a) are entries offsets[s*actions+a] .. offsets[s*actions+a+1] "
+                           "of next, prob and reward; goal and unsafe one flag per state"}};
+  auto n = [](const auto& v) { return std::vector<std::int64_t>{std::int64_t(v.size())}; };
+  const auto write = [&](const char* name, const auto& v) {
+    const std::string file = Str("model_", name, ".npy");
+    WriteNpy(dir.Path(file), n(v), v.data());
+    files[name] = file;
+  };
+  write("offsets", d->offsets), write("next", d->next), write("prob", d->prob);
+  write("reward", d->reward), write("goal", d->goal), write("unsafe", d->unsafe);
+  j["model"]["arrays"] = files;
+}
+
+std::unique_ptr<Model> ReadModelArrays(const fs::path& dir, const nlohmann::json& model) {
+  const std::string where = (dir / "result.json").string() + ": model.arrays";
+  const nlohmann::json& a = model.at("arrays");
+  FRDP_THROW_UNLESS(a.is_object(), where + " is not an object");
+  models::ArrayModelData d;
+  try {
+    d.states = a.at("states").get<std::int64_t>();
+    d.actions = a.at("actions").get<int>();
+    d.shape = a.at("shape").get<std::vector<int>>();
+    d.name = model.at("name").get<std::string>();
+    d.gamma = model.at("params").at("gamma").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(Str(where, ": ", e.what()));
+  }
+  std::vector<std::vector<double>> v;
+  for (const char* name : kModelArrays) {
+    FRDP_THROW_UNLESS(a.contains(name) && a[name].is_string(),
+                      Str(where, " has no file for '", name, "'"));
+    const std::string file = a[name].get<std::string>();
+    FRDP_THROW_UNLESS(file.find('/') == std::string::npos && file.find("..") == std::string::npos,
+                      Str(where, ".", name, " names '", file, "' outside the run"));
+    const fs::path path = dir / file;
+    FRDP_THROW_UNLESS(fs::is_regular_file(path),
+                      Str("run '", dir.string(), "' has no ", file, " (its tabular model)"));
+    NpyArray arr = ReadNpy(path.string());
+    FRDP_THROW_UNLESS(arr.shape.size() == 1, Str(path.string(), " is not one-dimensional"));
+    for (double x : arr.data)
+      FRDP_THROW_UNLESS(
+          std::isfinite(x) &&
+              (std::string(name) == "prob" || std::string(name) == "reward" || x == std::floor(x)),
+          Str(path.string(), " holds ", x, ", not ",
+              std::string(name) == "prob" || std::string(name) == "reward" ? "a finite number"
+                                                                           : "an integer"));
+    v.push_back(std::move(arr.data));
+  }
+  d.offsets.assign(v[0].begin(), v[0].end());
+  d.next.assign(v[1].begin(), v[1].end());
+  d.prob = std::move(v[2]);
+  d.reward = std::move(v[3]);
+  for (double x : v[4]) d.goal.push_back(x != 0);
+  for (double x : v[5]) d.unsafe.push_back(x != 0);
+  return models::MakeArrayModel(std::move(d));
 }
 
 NpyArray ReadNodeArray(const fs::path& dir, const std::string& file, const Grid& grid) {

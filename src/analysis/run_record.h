@@ -38,6 +38,18 @@ std::vector<std::int64_t> NodeShape(const Grid& g);
 /// Writes `j` as result.json into the run directory.
 void WriteResultJson(const RunDir& dir, const nlohmann::json& j);
 
+/// A tabular model made from arrays (models/array_model.h, the Python package's
+/// TabularModel) has no name to be rebuilt from: its arrays go into the run directory
+/// (model_offsets.npy, model_next.npy, model_prob.npy, model_reward.npy, model_goal.npy,
+/// model_unsafe.npy), listed with the shape under result.json's model.arrays. Does
+/// nothing for any other model. Every writer of a run calls it before WriteResultJson.
+void WriteModelArrays(const RunDir& dir, const Model& model, nlohmann::json& j);
+/// The model of such a run, rebuilt from its arrays (`model` is result.json's "model");
+/// throws UserError naming the file that is missing or malformed, or MakeArrayModel's
+/// message.
+std::unique_ptr<Model> ReadModelArrays(const std::filesystem::path& dir,
+                                       const nlohmann::json& model);
+
 /// A node array of a run: `dir/file` must exist, parse, have the grid's shape and hold
 /// only finite values; throws UserError naming the file otherwise.
 NpyArray ReadNodeArray(const std::filesystem::path& dir, const std::string& file, const Grid& grid);

@@ -118,6 +118,7 @@ SolveReport WriteSolveRun(const SolveOutcome& o, const SolveRunOptions& options,
   j["figures"] = figures;
   j["timings"] = {
       {"successors_s", o.successors_s}, {"solve_s", sol.summary.seconds}, {"total_s", total_s}};
+  WriteModelArrays(dir, *p.model, j);
   WriteResultJson(dir, j);
   dir.Commit();
   return {p.model->name(), p.grid.name(), dir.final_path(), sol.summary, o.regions, o.nodes};

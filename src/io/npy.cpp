@@ -198,6 +198,14 @@ void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
               const std::int8_t* d) {
   Write(path, shape, d, "|i1");
 }
+void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
+              const std::int64_t* d) {
+  Write(path, shape, d, "<i8");
+}
+void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
+              const std::uint8_t* d) {
+  Write(path, shape, d, "|u1");
+}
 
 std::int64_t NpyArray::size() const {
   std::int64_t n = 1;

@@ -18,6 +18,10 @@ void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
               const std::int32_t* data);
 void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
               const std::int8_t* data);
+void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
+              const std::int64_t* data);
+void WriteNpy(const std::string& path, const std::vector<std::int64_t>& shape,
+              const std::uint8_t* data);
 
 struct NpyArray {
   std::vector<std::int64_t> shape;
