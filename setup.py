@@ -33,6 +33,15 @@ class CMakeBuild(build_ext):
         for f in os.listdir(built):
             if f.startswith("_core") and f.endswith(".so"):
                 self.copy_file(os.path.join(built, f), os.path.join(target, f))
+        # The data the core reads by name, installed with the package (frdp/__init__.py
+        # points the core at it), so the package does not need the source tree.
+        for sub, suffix in (("grids", ".toml"), ("models/frozen_lake", ".txt"),
+                            ("models/safety", ".toml")):
+            dest = os.path.join(target, "data", sub)
+            os.makedirs(dest, exist_ok=True)
+            for f in sorted(os.listdir(os.path.join(source, sub))):
+                if f.endswith(suffix):
+                    self.copy_file(os.path.join(source, sub, f), os.path.join(dest, f))
 
 
 setup(ext_modules=[CMakeExtension("frdp._core")], cmdclass={"build_ext": CMakeBuild})

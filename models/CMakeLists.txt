@@ -13,6 +13,4 @@ target_sources(frdp_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/expression_evaluator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/file_model/file_model.cpp
 )
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/frozen_lake.cpp TARGET_DIRECTORY frdp_core
-  PROPERTIES COMPILE_DEFINITIONS FRDP_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(frdp_core PUBLIC muparser::muparser)

@@ -6,11 +6,8 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "model/data_dirs.h"
 #include "models/models.h"
-
-#ifndef FRDP_MODELS_DIR
-#define FRDP_MODELS_DIR "models"
-#endif
 
 namespace frdp::models {
 namespace {
@@ -18,7 +15,7 @@ namespace {
 std::vector<std::string> LoadMap(const std::string& spec) {
   std::string path = spec;
   if (spec.find('/') == std::string::npos && spec.find(".txt") == std::string::npos) {
-    path = std::string(FRDP_MODELS_DIR) + "/frozen_lake/" + spec + ".txt";
+    path = ModelsDataDir() + "/frozen_lake/" + spec + ".txt";
   }
   std::ifstream in(path);
   FRDP_THROW_UNLESS(in.good(), Str("frozen-lake: cannot read map '", spec, "' (", path,

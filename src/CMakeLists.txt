@@ -10,6 +10,7 @@ add_library(frdp_core STATIC
   model/params.cpp
   model/model.cpp
   model/grid_spec.cpp
+  model/data_dirs.cpp
   dynamics/integrator.cpp
   dynamics/successors.cpp
   dynamics/table_layout.cpp
@@ -52,8 +53,8 @@ target_include_directories(frdp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJEC
   ${SUITESPARSE_INCLUDE_DIR})
 # The source paths only where they are used, so that other files' compile lines (and ccache
 # hits across checkouts) do not depend on where the tree lives.
-set_source_files_properties(model/grid_spec.cpp PROPERTIES
-  COMPILE_DEFINITIONS FRDP_GRID_DIR="${FRDP_GRID_DIR}")
+set_source_files_properties(model/data_dirs.cpp PROPERTIES
+  COMPILE_DEFINITIONS "FRDP_GRID_DIR=\"${FRDP_GRID_DIR}\";FRDP_MODELS_DIR=\"${PROJECT_SOURCE_DIR}/models\"")
 target_link_libraries(frdp_core PUBLIC
   Eigen3::Eigen
   SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared

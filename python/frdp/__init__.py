@@ -25,6 +25,12 @@ from . import _core, plot  # noqa: F401  (plot imports matplotlib only when call
 from ._core import Axis, Grid, Run as _Run  # noqa: F401  (re-exported types)
 
 __version__ = _core.__version__
+
+# An installed package carries the named grids, FrozenLake maps and task models in
+# frdp/data/ (setup.py copies them): used instead of the source tree's it was built from.
+_DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
+if os.path.isdir(os.path.join(_DATA, "grids")):
+    _core._use_data_dir(_DATA)
 __all__ = ["models", "grids", "Model", "TabularModel", "solve", "Run", "Controller",
            "Simulation", "OUTCOMES", "check", "verify", "CheckFailed"]
 

@@ -18,6 +18,7 @@
 #include "analysis/solve_run.h"
 #include "analysis/verify_run.h"
 #include "common/error.h"
+#include "model/data_dirs.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/array_model.h"
@@ -152,6 +153,8 @@ PYBIND11_MODULE(_core, m) {
     }
     return out;
   });
+  m.def("_use_data_dir", [](const std::string& root) { SetDataDir(root); });
+  m.def("_data_dirs", [] { return std::make_pair(GridDataDir(), ModelsDataDir()); });
   m.def("grids", [] {
     py::list out;
     for (const GridSpecInfo& g : ListGridSpecs()) {

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import frdp
-from conftest import cli, load_result, node_coordinates
+from conftest import SOURCE, cli, load_result, node_coordinates
 
 
 def test_models_and_grids_list_what_the_cli_lists():
@@ -136,3 +136,35 @@ def test_load_reads_frpi_and_learn_runs_of_the_cli(tmp_path):
     assert learned.array("Q").shape == (4, 4, 4)
     with pytest.raises(ValueError, match="run has no array 'F'"):
         learned.F
+
+
+def test_an_installed_package_reads_its_own_data_not_the_source_tree(tmp_path):
+    """frdp/data/ (what setup.py installs) replaces the source tree's grids and maps."""
+    import shutil
+    import subprocess
+    import sys
+    pkg = tmp_path / "site" / "frdp"
+    shutil.copytree(os.path.dirname(frdp.__file__), pkg)
+    (pkg / "data" / "grids").mkdir(parents=True)
+    (pkg / "data" / "models" / "frozen_lake").mkdir(parents=True)
+    shutil.copy(os.path.join(SOURCE, "grids", "acc-coarse.toml"),
+                pkg / "data" / "grids" / "pkg-acc.toml")
+    (pkg / "data" / "models" / "frozen_lake" / "pkg-map.txt").write_text("SF\nHG\n")
+    script = (
+        "import frdp, json\n"
+        "names = sorted(g['name'] for g in frdp.grids())\n"
+        "lake = frdp.solve('frozen-lake', map='pkg-map', progress=False)\n"
+        "try:\n"
+        "    frdp.Model('frozen-lake', map='gym-4x4'); tree = 'found'\n"
+        "except ValueError as e:\n"
+        "    tree = str(e)\n"
+        "print(json.dumps([names, lake.F.tolist(), tree]))\n")
+    env = {k: v for k, v in os.environ.items() if k != "FRDP_GRID_PATH"}
+    env["PYTHONPATH"] = str(tmp_path / "site")
+    p = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=env,
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    names, F, tree = json.loads(p.stdout)
+    assert names == ["pkg-acc"]                      # only the package's grids
+    assert F[1][1] == 1.0 and F[1][0] == -1.0       # the map's G and H: terminal values
+    assert "cannot read map 'gym-4x4'" in tree and str(pkg / "data") in tree

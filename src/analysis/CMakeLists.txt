@@ -20,6 +20,4 @@ add_library(frdp_analysis STATIC
   safety_run.cpp
 )
 target_include_directories(frdp_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# The shipped model files (models/safety/) are found by name.
-target_compile_definitions(frdp_analysis PRIVATE FRDP_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(frdp_analysis PUBLIC frdp_core frdp_plots frdp_check frdp_verify)

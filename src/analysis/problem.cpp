@@ -14,6 +14,7 @@
 #include "analysis/run_record.h"
 #include "common/error.h"
 #include "common/memory.h"
+#include "model/data_dirs.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
@@ -159,10 +160,6 @@ void ApplyLayout(const std::string& path, const std::string& model, ParamSet* pa
   for (const std::string& a : safety::LayoutAssignments(l)) params->SetAssignment(a);
 }
 
-#ifndef FRDP_MODEL_DIR
-#define FRDP_MODEL_DIR "models"
-#endif
-
 // The model files shipped in models/safety/ answer to their names ("point-goal" is
 // models/safety/point_goal.toml) unless a built-in model has the name.
 std::string ShippedModelFile(const std::string& name) {
@@ -171,7 +168,7 @@ std::string ShippedModelFile(const std::string& name) {
     if (e.name == name) return name;
   std::string stem = name;
   std::replace(stem.begin(), stem.end(), '-', '_');
-  const std::string path = Str(FRDP_MODEL_DIR, "/safety/", stem, ".toml");
+  const std::string path = Str(ModelsDataDir(), "/safety/", stem, ".toml");
   return fs::is_regular_file(path) ? path : name;
 }
 

@@ -7,10 +7,7 @@
 #include <filesystem>
 
 #include "common/error.h"
-
-#ifndef FRDP_GRID_DIR
-#define FRDP_GRID_DIR "grids"
-#endif
+#include "model/data_dirs.h"
 
 namespace fs = std::filesystem;
 
@@ -29,7 +26,7 @@ std::vector<std::string> GridSearchPath() {
       start = colon + 1;
     }
   }
-  dirs.push_back(FRDP_GRID_DIR);
+  dirs.push_back(GridDataDir());
   return dirs;
 }
 

@@ -31,8 +31,8 @@ struct GridSpecInfo {
   std::int64_t nodes = 0;
 };
 
-/// Directories searched for named grids: $FRDP_GRID_PATH (colon separated), then the
-/// source tree's grids/.
+/// Directories searched for named grids: $FRDP_GRID_PATH (colon separated), then
+/// GridDataDir() (model/data_dirs.h: the source tree's grids/ or an installed copy).
 std::vector<std::string> GridSearchPath();
 /// Every grid spec found on the search path.
 std::vector<GridSpecInfo> ListGridSpecs();
