@@ -205,7 +205,9 @@ def _call(fn, progress, *args):
     report(phase, done, total, detail, finished); an exception it raises stops the call."""
     if callable(progress):
         return fn(*args, progress)
-    reporter = _Reporter(bool(progress))
+    if not progress:
+        return fn(*args, None)  # silent (Ctrl-C still stops the call)
+    reporter = _Reporter(True)
     try:
         return fn(*args, reporter)
     finally:

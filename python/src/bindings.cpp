@@ -99,6 +99,7 @@ Run Solve(const PyModel& model, const py::dict& options, const py::object& repor
     args.sets = model.sets;
     p = analysis::ResolveProblem(args);
   }
+  p.notes = !report.is_none();  // progress=False: no memory estimate line either
   return python::WithProgress(report, [&](Progress& progress) {
     return python::RunOfSolve(analysis::ComputeSolve(std::move(p), progress));
   });
@@ -234,7 +235,9 @@ PYBIND11_MODULE(_core, m) {
                              values.at(k), Str(a.learned, " point ", k), &*in.points);
     in.points->info = {
         {"source", a.learned}, {"kind", "scattered points"}, {"points", points.shape(0)}};
+    py::gil_scoped_release release;
     const analysis::CheckReport rep = analysis::CompareLearned(a, r.problem().model->name(), t, in);
+    py::gil_scoped_acquire acquire;
     return CheckResult(rep);
   });
 

@@ -99,6 +99,13 @@ def test_progress_reaches_python_and_ctrl_c_stops_the_solve():
         frdp.solve("acc", grid="acc-coarse", progress=failing)
 
 
+def test_progress_false_prints_nothing(capfd):
+    frdp.solve("acc", grid="acc-coarse", progress=False)
+    assert capfd.readouterr().err == ""
+    frdp.solve("acc", grid="acc-coarse", progress=True)
+    assert "memory estimate" in capfd.readouterr().err
+
+
 def test_bad_input_raises_with_frdps_message(acc_py, tmp_path):
     with pytest.raises(ValueError, match="unknown model 'no-such-model'"):
         frdp.solve("no-such-model")

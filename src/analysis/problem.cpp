@@ -447,13 +447,13 @@ RegionReport ProblemRegions(const Problem& p, const std::vector<double>& F, doub
 SuccessorTable BuildTable(const Problem& p, Progress& progress) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
   const TableLayout layout = PlanTableLayout(*p.continuous(), p.grid, p.successors);
-  if (progress.enabled())
+  if (progress.enabled() && p.notes)
     std::fprintf(stderr, "[frdp] %s on %s: %lld nodes x %d actions, %s table, memory estimate %s\n",
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
                  layout.invariant() ? "invariant" : "explicit",
                  FormatBytes(EstimateSolveBytes(layout, p.solver.kernel)).c_str());
-  if (progress.enabled()) {
+  if (progress.enabled() && p.notes) {
     const std::string note = InvarianceNote(*p.continuous(), p.grid);
     if (!note.empty()) std::fprintf(stderr, "[frdp] %s\n", note.c_str());
   }

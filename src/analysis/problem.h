@@ -79,6 +79,8 @@ struct Problem {
   SolverOptions solver;
   SuccessorOptions successors;
   std::string out;
+  bool notes = true;  // BuildTable prints its memory estimate line (false: the Python
+                      // package's progress=False)
   const ContinuousModel* continuous() const;
   const TabularModel* tabular() const;
 };
@@ -105,7 +107,8 @@ std::string InvarianceNote(const ContinuousModel& model, const Grid& grid);
 /// grids, by node volumes on non-uniform ones, cell counts for tabular models.
 RegionReport ProblemRegions(const Problem& p, const std::vector<double>& F, double zero_tol);
 
-/// Builds the successor table (printing the memory estimate first when `progress` is on).
+/// Builds the successor table (printing the memory estimate first when `progress` is on
+/// and p.notes).
 SuccessorTable BuildTable(const Problem& p, Progress& progress);
 
 /// The largest --threads accepted: 4 per core, at least 64 (more only oversubscribe, and
