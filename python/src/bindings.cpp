@@ -18,6 +18,7 @@
 #include "analysis/solve_run.h"
 #include "analysis/verify_run.h"
 #include "common/error.h"
+#include "model/data_dirs.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/array_model.h"
@@ -98,6 +99,7 @@ Run Solve(const PyModel& model, const py::dict& options, const py::object& repor
     args.sets = model.sets;
     p = analysis::ResolveProblem(args);
   }
+  p.notes = !report.is_none();  // progress=False: no memory estimate line either
   return python::WithProgress(report, [&](Progress& progress) {
     return python::RunOfSolve(analysis::ComputeSolve(std::move(p), progress));
   });
@@ -152,6 +154,8 @@ PYBIND11_MODULE(_core, m) {
     }
     return out;
   });
+  m.def("_use_data_dir", [](const std::string& root) { SetDataDir(root); });
+  m.def("_data_dirs", [] { return std::make_pair(GridDataDir(), ModelsDataDir()); });
   m.def("grids", [] {
     py::list out;
     for (const GridSpecInfo& g : ListGridSpecs()) {
@@ -191,6 +195,7 @@ PYBIND11_MODULE(_core, m) {
 
   python::BindGrid(m);
   python::BindRun(m);
+  python::BindControl(m);
 
   m.def("_solve", &Solve, py::arg("model"), py::arg("options"), py::arg("report"));
   m.def("_load", [](const std::string& dir) { return python::LoadRun(dir); });
@@ -230,7 +235,9 @@ PYBIND11_MODULE(_core, m) {
                              values.at(k), Str(a.learned, " point ", k), &*in.points);
     in.points->info = {
         {"source", a.learned}, {"kind", "scattered points"}, {"points", points.shape(0)}};
+    py::gil_scoped_release release;
     const analysis::CheckReport rep = analysis::CompareLearned(a, r.problem().model->name(), t, in);
+    py::gil_scoped_acquire acquire;
     return CheckResult(rep);
   });
 

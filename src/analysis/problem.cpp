@@ -11,8 +11,10 @@
 #include <limits>
 
 #include "analysis/run_json.h"
+#include "analysis/run_record.h"
 #include "common/error.h"
 #include "common/memory.h"
+#include "model/data_dirs.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
@@ -158,10 +160,6 @@ void ApplyLayout(const std::string& path, const std::string& model, ParamSet* pa
   for (const std::string& a : safety::LayoutAssignments(l)) params->SetAssignment(a);
 }
 
-#ifndef FRDP_MODEL_DIR
-#define FRDP_MODEL_DIR "models"
-#endif
-
 // The model files shipped in models/safety/ answer to their names ("point-goal" is
 // models/safety/point_goal.toml) unless a built-in model has the name.
 std::string ShippedModelFile(const std::string& name) {
@@ -170,7 +168,7 @@ std::string ShippedModelFile(const std::string& name) {
     if (e.name == name) return name;
   std::string stem = name;
   std::replace(stem.begin(), stem.end(), '-', '_');
-  const std::string path = Str(FRDP_MODEL_DIR, "/safety/", stem, ".toml");
+  const std::string path = Str(ModelsDataDir(), "/safety/", stem, ".toml");
   return fs::is_regular_file(path) ? path : name;
 }
 
@@ -363,10 +361,15 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
   std::shared_ptr<const models::ModelFile> model_file;
   if (model.contains("file_text"))
     model_file = models::ParseModelFile(model.at("file_text").string(), model.at("file").string());
-  const ModelEntry entry = model_file ? model_file->entry() : FindModel(name);
-  ParamSet params = entry.defaults();
-  params.SetFromJson(model.at("params").json(), rj.string());
-  p.model = entry.make(params);
+  ParamSet params;
+  if (model.contains("arrays")) {  // a tabular model from arrays: stored in the run
+    p.model = ReadModelArrays(dir, model.json());
+  } else {
+    const ModelEntry entry = model_file ? model_file->entry() : FindModel(name);
+    params = entry.defaults();
+    params.SetFromJson(model.at("params").json(), rj.string());
+    p.model = entry.make(params);
+  }
   const JsonField grid = r.at("grid");
   if (const TabularModel* tab = p.tabular()) {
     p.grid = tab->grid();
@@ -447,13 +450,14 @@ RegionReport ProblemRegions(const Problem& p, const std::vector<double>& F, doub
 SuccessorTable BuildTable(const Problem& p, Progress& progress) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
   const TableLayout layout = PlanTableLayout(*p.continuous(), p.grid, p.successors);
-  if (progress.enabled())
+  if (progress.enabled() && p.notes)
     std::fprintf(stderr, "[frdp] %s on %s: %lld nodes x %d actions, %s table, memory estimate %s\n",
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
                  layout.invariant() ? "invariant" : "explicit",
-                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision)).c_str());
-  if (progress.enabled()) {
+                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision))
+                     .c_str());
+  if (progress.enabled() && p.notes) {
     const std::string note = InvarianceNote(*p.continuous(), p.grid);
     if (!note.empty()) std::fprintf(stderr, "[frdp] %s\n", note.c_str());
   }
