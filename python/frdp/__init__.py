@@ -26,7 +26,7 @@ from ._core import Axis, Grid, Run as _Run  # noqa: F401  (re-exported types)
 
 __version__ = _core.__version__
 __all__ = ["models", "grids", "Model", "TabularModel", "solve", "Run", "check", "verify",
-           "CheckFailed"]
+           "observations", "CheckFailed"]
 
 
 class CheckFailed(AssertionError):
@@ -204,12 +204,14 @@ def _call(fn, progress, *args):
 
 def solve(model, grid=None, out=None, progress=True, method=None, semantics=None, tol=None,
           max_sweeps=None, kernel=None, rtol=None, atol=None, max_memory=None, table=None,
-          interpolation=None, threads=None, **params):
+          interpolation=None, threads=None, layout=None, **params):
     """F* by risky-Bellman iteration (eq. 9), as ``frdp solve``; returns a Run.
 
     model: a name ("acc"), a model or config .toml path, or a Model / TabularModel.
     grid: a grid name or grid .toml (default: the model's). Model parameters by keyword
     (gamma=0.99, ...). out: also write the run directory there (as the CLI does).
+    layout: a Safety-Gymnasium layout .toml setting the hazard and goal parameters, as
+    ``--layout`` (keyword parameters win over it).
     """
     if isinstance(model, Model):
         if params:
@@ -224,7 +226,8 @@ def solve(model, grid=None, out=None, progress=True, method=None, semantics=None
     options = dict(grid=None if grid is None else os.fspath(grid), method=method,
                    semantics=semantics, tol=tol, max_sweeps=max_sweeps, kernel=kernel,
                    rtol=rtol, atol=atol, max_memory=max_memory, table=table,
-                   interpolation=interpolation, threads=threads)
+                   interpolation=interpolation, threads=threads,
+                   layout=None if layout is None else os.fspath(layout))
     run = Run(_call(_core._solve, progress, core_model, options))
     if out is not None:
         run.save(out)
@@ -368,6 +371,21 @@ def _evaluate(f, grid, batch):
                              f"{stop - start} states")
         out[start:stop] = v
     return out.reshape(grid.shape)
+
+
+def observations(run, layout=None, bins=16, max_dist=3.0, exp_gain=1.0, alias=True):
+    """Safety-Gymnasium's pseudo-lidar and goal compass at every node of a planar run (axes
+    x, y, theta), as ``frdp observations`` writes them: a dict of float64 arrays
+    ``hazards_lidar``, ``goal_lidar`` (and ``vases_lidar`` when the layout has vases) of
+    shape ``run.grid.shape + (bins,)`` and ``goal_compass`` of shape ``run.grid.shape +
+    (2,)``, in F's order, so that ``frdp.check(run, net(obs))`` compares a learned function
+    of observations. layout: a layout .toml (default: the run's hazard and goal
+    parameters). max_dist=0 selects the exponential lidar exp(-exp_gain d)."""
+    if not isinstance(run, Run):
+        raise TypeError(f"observations: run must be a frdp.Run, got {type(run).__name__}")
+    options = dict(bins=int(bins), max_dist=float(max_dist), exp_gain=float(exp_gain),
+                   alias=bool(alias), layout=None if layout is None else os.fspath(layout))
+    return _core._observations(run._core, options)
 
 
 def verify(run, samples=None, seed=None, simulate=None, witness=None, progress=True):

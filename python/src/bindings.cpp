@@ -12,9 +12,11 @@
 #include <pybind11/stl.h>
 
 #include "analysis/check_run.h"
+#include "analysis/problem.h"
 #include "analysis/contours.h"
 #include "analysis/figures.h"
 #include "analysis/run_record.h"
+#include "analysis/safety_run.h"
 #include "analysis/solve_run.h"
 #include "analysis/verify_run.h"
 #include "common/error.h"
@@ -39,8 +41,9 @@ struct PyModel {
   std::optional<models::ArrayModelData> arrays;
   std::unique_ptr<Model> Make() const {
     if (arrays) return models::MakeArrayModel(*arrays);
-    if (source.ends_with(".toml")) {
-      const auto file = models::ReadModelFile(source);
+    const std::string file_or_name = analysis::ShippedModelFile(source);
+    if (file_or_name.ends_with(".toml")) {
+      const auto file = models::ReadModelFile(file_or_name);
       ParamSet p = file->entry().defaults();
       for (const auto& s : sets) p.SetAssignment(s);
       return file->entry().make(p);
@@ -78,7 +81,7 @@ analysis::ProblemArgs Args(const py::dict& o) {
   };
   str("grid", a.grid), str("method", a.method), str("semantics", a.semantics);
   str("kernel", a.kernel), str("max_memory", a.max_memory), str("table", a.table);
-  str("interpolation", a.interpolation);
+  str("interpolation", a.interpolation), str("layout", a.layout);
   if (o.contains("tol") && !o["tol"].is_none()) a.tol = o["tol"].cast<double>();
   if (o.contains("max_sweeps") && !o["max_sweeps"].is_none())
     a.max_sweeps = o["max_sweeps"].cast<std::int64_t>();
@@ -232,6 +235,31 @@ PYBIND11_MODULE(_core, m) {
         {"source", a.learned}, {"kind", "scattered points"}, {"points", points.shape(0)}};
     const analysis::CheckReport rep = analysis::CompareLearned(a, r.problem().model->name(), t, in);
     return CheckResult(rep);
+  });
+
+  // Safety-Gymnasium's pseudo-lidar and compass at every node (frdp observations).
+  m.def("_observations", [](const Run& r, const py::dict& o) {
+    safety::LidarConfig cfg;
+    if (o.contains("bins")) cfg.num_bins = o["bins"].cast<int>();
+    if (o.contains("max_dist")) cfg.max_dist = o["max_dist"].cast<double>();
+    if (o.contains("exp_gain")) cfg.exp_gain = o["exp_gain"].cast<double>();
+    if (o.contains("alias")) cfg.alias = o["alias"].cast<bool>();
+    std::optional<std::string> layout;
+    if (o.contains("layout") && !o["layout"].is_none()) layout = o["layout"].cast<std::string>();
+    const analysis::NodeObservations obs = analysis::ComputeObservations(
+        r.grid(), r.result.at("model").at("params"), layout, cfg, r.dir.value_or("the run"));
+    const auto array = [&](const std::vector<double>& v, py::ssize_t last) {
+      std::vector<py::ssize_t> shape(obs.shape.begin(), obs.shape.end());
+      shape.push_back(last);
+      return py::array_t<double>(shape, v.data());  // a copy the array owns
+    };
+    py::dict d;
+    d["hazards_lidar"] = array(obs.hazards, cfg.num_bins);
+    d["goal_lidar"] = array(obs.goal, cfg.num_bins);
+    if (!obs.vases.empty()) d["vases_lidar"] = array(obs.vases, cfg.num_bins);
+    d["goal_compass"] = array(obs.compass, 2);
+    d["body_x_offset"] = obs.body_x_offset;
+    return d;
   });
 
   m.def("_verify", [](const std::string& dir, const py::dict& o, const py::object& report) {

@@ -162,18 +162,6 @@ void ApplyLayout(const std::string& path, const std::string& model, ParamSet* pa
 #define FRDP_MODEL_DIR "models"
 #endif
 
-// The model files shipped in models/safety/ answer to their names ("point-goal" is
-// models/safety/point_goal.toml) unless a built-in model has the name.
-std::string ShippedModelFile(const std::string& name) {
-  if (name.ends_with(".toml")) return name;
-  for (const ModelEntry& e : Models())
-    if (e.name == name) return name;
-  std::string stem = name;
-  std::replace(stem.begin(), stem.end(), '-', '_');
-  const std::string path = Str(FRDP_MODEL_DIR, "/safety/", stem, ".toml");
-  return fs::is_regular_file(path) ? path : name;
-}
-
 // Interpolation, solver, integrator, memory and thread options of a problem whose model and
 // grid are set: defaults, then the config's tables, then the command line's flags; the
 // memory estimate before any per-node work.
@@ -245,6 +233,18 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
 }
 
 }  // namespace
+
+// The model files shipped in models/safety/ answer to their names ("point-goal" is
+// models/safety/point_goal.toml) unless a built-in model has the name.
+std::string ShippedModelFile(const std::string& name) {
+  if (name.ends_with(".toml")) return name;
+  for (const ModelEntry& e : Models())
+    if (e.name == name) return name;
+  std::string stem = name;
+  std::replace(stem.begin(), stem.end(), '-', '_');
+  const std::string path = Str(FRDP_MODEL_DIR, "/safety/", stem, ".toml");
+  return fs::is_regular_file(path) ? path : name;
+}
 
 Problem ProblemForModel(std::unique_ptr<Model> model, const ProblemArgs& args) {
   Problem p;

@@ -86,6 +86,11 @@ struct Problem {
 /// Resolves and validates everything; throws UserError on bad input. Nothing is written.
 Problem ResolveProblem(const ProblemArgs& args);
 
+/// The model file shipped in models/safety/ that answers to `name` ("point-goal" is
+/// models/safety/point_goal.toml), or `name` itself when it is a .toml path, a built-in
+/// model or no shipped file.
+std::string ShippedModelFile(const std::string& name);
+
 /// The problem of a model made elsewhere (a TabularModel from arrays, a model with its
 /// parameters already set): its own grid if tabular, else `args.grid` or the model's default;
 /// the options of `args` as in ResolveProblem (`args.sets` must be empty).

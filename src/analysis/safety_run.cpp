@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -62,48 +63,63 @@ void WriteNpyAtomic(const std::string& path, const std::vector<std::int64_t>& sh
 
 }  // namespace
 
-ObservationsReport RunObservations(const ObservationsOptions& o) {
-  FRDP_THROW_UNLESS(o.lidar.num_bins >= 1, "observations: --bins must be >= 1");
-  FRDP_THROW_UNLESS(o.lidar.max_dist > 0 || o.lidar.exp_gain > 0,
+NodeObservations ComputeObservations(const Grid& g, const nlohmann::json& params,
+                                     const std::optional<std::string>& layout,
+                                     const safety::LidarConfig& lidar, const std::string& run) {
+  FRDP_THROW_UNLESS(lidar.num_bins >= 1 && lidar.num_bins <= 1024,
+                    Str("observations: --bins must be in [1, 1024], got ", lidar.num_bins));
+  FRDP_THROW_UNLESS(std::isfinite(lidar.max_dist) && lidar.max_dist >= 0,
+                    Str("observations: --max-dist must be finite and >= 0, got ", lidar.max_dist));
+  FRDP_THROW_UNLESS(lidar.max_dist > 0 || lidar.exp_gain > 0,
                     "observations: --exp-gain must be > 0 for the exponential lidar");
-  nlohmann::json result;
-  const Problem p = LoadRunProblem(o.run, &result);
-  const Grid& g = p.grid;
-  const int ix = AxisIndex(g, "x", o.run), iy = AxisIndex(g, "y", o.run);
-  const int it = AxisIndex(g, "theta", o.run);
-  const nlohmann::json& params = result.at("model").at("params");
+  const int ix = AxisIndex(g, "x", run), iy = AxisIndex(g, "y", run);
+  const int it = AxisIndex(g, "theta", run);
   const auto param = [&](const std::string& n) -> std::optional<double> {
     if (!params.contains(n) || !params[n].is_number()) return std::nullopt;
     return params[n].get<double>();
   };
-  const safety::Layout layout =
-      o.layout ? safety::ReadLayout(*o.layout) : safety::LayoutFromParams(param);
-  FRDP_THROW_UNLESS(!layout.hazards.empty(),
-                    Str(o.run,
+  NodeObservations r;
+  r.layout = layout ? safety::ReadLayout(*layout) : safety::LayoutFromParams(param);
+  FRDP_THROW_UNLESS(!r.layout.hazards.empty(),
+                    Str(run,
                         ": the run's model has no hazard_1_x, hazard_1_y parameters; "
                         "name a layout file with --layout"));
-  const double offset = param("body_x_offset").value_or(0.0);
+  r.body_x_offset = param("body_x_offset").value_or(0.0);
+  for (int d = 0; d < g.dim(); ++d) r.shape.push_back(g.axis(d).n);
+  const std::int64_t nodes = g.size();
+  const int b = lidar.num_bins;
+  const bool vases = !r.layout.vases.empty();
+  r.hazards.resize(nodes * b), r.goal.resize(nodes * b), r.vases.resize(vases ? nodes * b : 0);
+  r.compass.resize(nodes * 2);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < nodes; ++i) {
+    std::vector<double> x(g.dim());
+    g.Point(i, x.data());
+    const std::vector<double> obs =
+        ObservationAt(r.layout, lidar, x[ix], x[iy], x[it] + r.body_x_offset);
+    std::copy(obs.begin(), obs.begin() + b, r.hazards.begin() + i * b);
+    std::copy(obs.begin() + b, obs.begin() + 2 * b, r.goal.begin() + i * b);
+    if (vases) std::copy(obs.begin() + 2 * b, obs.begin() + 3 * b, r.vases.begin() + i * b);
+    std::copy(obs.end() - 2, obs.end(), r.compass.begin() + i * 2);
+  }
+  return r;
+}
 
+ObservationsReport RunObservations(const ObservationsOptions& o) {
+  nlohmann::json result;
+  const Problem p = LoadRunProblem(o.run, &result);
+  const Grid& g = p.grid;
+  const NodeObservations obs =
+      ComputeObservations(g, result.at("model").at("params"), o.layout, o.lidar, o.run);
+  const int ix = AxisIndex(g, "x", o.run), iy = AxisIndex(g, "y", o.run);
+  const int it = AxisIndex(g, "theta", o.run);
   ObservationsReport r;
   r.dir = o.out ? *o.out : (fs::path(o.run) / "observations").string();
   fs::create_directories(r.dir);
   r.nodes = g.size();
   const int b = o.lidar.num_bins;
-  const bool vases = !layout.vases.empty();
-  std::vector<double> hz(r.nodes * b), gl(r.nodes * b), vs(vases ? r.nodes * b : 0);
-  std::vector<double> cp(r.nodes * 2);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < r.nodes; ++i) {
-    std::vector<double> x(g.dim());
-    g.Point(i, x.data());
-    const std::vector<double> obs = ObservationAt(layout, o.lidar, x[ix], x[iy], x[it] + offset);
-    std::copy(obs.begin(), obs.begin() + b, hz.begin() + i * b);
-    std::copy(obs.begin() + b, obs.begin() + 2 * b, gl.begin() + i * b);
-    if (vases) std::copy(obs.begin() + 2 * b, obs.begin() + 3 * b, vs.begin() + i * b);
-    std::copy(obs.end() - 2, obs.end(), cp.begin() + i * 2);
-  }
-  std::vector<std::int64_t> shape;
-  for (int d = 0; d < g.dim(); ++d) shape.push_back(g.axis(d).n);
+  const double offset = obs.body_x_offset;
+  const std::vector<std::int64_t>& shape = obs.shape;
   const auto with = [&](std::int64_t last) {
     auto s = shape;
     s.push_back(last);
@@ -113,10 +129,10 @@ ObservationsReport RunObservations(const ObservationsOptions& o) {
     WriteNpyAtomic(r.dir + "/" + name, with(last), v);
     r.files.push_back(r.dir + "/" + name);
   };
-  write("hazards_lidar.npy", b, hz);
-  write("goal_lidar.npy", b, gl);
-  if (vases) write("vases_lidar.npy", b, vs);
-  write("goal_compass.npy", 2, cp);
+  write("hazards_lidar.npy", b, obs.hazards);
+  write("goal_lidar.npy", b, obs.goal);
+  if (!obs.vases.empty()) write("vases_lidar.npy", b, obs.vases);
+  write("goal_compass.npy", 2, obs.compass);
   nlohmann::json meta = {
       {"run", o.run},
       {"layout", o.layout ? *o.layout : std::string("(the run's parameters)")},

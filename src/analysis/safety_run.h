@@ -5,10 +5,12 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "grid/grid.h"
 #include "safety/layout.h"
 #include "safety/lidar.h"
 
@@ -40,6 +42,23 @@ struct ObservationsReport {
   std::vector<std::string> files;
   std::int64_t nodes = 0;
 };
+
+/// The observation of every node of a grid (C order, the order of F.npy): lidar arrays of
+/// nodes x bins values (vases empty when the layout has none), the compass nodes x 2.
+struct NodeObservations {
+  safety::Layout layout;
+  double body_x_offset = 0;
+  std::vector<std::int64_t> shape;  // the grid's node counts
+  std::vector<double> hazards, goal, vases, compass;
+};
+
+/// The observations of `grid`'s nodes under the layout file `layout` or, without one, the
+/// layout in the model's parameters `params` (result.json's model.params). `run` names the
+/// run in errors. Throws UserError when the grid has no x, y, theta axes or no layout is
+/// found, and on bad lidar options.
+NodeObservations ComputeObservations(const Grid& grid, const nlohmann::json& params,
+                                     const std::optional<std::string>& layout,
+                                     const safety::LidarConfig& lidar, const std::string& run);
 
 /// Writes hazards_lidar.npy, goal_lidar.npy, vases_lidar.npy (when the layout has vases),
 /// goal_compass.npy (grid shape + [bins] or [2], float64, C order) and observations.json,
