@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +83,49 @@ TEST_F(Cli, KernelOptionChoosesTheSweepAndBothAgree) {
   }
   ASSERT_EQ(F[0].size(), F[1].size());
   for (size_t i = 0; i < F[0].size(); ++i) ASSERT_NEAR(F[0][i], F[1][i], bound[0] + bound[1]) << i;
+}
+
+// --precision float32 (and [solver] precision in a config, the same run): F within the sum
+// of both certified bounds of the float64 run's, since each is within its bound of F*; a tol
+// float32 cannot reach ends with exit 3 (precision_limit) and a bound that still holds; a
+// kernel without float32 sweeps is refused, nothing written.
+TEST_F(Cli, Float32PrecisionIsCertifiedAgainstTheFloat64RunAndItsLimitsAreHonest) {
+  auto solve = [&](const std::string& name, const std::string& args, int code) {
+    const CliResult r = Frdp("solve " + args + " -q --no-figures --out " + Out(name));
+    EXPECT_EQ(r.code, code) << r.output;
+    std::ifstream in(Out(name + "/result.json"));
+    return std::make_pair(frdp::ReadNpy(Out(name + "/F.npy")).data,
+                          nlohmann::json::parse(in)["solver"]);
+  };
+  const auto [F64, s64] = solve("f64", "acc --grid acc-coarse", 0);
+  const auto [F32, s32] = solve("f32", "acc --grid acc-coarse --precision float32 --tol 1e-6", 0);
+  EXPECT_EQ(s64.value("precision", "float64"), "float64");  // the default writes no key
+  EXPECT_EQ(s32["precision"], "float32");
+  EXPECT_EQ(s32["termination"], "converged");
+  const double b = s64["bound"].get<double>() + s32["bound"].get<double>();
+  ASSERT_EQ(F32.size(), F64.size());
+  double max_diff = 0;
+  for (size_t i = 0; i < F64.size(); ++i) max_diff = std::max(max_diff, std::abs(F32[i] - F64[i]));
+  EXPECT_LE(max_diff, b);
+  EXPECT_GT(max_diff, 0.0);  // the float32 path really ran
+
+  std::ofstream(Out("f32.toml")) << "model = \"acc\"\ngrid = \"acc-coarse\"\n"
+                                    "[solver]\nprecision = \"float32\"\ntol = 1e-6\n";
+  const auto [Fc, sc] = solve("conf", Out("f32.toml"), 0);
+  EXPECT_EQ(Fc, F32);
+
+  const auto [Fl, sl] = solve("limit", "acc --grid acc-coarse --precision float32 --tol 1e-12", 3);
+  EXPECT_EQ(sl["termination"], "precision_limit");
+  const double bl = sl["bound"].get<double>() + s64["bound"].get<double>();
+  EXPECT_GT(sl["bound"].get<double>(), 1e-12 * 0.99 / 0.01);  // not the bound of the tol asked
+  for (size_t i = 0; i < F64.size(); ++i) ASSERT_LE(std::abs(Fl[i] - F64[i]), bl) << i;
+
+  const CliResult r = Frdp("solve acc --grid acc-coarse --precision float32 --kernel scalar -q "
+                           "--out " + Out("scalar"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("precision float32 needs the column kernel"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(Out("scalar")));
 }
 
 // `frdp models` lists every model's actions in the order policy.npy indexes them.
