@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
+#include "solve/q_value.h"
 #include "solve/solver.h"
 
 namespace frdp::solver_cases {
@@ -191,6 +193,35 @@ inline std::vector<StorageCase> StorageCases() {
        },
        true},
   };
+}
+
+/// Greedy policies `a` and `b` of two solutions agree at every free node whose best action
+/// under the reference F beats the second best by more than `margin` (elsewhere near-ties
+/// may go either way). Adds a failure at the first node where they differ, naming it, and
+/// returns how many nodes had a clear best action up to there.
+inline std::int64_t ExpectPoliciesAgreeWhereClear(const SuccessorTable& t,
+                                                  const std::vector<double>& F, Semantics sem,
+                                                  double margin,
+                                                  const std::vector<std::int32_t>& a,
+                                                  const std::vector<std::int32_t>& b,
+                                                  const std::string& what) {
+  std::int64_t clear = 0;
+  for (std::int64_t i : t.free_nodes()) {
+    double best = -2, second = -2;
+    for (int k = 0; k < t.num_actions(); ++k) {
+      const double q = QValue(t, F.data(), i, k, sem);
+      second = q > best ? best : std::max(second, q);
+      best = std::max(best, q);
+    }
+    if (best - second <= margin) continue;
+    ++clear;
+    if (a[i] != b[i]) {
+      ADD_FAILURE() << what << " node " << i << ": policies " << a[i] << " and " << b[i]
+                    << " differ where the best action is clear by " << best - second;
+      return clear;
+    }
+  }
+  return clear;
 }
 
 }  // namespace frdp::solver_cases

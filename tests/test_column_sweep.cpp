@@ -153,23 +153,8 @@ TEST(ColumnSweep, SolveReachesTheScalarFixedPointAndPolicy) {
         std::vector<double> D;
         const double r = ApplyRiskyBellman(t, gamma, c.F, D, sem);
         EXPECT_LE(r, gamma * c.summary.residual + 1e-13) << what;
-        std::int64_t clear = 0;
-        for (std::int64_t i : t.free_nodes()) {
-          double best = -2, second = -2;
-          for (int a = 0; a < t.num_actions(); ++a) {
-            const double q = QValue(t, ref.F.data(), i, a, sem);
-            if (q > best) {
-              second = best;
-              best = q;
-            } else if (q > second) {
-              second = q;
-            }
-          }
-          if (best - second > 2 * tol + 1e-12) {
-            ++clear;
-            ASSERT_EQ(c.policy[i], ref.policy[i]) << what << " node " << i;
-          }
-        }
+        const std::int64_t clear = ExpectPoliciesAgreeWhereClear(
+            t, ref.F, sem, 2 * tol + 1e-12, c.policy, ref.policy, what);
         // (Under sure semantics many actions tie exactly; only expected semantics has a
         // clear best action on most nodes.)
         if (sem == Semantics::kExpected) {

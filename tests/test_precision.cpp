@@ -128,19 +128,8 @@ TEST(Float32Sweep, CertifiesTheSameFWithinTheBound) {
       }
       EXPECT_EQ(differ, 0) << what;
       // Greedy policies agree wherever the best action is clear of the second by 2 bounds.
-      std::int64_t clear = 0;
-      for (std::int64_t i : t.free_nodes()) {
-        double best = -2, second = -2;
-        for (int a = 0; a < t.num_actions(); ++a) {
-          const double q = QValue(t, f64.F.data(), i, a, sem);
-          second = q > best ? best : std::max(second, q);
-          best = std::max(best, q);
-        }
-        if (best - second > 2 * both + 1e-12) {
-          ++clear;
-          ASSERT_EQ(f32.policy[i], f64.policy[i]) << what << " node " << i;
-        }
-      }
+      const std::int64_t clear = ExpectPoliciesAgreeWhereClear(
+          t, f64.F, sem, 2 * both + 1e-12, f32.policy, f64.policy, what);
       if (sem == Semantics::kExpected) {
         EXPECT_GT(clear, static_cast<std::int64_t>(t.free_nodes().size()) / 10) << what;
       }
