@@ -124,5 +124,33 @@ TEST_F(SimulateCommand, BadStartsAndTabularRunsAreRefusedWithExitTwo) {
   EXPECT_NE(r.output.find("tabular"), std::string::npos) << r.output;
 }
 
+TEST_F(SimulateCommand, TheOutputIsReplacedWholeAndNothingElseIsOverwritten) {
+  const std::string run = dir_ + "/run", out = dir_ + "/sim-contract";
+  const auto before = ReadNpy(run + "/F.npy");
+  // Into the run directory itself: refused before integrating, the run's F.npy untouched.
+  auto r = Frdp("simulate " + run + " --from 2,0 -o " + run);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is not a frdp output directory (no simulate.json in it)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(ReadNpy(run + "/F.npy").data, before.data);
+  EXPECT_FALSE(fs::exists(run + "/states.npy"));
+  // Into a directory of the user's: refused, its file kept, nothing added.
+  fs::create_directories(dir_ + "/mine");
+  std::ofstream(dir_ + "/mine/notes.txt") << "keep";
+  r = Frdp("simulate " + run + " --from 2,0 -o " + dir_ + "/mine");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ + "/mine"), fs::directory_iterator()), 1);
+  // A simulation's own output is replaced whole: three starts, then one.
+  ASSERT_EQ(Frdp("simulate " + run + " --from 2,0 --from 1,0 --from 3,0 -o " + out).code, 0);
+  ASSERT_EQ(ReadNpy(out + "/length.npy").shape, (std::vector<std::int64_t>{3}));
+  r = Frdp("simulate " + run + " --from 2,0 --no-figure -o " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(ReadNpy(out + "/length.npy").shape, (std::vector<std::int64_t>{1}));
+  EXPECT_FALSE(fs::exists(out + "/trajectories.svg"));  // the old figure went with the old run
+  for (const auto& e : fs::directory_iterator(dir_))  // no temporaries left beside it
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
 }  // namespace
 }  // namespace frdp

@@ -143,6 +143,12 @@ def test_bad_states_raise_with_frdps_message(acc_cli, acc_py):
         with pytest.raises(ValueError) as e:
             acc_py.simulate(x0, progress=False)
         assert str(e.value).replace("x0", "--from") in p.stderr
+    # out= the run directory itself: refused, the run's F.npy left as it was.
+    before = (acc_cli / "F.npy").read_bytes()
+    with pytest.raises(ValueError, match=r"is not a frdp output directory \(no simulate.json"):
+        acc_py.simulate([2.0, 0.0], out=acc_cli, figure=False, progress=False)
+    assert (acc_cli / "F.npy").read_bytes() == before
+    assert not (acc_cli / "states.npy").exists()
     with pytest.raises(ValueError, match="x0 has 3 values, the model 2 states"):
         acc_py.simulate([1.0, 2.0, 3.0], progress=False)
     with pytest.raises(ValueError, match="--steps must be >= 1"):

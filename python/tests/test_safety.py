@@ -102,6 +102,13 @@ def test_observations_match_the_numpy_derivation_and_the_cli(layout_run):
     cli("observations", d / "run", "--layout", d / "L.toml", "-o", d / "obs")
     for name in ("hazards_lidar", "goal_lidar", "vases_lidar", "goal_compass"):
         assert np.load(d / "obs" / f"{name}.npy").tobytes() == obs[name].tobytes()
+    # Again into the same directory: replaced whole (no vases without the layout's).
+    cli("observations", d / "run", "-o", d / "obs")
+    assert not (d / "obs" / "vases_lidar.npy").exists()
+    # Into the run directory itself: refused, nothing written there.
+    p = cli("observations", d / "run", "-o", d / "run", check=False)
+    assert p.returncode == 2 and "no observations.json in it" in p.stderr
+    assert not (d / "run" / "goal_lidar.npy").exists()
     # Without a layout: the run's own parameters (hazards and goal, no vases).
     own = frdp.observations(run)
     assert "vases_lidar" not in own

@@ -418,7 +418,6 @@ void DescribeBaselines(const Problem& p, const FrpiReport& r, nlohmann::json& j)
 
 std::string WriteFrpiRun(const Problem& p, const FrpiReport& r) {
   const SuccessorTable& t = r.table;
-  const std::int64_t n = t.num_nodes();
   const auto shape = NodeShape(p.grid);
   auto sets = [&](const std::vector<double>& F, double bound) {
     return ProblemRegions(p, F, bound);

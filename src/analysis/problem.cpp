@@ -382,7 +382,7 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
       const JsonField a = ja.at(i);
       axes.push_back({a.at("name").string(), a.at("unit").string(), a.at("lo").number(),
                       a.at("hi").number(), static_cast<int>(a.at("n").integer(-kIntMax, kIntMax)),
-                      a.at("periodic").boolean()});
+                      a.at("periodic").boolean(), {}});
       if (a.contains("nodes")) {
         const JsonField nodes = a.at("nodes");
         for (size_t k = 0; k < nodes.size(); ++k) axes.back().nodes.push_back(nodes.at(k).number());

@@ -1,7 +1,5 @@
 #include "analysis/safety_run.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -53,13 +51,9 @@ int AxisIndex(const Grid& g, const std::string& name, const std::string& run) {
                       "this grid has no axis '", name, "'"));
 }
 
-// A file written under a temporary name and renamed: readers never see half an array.
-void WriteNpyAtomic(const std::string& path, const std::vector<std::int64_t>& shape,
-                    const std::vector<double>& data) {
-  const std::string tmp = Str(path, ".tmp-", ::getpid());
-  WriteNpy(tmp, shape, data.data());
-  fs::rename(tmp, path);
-}
+// The file that marks a directory as frdp observations' output: a later run may replace
+// such a directory, any other existing path is refused (io/run_dir.h).
+constexpr const char* kMarker = "observations.json";
 
 }  // namespace
 
@@ -109,13 +103,14 @@ ObservationsReport RunObservations(const ObservationsOptions& o) {
   nlohmann::json result;
   const Problem p = LoadRunProblem(o.run, &result);
   const Grid& g = p.grid;
+  ObservationsReport r;
+  r.dir = o.out ? *o.out : (fs::path(o.run) / "observations").string();
+  RunDir::ValidateTarget(r.dir, kMarker);  // refuse before computing
   const NodeObservations obs =
       ComputeObservations(g, result.at("model").at("params"), o.layout, o.lidar, o.run);
   const int ix = AxisIndex(g, "x", o.run), iy = AxisIndex(g, "y", o.run);
   const int it = AxisIndex(g, "theta", o.run);
-  ObservationsReport r;
-  r.dir = o.out ? *o.out : (fs::path(o.run) / "observations").string();
-  fs::create_directories(r.dir);
+  RunDir dir(r.dir, kMarker);  // written whole or not at all
   r.nodes = g.size();
   const int b = o.lidar.num_bins;
   const double offset = obs.body_x_offset;
@@ -126,7 +121,7 @@ ObservationsReport RunObservations(const ObservationsOptions& o) {
     return s;
   };
   const auto write = [&](const std::string& name, std::int64_t last, const std::vector<double>& v) {
-    WriteNpyAtomic(r.dir + "/" + name, with(last), v);
+    WriteNpy(dir.Path(name), with(last), v.data());
     r.files.push_back(r.dir + "/" + name);
   };
   write("hazards_lidar.npy", b, obs.hazards);
@@ -146,8 +141,9 @@ ObservationsReport RunObservations(const ObservationsOptions& o) {
       {"axes", {g.axis(ix).name, g.axis(iy).name, g.axis(it).name}},
       {"shape", shape},
       {"files", r.files}};
-  WriteFileAtomic(r.dir + "/observations.json", meta.dump(2) + "\n");
-  r.files.push_back(r.dir + "/observations.json");
+  WriteFileAtomic(dir.Path(kMarker), meta.dump(2) + "\n");
+  r.files.push_back(r.dir + "/" + kMarker);
+  dir.Commit();
   return r;
 }
 

@@ -236,16 +236,17 @@ void WriteSimulation(const SimulateInput& in, const SimulateReport& r, const Sim
       csv += Str(",", t.values[k], "\n");
     }
   }
-  fs::create_directories(dir);
-  WriteNpy(dir + "/states.npy", {a.n, a.steps + 1, a.dim}, a.states.data());
-  WriteNpy(dir + "/actions.npy", {a.n, a.steps}, a.actions.data());
-  WriteNpy(dir + "/F.npy", {a.n, a.steps + 1}, a.values.data());
-  WriteNpy(dir + "/outcome.npy", {a.n}, a.outcome.data());
-  WriteNpy(dir + "/length.npy", {a.n}, a.length.data());
-  WriteFileAtomic(dir + "/trajectories.csv", csv);
-  WriteFileAtomic(dir + "/simulate.json", r.json.dump(2) + "\n");
+  RunDir out(dir, kSimulateMarker);
+  WriteNpy(out.Path("states.npy"), {a.n, a.steps + 1, a.dim}, a.states.data());
+  WriteNpy(out.Path("actions.npy"), {a.n, a.steps}, a.actions.data());
+  WriteNpy(out.Path("F.npy"), {a.n, a.steps + 1}, a.values.data());
+  WriteNpy(out.Path("outcome.npy"), {a.n}, a.outcome.data());
+  WriteNpy(out.Path("length.npy"), {a.n}, a.length.data());
+  WriteFileAtomic(out.Path("trajectories.csv"), csv);
   if (o.figure && dim >= 2)
-    WriteFileAtomic(dir + "/trajectories.svg", Figure(in.problem, in.F, in.bound, r));
+    WriteFileAtomic(out.Path("trajectories.svg"), Figure(in.problem, in.F, in.bound, r));
+  WriteFileAtomic(out.Path(kSimulateMarker), r.json.dump(2) + "\n");
+  out.Commit();
 }
 
 SimulateReport RunSimulate(const SimulateRunOptions& o) {
@@ -256,8 +257,10 @@ SimulateReport RunSimulate(const SimulateRunOptions& o) {
   const std::vector<double> F = ReadNodeArray(o.run, "F.npy", p.grid).data;
   const std::vector<std::int32_t> policy = ReadPolicyArray(o.run, "policy.npy", p.grid);
   const SimulateInput in{p, F.data(), policy.data(), RunBound(result), o.run};
+  const std::string dir = o.out.empty() ? (fs::path(o.run) / "simulate").string() : o.out;
+  RunDir::ValidateTarget(dir, kSimulateMarker);  // refuse before the integrations
   SimulateReport r = Simulate(in, o);
-  r.dir = o.out.empty() ? (fs::path(o.run) / "simulate").string() : o.out;
+  r.dir = dir;
   WriteSimulation(in, r, o, r.dir);
   return r;
 }

@@ -95,8 +95,14 @@ struct SimulateArrays {
 };
 SimulateArrays TrajectoryArrays(const SimulateReport& r, int dim, int steps);
 
-/// Writes the files of a simulation into `dir` (created): the arrays, trajectories.csv,
-/// simulate.json and, if options.figure and the grid has two axes or more, the figure.
+/// The file that marks a directory as `frdp simulate`'s output (replaced by the next
+/// simulation into it; any other existing path is refused).
+inline constexpr const char* kSimulateMarker = "simulate.json";
+
+/// Writes the files of a simulation into `dir` atomically (a temporary sibling renamed when
+/// complete; io/run_dir.h): the arrays, trajectories.csv, simulate.json and, if
+/// options.figure and the grid has two axes or more, the figure. Throws UserError if `dir`
+/// exists and is not a simulation's output (e.g. the run directory itself).
 void WriteSimulation(const SimulateInput& in, const SimulateReport& r,
                      const SimulateRunOptions& options, const std::string& dir);
 

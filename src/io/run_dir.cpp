@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -17,15 +18,16 @@ namespace fs = std::filesystem;
 namespace frdp {
 
 namespace {
-fs::path Target(const std::string& final_path) {
+fs::path Target(const std::string& final_path, const std::string& marker) {
   FRDP_THROW_UNLESS(!final_path.empty(), "output directory name is empty");
   fs::path p = fs::absolute(fs::path(final_path)).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
   std::error_code ec;
   if (fs::exists(p, ec)) {
-    FRDP_THROW_UNLESS(fs::is_directory(p) && fs::exists(p / "result.json"),
-                      Str("output '", final_path,
-                          "' exists and is not a frdp run directory; refusing to overwrite it"));
+    FRDP_THROW_UNLESS(fs::is_directory(p) && fs::exists(p / marker),
+                      Str("output '", final_path, "' exists and is not a frdp ",
+                          marker == "result.json" ? "run" : "output", " directory (no ", marker,
+                          " in it); refusing to overwrite it"));
   }
   return p;
 }
@@ -43,7 +45,7 @@ bool ProcessAlive(pid_t pid) { return pid == getpid() || kill(pid, 0) == 0 || er
 
 // What a killed run at `p` left: its temporary directories are removed, and an old run
 // moved aside by a replace that was killed before the new run took its place is put back.
-void RecoverLeftovers(const fs::path& p) {
+void RecoverLeftovers(const fs::path& p, const std::string& marker) {
   std::error_code ec;
   const std::string prefix = Str(".", p.filename().string(), ".tmp-");
   std::vector<fs::path> dead_tmp, dead_old;
@@ -54,7 +56,7 @@ void RecoverLeftovers(const fs::path& p) {
     (old ? dead_old : dead_tmp).push_back(e.path());
   }
   for (const fs::path& o : dead_old) {
-    if (!fs::exists(p, ec) && fs::exists(o / "result.json", ec)) fs::rename(o, p, ec);
+    if (!fs::exists(p, ec) && fs::exists(o / marker, ec)) fs::rename(o, p, ec);
     if (fs::exists(o, ec)) fs::remove_all(o, ec);
   }
   for (const fs::path& t : dead_tmp) fs::remove_all(t, ec);
@@ -88,16 +90,19 @@ bool IsInsideDirectory(const std::string& path, const std::string& dir) {
   return true;
 }
 
-void RunDir::ValidateTarget(const std::string& final_path) { Target(final_path); }
+void RunDir::ValidateTarget(const std::string& final_path, const std::string& marker) {
+  Target(final_path, marker);
+}
 
-RunDir::RunDir(const std::string& final_path) : final_(final_path) {
-  const fs::path p = Target(final_path);
+RunDir::RunDir(const std::string& final_path, std::string marker)
+    : final_(final_path), marker_(std::move(marker)) {
+  const fs::path p = Target(final_path, marker_);
   std::error_code ec;
   fs::path parent = p.parent_path();
   fs::create_directories(parent, ec);
   FRDP_THROW_UNLESS(!ec, Str("cannot create directory '", parent.string(), "': ", ec.message()));
   final_ = p.string();
-  RecoverLeftovers(p);
+  RecoverLeftovers(p, marker_);
   tmp_ = (parent / Str(".", p.filename().string(), ".tmp-", getpid())).string();
   fs::remove_all(tmp_, ec);
   fs::create_directory(tmp_, ec);

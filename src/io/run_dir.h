@@ -1,6 +1,7 @@
 // Atomic run directories: every file of a run is written into a temporary sibling
 // directory, which is renamed to the requested name only when the run is complete. A run
-// that fails leaves nothing behind; an existing run directory (one with a result.json) is
+// that fails leaves nothing behind; an existing directory of the same kind (one holding the
+// marker file: result.json for a run, simulate.json for `frdp simulate`'s output) is
 // replaced, any other existing path is refused.
 //
 //   RunDir dir("runs/acc");            // validates, creates runs/.acc.tmp-<pid>
@@ -14,10 +15,11 @@ namespace frdp {
 
 class RunDir {
  public:
-  explicit RunDir(const std::string& final_path);
-  /// Throws UserError if `final_path` could not be written as a run directory (it exists
-  /// and is not a run). Lets a command refuse before it computes.
-  static void ValidateTarget(const std::string& final_path);
+  explicit RunDir(const std::string& final_path, std::string marker = "result.json");
+  /// Throws UserError if `final_path` could not be written as a directory of this kind (it
+  /// exists and does not hold `marker`). Lets a command refuse before it computes.
+  static void ValidateTarget(const std::string& final_path,
+                             const std::string& marker = "result.json");
   ~RunDir();  // removes the temporary directory unless committed
   RunDir(const RunDir&) = delete;
   RunDir& operator=(const RunDir&) = delete;
@@ -28,7 +30,7 @@ class RunDir {
   void Commit();
 
  private:
-  std::string final_, tmp_;
+  std::string final_, tmp_, marker_;
   bool committed_ = false;
 };
 
