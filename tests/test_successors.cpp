@@ -266,6 +266,46 @@ TEST(Successors, OutOfBoxSuccessorsAreViolationsCountedPerFace) {
   EXPECT_LE(t.stats().out_of_box, t.stats().pairs_to_violation);
 }
 
+TEST(Successors, ExitsCountedAsGoalThroughOneFaceMakeItsOneStepExitsWorthGamma) {
+  // The box diagnostic (SuccessorOptions::exit_goal_faces, bench/box_exits.cpp). On
+  // acc-coarse (Δv spacing 0.1, box Δv ≥ -5) full acceleration u = +1 lowers Δv by 0.1 per
+  // step, so every free node on the row Δv = -5 leaves through dv/lo in one step; where
+  // that exit is safe (|Δs + Δv dt - dt²/2| ≤ 10) it is worth γ·1, the most a non-goal
+  // node can have: F = γ exactly there. Exits through ds/lo, ds/hi violate |Δs| ≤ 10 and
+  // stay violations. The region can only grow (more goal), and it must grow here.
+  const auto owner = Make("acc");
+  const auto& model = dynamic_cast<const ContinuousModel&>(*owner);
+  const Grid g = LoadGrid("acc-coarse", model);
+  Progress quiet(false);
+  const SuccessorTable base = BuildSuccessors(model, g, {}, quiet);
+  SuccessorOptions o;
+  o.exit_goal_faces = 1u << 2;  // dv/lo
+  const SuccessorTable t = BuildSuccessors(model, g, o, quiet);
+  const double gamma = model.gamma();
+  const FrSolution f0 = Solve(base, gamma), f1 = Solve(t, gamma);
+  EXPECT_EQ(t.stats().out_of_box_face, base.stats().out_of_box_face);
+  EXPECT_GT(t.stats().pairs_to_goal, base.stats().pairs_to_goal);
+  EXPECT_LE(t.stats().pairs_to_goal - base.stats().pairs_to_goal, base.stats().out_of_box_face[2]);
+  const std::vector<NodeKind>& kind = t.kinds();
+  int checked = 0;
+  double x[2];
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    EXPECT_GE(f1.F[i], f0.F[i] - 1e-8) << i;  // F is monotone in the goal
+    g.Point(i, x);
+    if (kind[i] != NodeKind::kFree || x[1] != -5.0) continue;
+    if (std::abs(x[0] + x[1] * 0.1 - 0.005) > 10) continue;
+    EXPECT_NEAR(f1.F[i], gamma, 1e-8) << "Δs = " << x[0];
+    EXPECT_LT(f0.F[i], gamma - 0.01) << "Δs = " << x[0];  // far from the goal without it
+    ++checked;
+  }
+  EXPECT_GT(checked, 150);
+  // Faces whose exits violate a constraint anyway change nothing.
+  o.exit_goal_faces = 0b11;  // ds/lo, ds/hi
+  const SuccessorTable ds = BuildSuccessors(model, g, o, quiet);
+  EXPECT_EQ(ds.stats().pairs_to_goal, base.stats().pairs_to_goal);
+  EXPECT_EQ(Solve(ds, gamma).F, f0.F);
+}
+
 // ACC with its flow and constraint evaluations counted, optionally made slow, and no
 // drift-free axis when `every_pair` (every pair integrated): a successor build long enough
 // to be cancelled while it runs.

@@ -426,6 +426,10 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
           ++my_faces[face];
           ++my_oob;
           cls = PairClass::kViolation;
+          if ((options.exit_goal_faces >> face) & 1) {  // the diagnostic: a safe exit is won
+            grid.Wrap(xn.data());
+            if (!model.Violates(xn.data(), ws.get())) cls = PairClass::kGoal;
+          }
         } else {
           grid.Wrap(xn.data());
           if (model.Violates(xn.data(), ws.get())) {

@@ -56,6 +56,12 @@ struct SuccessorOptions {
   TableStorage storage = TableStorage::kAuto;  // auto: invariant where the model allows it
   bool rewards = true;  // store r(x, u) per pair (FRPI needs it, F* does not)
   ColumnRange columns;  // the slab to build (default: the whole grid)
+  // A diagnostic, not SPEC §2's semantics: bit f (face 2·axis + (0 lo, 1 hi)) set makes a
+  // successor that leaves the box through face f count as reaching the goal instead of as
+  // a violation, unless it violates a constraint there (the constraint functions are
+  // evaluated outside the box) or its step meets one between samples. The FR region then grows by at
+  // most what box exits through those faces decide: bench/box_exits.cpp. 0: SPEC §2.
+  std::uint64_t exit_goal_faces = 0;
 };
 
 struct TableLayout {
