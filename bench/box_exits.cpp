@@ -93,10 +93,12 @@ int main(int argc, char** argv) {
   analysis::ProblemArgs args;
   std::string json_path;
   std::vector<std::string> extends;
+  bool skip_faces = false;
   app.add_option("model", args.model_or_config, "model name, model file or config")->required();
   app.add_option("--grid", args.grid, "grid name or file");
   app.add_option("--set", args.sets, "parameter override name=value");
   app.add_option("--json", json_path, "also write the table as JSON");
+  app.add_flag("--skip-faces", skip_faces, "only the default solve and --extend's");
   app.add_option("--extend", extends,
                  "AXIS=K: also solve with K more nodes beyond each end of AXIS (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -134,7 +136,7 @@ int main(int argc, char** argv) {
                               {"share", share}});
     };
     std::int64_t total = 0;
-    for (int f = 0; f < 2 * g.dim(); ++f) {
+    for (int f = 0; f < 2 * g.dim() && !skip_faces; ++f) {
       if (base.faces[f] == 0) continue;  // periodic axes and faces nothing reaches
       all |= std::uint64_t{1} << f;
       total += base.faces[f];
