@@ -47,6 +47,10 @@ add_frdp_test(test_check SOURCES test_check.cpp LIBS frdp_check nlohmann_json::n
 add_dependencies(test_check frdp)
 add_frdp_test(test_verify SOURCES test_verify.cpp LIBS frdp_verify frdp_core)
 add_frdp_test(test_control SOURCES test_control.cpp LIBS frdp_core)
+# frdp verify's checks of a --semantics sound run's bracket (verify/sound_checks.cpp).
+add_frdp_test(test_verify_sound SOURCES test_verify_sound.cpp LIBS frdp_verify frdp_core
+              nlohmann_json::nlohmann_json)
+add_dependencies(test_verify_sound frdp)
 add_frdp_test(test_witness SOURCES test_witness.cpp LIBS frdp_verify frdp_core)
 add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frdp_core LABELS long)
 add_frdp_test(test_frpi SOURCES test_frpi.cpp LIBS frdp_analysis)

@@ -25,7 +25,7 @@ USES = {
     "io": ["common"],
     "safety": ["common"],
     "check": ["plots", "regions", "io"],
-    "verify": ["frpi", "solve", "regions", "control"],
+    "verify": ["frpi", "solve", "regions", "control", "sound"],
     "analysis": ["check", "verify", "frpi", "baselines", "learn", "control", "plots", "io",
                  "models", "sound", "safety"],
     "distributed": ["analysis"],

@@ -13,6 +13,7 @@ add_library(frdp_verify STATIC
   solution_checks.cpp
   acc_checks.cpp
   simulation_checks.cpp
+  sound_checks.cpp
   witness.cpp
 )
 target_include_directories(frdp_verify PUBLIC ${PROJECT_SOURCE_DIR} ${GMP_INCLUDE_DIR})

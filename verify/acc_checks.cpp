@@ -7,10 +7,7 @@
 
 namespace frdp::verify::parts {
 
-void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
-               double b_s, const SimulationResult* sim, Report& rep, json& summary) {
-  const Grid& grid = *in.grid;
-  const ParamSet& P = in.model->params();
+AccParams AccParamsOf(const ParamSet& P) {
   AccParams p;
   p.u_max = P.Double("u_max");
   p.ds_max = P.Double("ds_max");
@@ -18,6 +15,13 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
   p.goal_ds = P.Double("goal_ds");
   p.goal_dv = P.Double("goal_dv");
   p.num_actions = static_cast<int>(P.Int("num_actions"));
+  return p;
+}
+
+void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
+               double b_s, const SimulationResult* sim, Report& rep, json& summary) {
+  const Grid& grid = *in.grid;
+  const AccParams p = AccParamsOf(in.model->params());
   const double gamma = in.model->gamma();
   // On a graded grid areas are sums of node volumes (Grid::NodeVolume) and a "cell" is the
   // node's own width; on a uniform one count × cell volume, as always.

@@ -2,6 +2,7 @@
 //   solution_checks.cpp   checks of any value array with its greedy policy
 //   acc_checks.cpp        ACC's exact braking and level-set references (acc_exact.h)
 //   simulation_checks.cpp closed-loop simulation and the witnesses of infeasibility
+//   sound_checks.cpp      a --semantics sound run's inner and outer regions
 //   run_verify.cpp        tabular exact solve, FRPI's region expansion, the driver
 #pragma once
 
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "common/progress.h"
+#include "verify/acc_exact.h"
 #include "verify/run_verify.h"
 
 namespace frdp::verify::parts {
@@ -53,6 +55,9 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
                  const std::vector<double>* region, bool full, Report& rep, json& summary,
                  std::vector<double>* Fpi_out);
 
+/// ACC's parameters as acc_exact.h takes them, from the model's.
+AccParams AccParamsOf(const ParamSet& params);
+
 /// acc_braking, acc_level_sets and, given a simulation, acc_simulation_consistency.
 void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
                double b_s, const SimulationResult* sim, Report& rep, json& summary);
@@ -61,5 +66,9 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
 SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
                                   const std::vector<double>& F, double b_s, Report& rep,
                                   json& summary);
+
+/// sound_bracket, sound_inner_simulation, sound_outer_witness and, for models declaring
+/// the ACC braking reference, sound_acc_exact (in.inner etc. hold the bracket).
+void VerifySound(const VerifyInputs& in, const VerifyOptions& opt, Report& rep, json& summary);
 
 }  // namespace frdp::verify::parts

@@ -146,6 +146,7 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
   const auto* cont = dynamic_cast<const ContinuousModel*>(in.model);
   if (cont && cont->exact_reference() == ExactReference::kAccBraking)
     parts::VerifyAcc(in, opt, F, b_s, sim.get(), rep, sum);
+  if (!in.inner.empty()) parts::VerifySound(in, opt, rep, sum);
   if (in.model->kind() == Model::Kind::kTabular) {
     if (sem == Semantics::kExpected && !Fpi.empty()) {
       VerifyExact(in, opt, F, Fpi, b_s, rep, sum);

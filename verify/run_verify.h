@@ -35,6 +35,23 @@
 //                       (acc_exact.h); the grid may not claim N steps where N + slack steps
 //                       are impossible.
 //   exact_rational      tabular, expected semantics: exact F* (GMP) vs F, ≤ b_s + ε/(1-γ).
+// A `--semantics sound` run's bracket (sound/bracket.h; verify/sound_checks.cpp), besides the
+// checks above of its interpolated F:
+//   sound_bracket       the arrays' invariants: inner ⊆ outer with M ≤ N, an action on every
+//                       inner cell outside the goal and none elsewhere, 1 ≤ hold ≤ N, the
+//                       cell counts of result.json (exact).
+//   sound_inner_simulation  states sampled uniformly in inner cells with N > 0 (a cell by
+//                       volume, a uniform point in it), closed loop under the inner
+//                       controller (the least-N inner cell's inner_policy, held inner_hold
+//                       steps) with SUNDIALS, h watched over every step by root finding and
+//                       the box at dt/substeps: all must reach the goal within N(start) steps.
+//   sound_outer_witness safe states sampled outside the outer region (half uniformly, half
+//                       in its cells next to the outer region), the witness search
+//                       (witness.h, sample semantics, guided by γ^M) from each: a witness, or
+//                       a safe start already in the goal, disproves "F ≤ 0"; need none.
+//   sound_acc_exact     models declaring kAccBraking: inner ⊆ exact discrete braking set ⊆
+//                       outer at the corners, centre and 2 seeded points of every decided
+//                       cell, and the exact minimum step count ≤ N on inner cells.
 #pragma once
 
 #include <cstdint>
@@ -78,6 +95,9 @@ struct VerifyInputs {
   std::vector<double> F_secondary;   // tabular: F_sure.npy / F_expected.npy (may be empty)
   std::vector<std::int32_t> policy_secondary;
   nlohmann::json trace;  // trace.json, null if absent
+  // A `--semantics sound` run's bracket (analysis/sound_run.h), all empty otherwise:
+  // inner.npy, outer.npy, inner_policy.npy, inner_hold.npy.
+  std::vector<std::int32_t> inner, outer, inner_policy, inner_hold;
 };
 
 /// Runs every applicable check; `summary` receives extra measured numbers for the report.

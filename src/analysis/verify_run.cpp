@@ -43,6 +43,15 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
       in.policy_secondary = ReadPolicyArray(dir, "policy" + suffix + ".npy", p.grid);
     }
   }
+  if (result.value("semantics", "") == "sound") {  // analysis/sound_run.h's arrays
+    in.inner = ReadPolicyArray(dir, "inner.npy", p.grid);
+    in.outer = ReadPolicyArray(dir, "outer.npy", p.grid);
+    in.inner_policy = ReadPolicyArray(dir, "inner_policy.npy", p.grid);
+    in.inner_hold = ReadPolicyArray(dir, "inner_hold.npy", p.grid);
+    FRDP_THROW_UNLESS(result.contains("sound") && result["sound"].contains("inner"),
+                      Str("run '", o.run, "': result.json says semantics sound but has no "
+                          "'sound' section"));
+  }
   if (fs::is_regular_file(dir / "trace.json")) {
     try {
       std::ifstream tin(dir / "trace.json");
