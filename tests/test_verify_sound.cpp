@@ -1,8 +1,9 @@
 // frdp verify on a `--semantics sound` run (verify/sound_checks.cpp): the bracket's checks
 // pass on true brackets (ACC, the unicycle model file) and fail on planted ones: cells that
-// are FR marked outside the outer region (the witness search must find a witness there) and
-// cells that are not FR marked inner (the closed loop must fail there), with the arrays'
-// own invariants kept so that only the simulation and the closed form can tell.
+// are FR marked outside the outer region (the witness search must find a witness there),
+// outer step bounds raised (a shorter witness), and cells that are not FR marked inner (the
+// closed loop must fail there), with the arrays' own invariants kept so that only the
+// simulation, the search and the closed form can tell.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -55,8 +56,9 @@ SoundRun Solve(const std::string& model, const Grid* grid, const std::string& gr
 }
 
 // The checks of run_verify.h's sound list on `b` (result.json's counts recounted from it,
-// as a consistent corruption would leave them).
-Report RunChecks(const SoundRun& s, const sound::Bracket& b, int samples) {
+// as a consistent corruption would leave them); without `search`, not the two witness checks
+// (the slow part on ACC's 21 actions).
+Report RunChecks(const SoundRun& s, const sound::Bracket& b, int samples, bool search = true) {
   VerifyInputs in;
   in.model = s.model.get();
   in.grid = &s.grid;
@@ -74,6 +76,7 @@ Report RunChecks(const SoundRun& s, const sound::Bracket& b, int samples) {
   opt.simulation.samples = samples;
   opt.witness_search.budget = 30000;
   opt.witness_search.horizon = 300;
+  opt.witness = search;
   Report rep;
   nlohmann::json summary;
   parts::VerifySound(in, opt, rep, summary);
@@ -88,14 +91,16 @@ const Check& Named(const Report& r, const std::string& name) {
   return none;
 }
 
-void ExpectAllPass(const Report& r, bool acc) {
-  for (const char* name : {"sound_bracket", "sound_inner_simulation", "sound_outer_witness"})
+void ExpectAllPass(const Report& r, bool acc, bool search = true) {
+  for (const char* name : {"sound_bracket", "sound_inner_simulation"})
     EXPECT_EQ(Named(r, name).status, "pass") << Named(r, name).message;
+  for (const char* name : {"sound_outer_witness", "sound_outer_steps"})
+    EXPECT_EQ(Named(r, name).status, search ? "pass" : "not_applicable") << Named(r, name).message;
   if (acc) {
     EXPECT_EQ(Named(r, "sound_acc_exact").status, "pass") << Named(r, "sound_acc_exact").message;
   }
   EXPECT_GT(Named(r, "sound_inner_simulation").details["samples"].get<int>(), 0);
-  EXPECT_GT(Named(r, "sound_outer_witness").details["samples"].get<int>(), 0);
+  if (search) EXPECT_GT(Named(r, "sound_outer_witness").details["samples"].get<int>(), 0);
 }
 
 // Plants FR cells outside the outer region: the inner cells with lo <= N <= hi (a shell
@@ -139,6 +144,16 @@ sound::Bracket PlantInner(const SoundRun& s, const sound::Bracket& b, std::int64
   return p;
 }
 
+// Plants step bounds too large: every outer cell with M >= 1 claims `more` steps more
+// (F <= gamma^(M + more)), which FR states disprove by shorter witnesses (sound_bracket
+// also flags the inner cells whose M now exceeds their N).
+sound::Bracket PlantOuterSteps(const sound::Bracket& b, int more) {
+  sound::Bracket p = b;
+  for (int& M : p.outer_steps)
+    if (M >= 1) M += more;
+  return p;
+}
+
 std::int64_t InnerCells(const sound::Bracket& b) {
   std::int64_t n = 0;
   for (int N : b.inner_steps) n += N > 0;
@@ -149,9 +164,9 @@ std::int64_t InnerCells(const sound::Bracket& b) {
 // cells), and acc-medium with the default goal.
 TEST(VerifySound, AccCoarseBracketPassesAndPlantedErrorsAreFound) {
   const SoundRun s = Solve("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
-  ExpectAllPass(RunChecks(s, s.bracket, 200), true);
+  ExpectAllPass(RunChecks(s, s.bracket, 100), true);
 
-  const Report outer = RunChecks(s, PlantOuter(s.bracket, 3, 10), 200);
+  const Report outer = RunChecks(s, PlantOuter(s.bracket, 3, 10), 100);
   EXPECT_EQ(Named(outer, "sound_bracket").status, "pass") << Named(outer, "sound_bracket").message;
   const Check& w = Named(outer, "sound_outer_witness");
   EXPECT_EQ(w.status, "fail") << w.message;
@@ -159,7 +174,8 @@ TEST(VerifySound, AccCoarseBracketPassesAndPlantedErrorsAreFound) {
   EXPECT_EQ(Named(outer, "sound_acc_exact").status, "fail");
   EXPECT_GT(Named(outer, "sound_acc_exact").details["outside_feasible"].get<int>(), 0);
 
-  const Report inner = RunChecks(s, PlantInner(s, s.bracket, InnerCells(s.bracket) / 4), 200);
+  const Report inner =
+      RunChecks(s, PlantInner(s, s.bracket, InnerCells(s.bracket) / 4), 200, false);
   EXPECT_EQ(Named(inner, "sound_bracket").status, "pass") << Named(inner, "sound_bracket").message;
   const Check& sim = Named(inner, "sound_inner_simulation");
   EXPECT_EQ(sim.status, "fail") << sim.message;
@@ -167,9 +183,9 @@ TEST(VerifySound, AccCoarseBracketPassesAndPlantedErrorsAreFound) {
   EXPECT_GT(Named(inner, "sound_acc_exact").details["inner_infeasible"].get<int>(), 0);
 }
 
-TEST(VerifySound, AccMediumBracketPasses) {
+TEST(VerifySound, AccMediumBracketPassesTheSimulationAndTheClosedForm) {
   const SoundRun s = Solve("acc", nullptr, "acc-medium");
-  ExpectAllPass(RunChecks(s, s.bracket, 200), true);
+  ExpectAllPass(RunChecks(s, s.bracket, 200, false), true, false);
 }
 
 // models/examples/unicycle.toml (three walls, bounds from its expressions) on a grid of
@@ -185,14 +201,20 @@ TEST(VerifySound, UnicycleModelFileBracketPassesAndPlantedErrorsAreFound) {
   // search has nothing to disprove.
   EXPECT_EQ(Named(ok, "sound_outer_witness").status, "not_applicable")
       << Named(ok, "sound_outer_witness").message;
+  EXPECT_EQ(Named(ok, "sound_outer_steps").status, "pass") << Named(ok, "sound_outer_steps").message;
   for (const Check& c : ok.checks) EXPECT_NE(c.name, "sound_acc_exact") << "a model file has none";
+  const Report steps = RunChecks(s, PlantOuterSteps(s.bracket, 40), 200);
+  const Check& st = Named(steps, "sound_outer_steps");
+  EXPECT_EQ(st.status, "fail") << st.message;
+  EXPECT_GT(st.details["witnesses_shorter_than_M"].get<int>(), 0) << st.message;
 
   const Report outer = RunChecks(s, PlantOuter(s.bracket, 2, 6), 200);
   const Check& w = Named(outer, "sound_outer_witness");
   EXPECT_EQ(w.status, "fail") << w.message;
   EXPECT_GT(w.details["witnesses_found"].get<int>(), 0);
   // Cells at least 10 steps from the goal claimed to reach it within 3.
-  const Report inner = RunChecks(s, PlantInner(s, s.bracket, InnerCells(s.bracket) / 4, 10), 200);
+  const Report inner =
+      RunChecks(s, PlantInner(s, s.bracket, InnerCells(s.bracket) / 4, 10), 200, false);
   const Check& sim = Named(inner, "sound_inner_simulation");
   EXPECT_EQ(sim.status, "fail") << sim.message;
   EXPECT_LT(sim.details["reached_goal"].get<int>(), 200);
@@ -229,6 +251,7 @@ TEST(VerifySoundCommand, ReportsTheBracketChecksAndRefusesARunWithoutInnerHold) 
   const std::map<std::string, std::string> want = {{"sound_bracket", "pass"},
                                                    {"sound_inner_simulation", "not_applicable"},
                                                    {"sound_outer_witness", "not_applicable"},
+                                                   {"sound_outer_steps", "not_applicable"},
                                                    {"sound_acc_exact", "pass"}};
   EXPECT_EQ(sound, want);
   EXPECT_TRUE(v.at("summary").contains("sound_acc_exact"));

@@ -1,7 +1,12 @@
+#include <omp.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <random>
 
 #include "common/error.h"
+#include "sound/cell_image.h"
 #include "verify/acc_exact.h"
 #include "verify/check_parts.h"
 
@@ -174,6 +179,82 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
                   {"successes", successes},
                   {"exactly_infeasible_starts", infeasible_starts}}));
   }
+}
+
+// sound_acc_exact: inner ⊆ the exact discrete braking set ⊆ outer at every cell's corners,
+// centre and seeded interior points, and the inner N ≥ the exact minimum step count at the
+// centre and the seeded points.
+void VerifyAccBracket(const VerifyInputs& in, const VerifyOptions& opt, Report& rep,
+                      json& summary) {
+  const auto start = std::chrono::steady_clock::now();
+  const Grid& g = *in.grid;
+  const AccParams p = AccParamsOf(in.model->params());
+  constexpr int kRandom = 2;
+  std::int64_t in_points = 0, in_steps = 0, out_points = 0, in_infeasible = 0, in_too_fast = 0,
+               out_feasible = 0;
+  std::int64_t first = -1;
+#pragma omp parallel reduction(+ : in_points, in_steps, out_points, in_infeasible, in_too_fast, \
+                                   out_feasible)
+  {
+    std::vector<double> lo(2), hi(2), x(2);
+    std::uniform_real_distribution<double> U(0, 1);
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t c = 0; c < g.size(); ++c) {
+      const int N = in.inner[c], M = in.outer[c];
+      if (N < 0 && M >= 0) continue;  // undecided
+      std::mt19937_64 rng(opt.seed + static_cast<std::uint64_t>(c));
+      sound::CellBox(g, c, lo.data(), hi.data());
+      bool bad = false;
+      for (int k = 0; k < 4 + 1 + kRandom; ++k) {
+        if (k < 4) {
+          x[0] = (k & 1) ? hi[0] : lo[0];
+          x[1] = (k & 2) ? hi[1] : lo[1];
+        } else if (k == 4) {
+          x[0] = 0.5 * (lo[0] + hi[0]);
+          x[1] = 0.5 * (lo[1] + hi[1]);
+        } else {
+          x[0] = lo[0] + (hi[0] - lo[0]) * U(rng);
+          x[1] = lo[1] + (hi[1] - lo[1]) * U(rng);
+        }
+        const bool feasible = AccFeasibleDiscrete(x[0], x[1], p);
+        if (N >= 0) {
+          ++in_points;
+          // The step bound at the centre and the seeded points (its search costs ~N steps).
+          const bool steps = feasible && k >= 4;
+          const int kmin = steps ? AccMinSteps(x[0], x[1], p, N) : 0;
+          in_infeasible += !feasible;
+          in_steps += steps;
+          in_too_fast += steps && kmin < 0;
+          bad = bad || !feasible || kmin < 0;
+        } else {
+          ++out_points;
+          out_feasible += feasible;
+          bad = bad || feasible;
+        }
+      }
+      if (bad) {
+#pragma omp critical(sound_acc_first)
+        if (first < 0 || c < first) first = c;
+      }
+    }
+  }
+  const bool ok = in_infeasible + in_too_fast + out_feasible == 0 && in_points > 0;
+  rep.Add(Make("sound_acc_exact", ok,
+               Str("inner ⊆ exact discrete braking set ⊆ outer at ", in_points,
+                   " points of inner cells and ", out_points,
+                   " of cells outside the outer region (corners, centre, ", kRandom,
+                   " seeded): ", in_infeasible, " inner points infeasible, ", in_too_fast,
+                   " of ", in_steps, " (centres and seeded points) that need more than the cell's N steps, ", out_feasible,
+                   " feasible points outside the outer region"),
+               {{"inner_points", in_points},
+                {"inner_points_step_bound_checked", in_steps},
+                {"outside_points", out_points},
+                {"inner_infeasible", in_infeasible},
+                {"inner_beyond_N_steps", in_too_fast},
+                {"outside_feasible", out_feasible},
+                {"first_bad_cell", NodeJson(g, first)},
+                {"seconds", SecondsSince(start)}}));
+  summary["sound_acc_exact"] = {{"violations", in_infeasible + in_too_fast + out_feasible}};
 }
 
 }  // namespace frdp::verify::parts

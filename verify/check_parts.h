@@ -1,6 +1,7 @@
 // The parts of VerifySolution (run_verify.h), one file per kind of check:
 //   solution_checks.cpp   checks of any value array with its greedy policy
-//   acc_checks.cpp        ACC's exact braking and level-set references (acc_exact.h)
+//   acc_checks.cpp        ACC's exact braking and level-set references (acc_exact.h), and
+//                         a sound run's bracket against them
 //   simulation_checks.cpp closed-loop simulation and the witnesses of infeasibility
 //   sound_checks.cpp      a --semantics sound run's inner and outer regions
 //   run_verify.cpp        tabular exact solve, FRPI's region expansion, the driver
@@ -67,8 +68,13 @@ SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& o
                                   const std::vector<double>& F, double b_s, Report& rep,
                                   json& summary);
 
-/// sound_bracket, sound_inner_simulation, sound_outer_witness and, for models declaring
-/// the ACC braking reference, sound_acc_exact (in.inner etc. hold the bracket).
+/// A sound run's bracket against ACC's closed form: sound_acc_exact (acc_checks.cpp).
+void VerifyAccBracket(const VerifyInputs& in, const VerifyOptions& opt, Report& rep,
+                      json& summary);
+
+/// sound_bracket, sound_inner_simulation, sound_outer_witness, sound_outer_steps and, for
+/// models declaring the ACC braking reference, sound_acc_exact (in.inner etc. hold the
+/// bracket).
 void VerifySound(const VerifyInputs& in, const VerifyOptions& opt, Report& rep, json& summary);
 
 }  // namespace frdp::verify::parts

@@ -46,12 +46,17 @@
 //                       steps) with SUNDIALS, h watched over every step by root finding and
 //                       the box at dt/substeps: all must reach the goal within N(start) steps.
 //   sound_outer_witness safe states sampled outside the outer region (half uniformly, half
-//                       in its cells next to the outer region), the witness search
+//                       in its cells next to the outer region; cells unsafe at every test
+//                       point, centre, corners up to 4-D and 8 seeded, are left out), the witness search
 //                       (witness.h, sample semantics, guided by γ^M) from each: a witness, or
 //                       a safe start already in the goal, disproves "F ≤ 0"; need none.
+//   sound_outer_steps   safe states sampled in outer cells with M ≥ 1, the same search: a
+//                       witness shorter than the cell's M (or a start in the goal)
+//                       disproves F ≤ γ^M; need none.
 //   sound_acc_exact     models declaring kAccBraking: inner ⊆ exact discrete braking set ⊆
 //                       outer at the corners, centre and 2 seeded points of every decided
-//                       cell, and the exact minimum step count ≤ N on inner cells.
+//                       cell, and the exact minimum step count ≤ N at the centre and the
+//                       seeded points of inner cells.
 #pragma once
 
 #include <cstdint>

@@ -1,17 +1,17 @@
 // The checks of a `--semantics sound` run's bracket (sound/bracket.h): run_verify.h's list
-// from sound_bracket to sound_acc_exact.
+// from sound_bracket to sound_outer_steps (sound_acc_exact is in acc_checks.cpp).
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 
 #include "common/error.h"
 #include "control/controller.h"
 #include "sound/cell_image.h"
-#include "verify/acc_exact.h"
 #include "verify/check_parts.h"
 
 namespace frdp::verify::parts {
@@ -310,6 +310,33 @@ std::vector<char> SafeTestPoint(const ContinuousModel& m, const Grid& g,
   return safe;
 }
 
+// The witness search as the outer claims read: the sample semantics (the weaker claim, which
+// the outer region must hold for), guided by their optimistic side, γ^M on outer cells and
+// −1 outside.
+WitnessOptions OuterSearchOptions(const VerifyOptions& opt) {
+  WitnessOptions wo = opt.witness_search;
+  wo.seed = opt.seed;
+  wo.integrator = opt.simulation.integrator;
+  wo.integrator.between.on = false;
+  return wo;
+}
+std::vector<double> OuterGuide(const VerifyInputs& in) {
+  std::vector<double> guide(in.grid->size());
+  for (std::size_t c = 0; c < guide.size(); ++c)
+    guide[c] = in.outer[c] >= 0 ? std::pow(in.model->gamma(), in.outer[c]) : -1.0;
+  return guide;
+}
+void AddSearchOptions(const WitnessOptions& wo, json& d) {
+  d["guide"] = "gamma^M on outer cells (outer.npy), -1 outside";
+  d["constraint_semantics"] = "g at the sample times only (the outer claim's reading)";
+  d["beam"] = wo.beam;
+  d["horizon_steps"] = wo.horizon;
+  d["budget_integrations"] = wo.budget;
+  d["revisit_cells"] = wo.revisit;
+  d["search_rtol"] = wo.SearchIntegrator().rtol;
+  d["replay_rtol"] = wo.integrator.rtol / 100;
+}
+
 // sound_outer_witness.
 void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
                         const std::vector<std::string>& names, Report& rep, json& summary) {
@@ -357,13 +384,14 @@ void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
   const std::unique_ptr<ModelWorkspace> ws = m.NewWorkspace();
   std::vector<std::vector<double>> starts;
   std::vector<int> from_band;
+  int got_class[2] = {0, 0};
   std::int64_t draws = 0, violating = 0, in_goal = 0;
   json goal_list = json::array();
   std::vector<double> x(n);
   for (int cls = 0; cls < 2; ++cls) {
     CellSampler& s = cls == 0 ? uniform : near;
     const int want = cls == 0 ? want_uniform : want_band;
-    int got = 0;
+    int& got = got_class[cls];
     const std::int64_t cap = std::min<std::int64_t>(opt.simulation.max_draws, 1000LL * (want + 1));
     for (std::int64_t tried = 0; got < want && tried < cap; ++tried) {
       ++draws;
@@ -383,15 +411,8 @@ void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
       from_band.push_back(cls);
     }
   }
-  // The search is guided by the claim's optimistic side, F <= gamma^M on outer cells.
-  std::vector<double> guide(g.size());
-  for (std::int64_t c = 0; c < g.size(); ++c)
-    guide[c] = in.outer[c] >= 0 ? std::pow(m.gamma(), in.outer[c]) : -1.0;
-  WitnessOptions wo = opt.witness_search;
-  wo.seed = opt.seed;
-  wo.integrator = opt.simulation.integrator;
-  wo.integrator.between.on = false;  // the outer claim holds for the sample semantics
-  const WitnessSearch ws_result = SearchWitnesses(m, g, guide, starts, wo);
+  const WitnessOptions wo = OuterSearchOptions(opt);
+  const WitnessSearch ws_result = SearchWitnesses(m, g, OuterGuide(in), starts, wo);
   std::int64_t found_band = 0;
   for (std::size_t i = 0; i < starts.size(); ++i)
     found_band += from_band[i] == 1 && ws_result.witnesses[i].found;
@@ -400,8 +421,8 @@ void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
   const Interval ci = WilsonInterval(counter, sampled);
   json d = ws_result.ToJson(names, opt.simulation.worst);
   d["samples"] = sampled;
-  d["samples_uniform_outside"] = want_uniform;
-  d["samples_next_to_outer_region"] = want_band;
+  d["samples_uniform_outside"] = got_class[0];
+  d["samples_next_to_outer_region"] = got_class[1];
   d["cells_outside"] = uniform.cells();
   d["cells_outside_unsafe"] = unsafe_cells;
   d["cells_next_to_outer_region"] = near.cells();
@@ -413,20 +434,13 @@ void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
   d["witnesses_found_next_to_outer_region"] = found_band;
   d["counterexamples"] = counter;
   d["wilson95"] = {ci.lo, ci.hi};
-  d["guide"] = "gamma^M on outer cells (outer.npy), -1 outside";
-  d["constraint_semantics"] = "g at the sample times only (the outer claim's reading)";
-  d["beam"] = wo.beam;
-  d["horizon_steps"] = wo.horizon;
-  d["budget_integrations"] = wo.budget;
-  d["revisit_cells"] = wo.revisit;
-  d["search_rtol"] = wo.SearchIntegrator().rtol;
-  d["replay_rtol"] = wo.integrator.rtol / 100;
+  AddSearchOptions(wo, d);
   d["seconds_total"] = SecondsSince(start);
   const bool ok = sampled > 0 && counter == 0;
   rep.Add(Make("sound_outer_witness", ok,
                Str(counter, " of ", sampled,
-                   " safe states sampled outside the outer region (", want_uniform,
-                   " uniformly, ", want_band,
+                   " safe states sampled outside the outer region (", got_class[0],
+                   " uniformly, ", got_class[1],
                    " in its neighbouring cells) are FR: ", ws_result.found,
                    " witnesses found (beam ", wo.beam, ", ", wo.horizon, " steps, ", wo.budget,
                    " integrations per sample), ", in_goal, " in the goal (Wilson 95 % [",
@@ -436,80 +450,87 @@ void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
       {"counterexamples", counter}, {"samples", sampled}, {"seconds", SecondsSince(start)}};
 }
 
-// sound_acc_exact: inner ⊆ the exact discrete braking set ⊆ outer at every cell's corners,
-// centre and seeded interior points, and the inner N ≥ the exact minimum step count at the
-// centre and the seeded points.
-void VerifyAccBracket(const VerifyInputs& in, const VerifyOptions& opt, Report& rep,
-                      json& summary) {
+// sound_outer_steps: F <= γ^M on an outer cell says no state of it reaches the goal in fewer
+// than M steps. Safe states sampled in outer cells with M >= 1 (a cell by volume, a uniform
+// point in it); a witness shorter than the start cell's M, or a start already in the goal,
+// disproves the bound.
+void VerifyOuterSteps(const VerifyInputs& in, const VerifyOptions& opt,
+                      const std::vector<std::string>& names, Report& rep, json& summary) {
   const auto start = std::chrono::steady_clock::now();
+  const auto& m = dynamic_cast<const ContinuousModel&>(*in.model);
   const Grid& g = *in.grid;
-  const AccParams p = AccParamsOf(in.model->params());
-  constexpr int kRandom = 2;
-  std::int64_t in_points = 0, in_steps = 0, out_points = 0, in_infeasible = 0, in_too_fast = 0,
-               out_feasible = 0;
-  std::int64_t first = -1;
-#pragma omp parallel reduction(+ : in_points, in_steps, out_points, in_infeasible, in_too_fast, \
-                                   out_feasible)
-  {
-    std::vector<double> lo(2), hi(2), x(2);
-    std::uniform_real_distribution<double> U(0, 1);
-#pragma omp for schedule(dynamic, 256)
-    for (std::int64_t c = 0; c < g.size(); ++c) {
-      const int N = in.inner[c], M = in.outer[c];
-      if (N < 0 && M >= 0) continue;  // undecided
-      std::mt19937_64 rng(opt.seed + static_cast<std::uint64_t>(c));
-      sound::CellBox(g, c, lo.data(), hi.data());
-      bool bad = false;
-      for (int k = 0; k < 4 + 1 + kRandom; ++k) {
-        if (k < 4) {
-          x[0] = (k & 1) ? hi[0] : lo[0];
-          x[1] = (k & 2) ? hi[1] : lo[1];
-        } else if (k == 4) {
-          x[0] = 0.5 * (lo[0] + hi[0]);
-          x[1] = 0.5 * (lo[1] + hi[1]);
-        } else {
-          x[0] = lo[0] + (hi[0] - lo[0]) * U(rng);
-          x[1] = lo[1] + (hi[1] - lo[1]) * U(rng);
-        }
-        const bool feasible = AccFeasibleDiscrete(x[0], x[1], p);
-        if (N >= 0) {
-          ++in_points;
-          // The step bound at the centre and the seeded points (its search costs ~N steps).
-          const bool steps = feasible && k >= 4;
-          const int kmin = steps ? AccMinSteps(x[0], x[1], p, N) : 0;
-          in_infeasible += !feasible;
-          in_steps += steps;
-          in_too_fast += steps && kmin < 0;
-          bad = bad || !feasible || kmin < 0;
-        } else {
-          ++out_points;
-          out_feasible += feasible;
-          bad = bad || feasible;
-        }
-      }
-      if (bad) {
-#pragma omp critical(sound_acc_first)
-        if (first < 0 || c < first) first = c;
-      }
+  std::vector<std::int64_t> cells;
+  for (std::int64_t c = 0; c < g.size(); ++c)
+    if (in.outer[c] >= 1) cells.push_back(c);
+  CellSampler sampler(g, cells);
+  if (sampler.empty()) {
+    rep.Add({"sound_outer_steps", "not_applicable", "no outer cell with M >= 1 to sample",
+             json::object()});
+    return;
+  }
+  const int want = std::max(1, opt.simulation.samples / 4);
+  std::mt19937_64 rng(opt.seed + 2);
+  const std::unique_ptr<ModelWorkspace> ws = m.NewWorkspace();
+  std::vector<std::vector<double>> starts;
+  std::vector<std::int64_t> start_cell;
+  std::int64_t draws = 0, violating = 0, in_goal = 0;
+  std::vector<double> x(g.dim());
+  const std::int64_t cap = std::min<std::int64_t>(opt.simulation.max_draws, 1000LL * (want + 1));
+  while (static_cast<int>(starts.size()) + in_goal < want && draws < cap) {
+    ++draws;
+    const std::int64_t c = sampler.Draw(rng, x.data());
+    if (m.Violates(x.data(), ws.get())) {
+      ++violating;
+    } else if (m.InGoal(x.data(), ws.get())) {
+      ++in_goal;  // F = 1 > γ^M
+    } else {
+      starts.push_back(x);
+      start_cell.push_back(c);
     }
   }
-  const bool ok = in_infeasible + in_too_fast + out_feasible == 0 && in_points > 0;
-  rep.Add(Make("sound_acc_exact", ok,
-               Str("inner ⊆ exact discrete braking set ⊆ outer at ", in_points,
-                   " points of inner cells and ", out_points,
-                   " of cells outside the outer region (corners, centre, ", kRandom,
-                   " seeded): ", in_infeasible, " inner points infeasible, ", in_too_fast,
-                   " of ", in_steps, " (centres and seeded points) that need more than the cell's N steps, ", out_feasible,
-                   " feasible points outside the outer region"),
-               {{"inner_points", in_points},
-                {"inner_points_step_bound_checked", in_steps},
-                {"outside_points", out_points},
-                {"inner_infeasible", in_infeasible},
-                {"inner_beyond_N_steps", in_too_fast},
-                {"outside_feasible", out_feasible},
-                {"first_bad_cell", NodeJson(g, first)},
-                {"seconds", SecondsSince(start)}}));
-  summary["sound_acc_exact"] = {{"violations", in_infeasible + in_too_fast + out_feasible}};
+  const WitnessOptions wo = OuterSearchOptions(opt);
+  const WitnessSearch found = SearchWitnesses(m, g, OuterGuide(in), starts, wo);
+  std::int64_t shorter = 0;
+  int least_margin = std::numeric_limits<int>::max();
+  json bad = json::array();
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const Witness& w = found.witnesses[i];
+    if (!w.found) continue;
+    const int M = in.outer[start_cell[i]], steps = static_cast<int>(w.actions.size());
+    least_margin = std::min(least_margin, steps - M);
+    if (steps >= M) continue;
+    ++shorter;
+    if (static_cast<int>(bad.size()) < opt.simulation.worst)
+      bad.push_back({{"x0", PointJson(names, w.x0)},
+                     {"cell", NodeJson(g, start_cell[i])},
+                     {"outer_steps_M", M},
+                     {"witness_steps", steps},
+                     {"actions", w.actions}});
+  }
+  const std::int64_t sampled = static_cast<std::int64_t>(starts.size()) + in_goal;
+  const std::int64_t counter = shorter + in_goal;
+  json d = found.ToJson(names, 0);
+  d["samples"] = sampled;
+  d["outer_cells_sampled"] = sampler.cells();
+  d["draws"] = draws;
+  d["rejected_violating"] = violating;
+  d["safe_in_goal"] = in_goal;
+  d["witnesses_found"] = found.found;
+  d["witnesses_shorter_than_M"] = shorter;
+  d["least_steps_minus_M"] = found.found ? json(least_margin) : json(nullptr);
+  d["counterexamples"] = bad;
+  AddSearchOptions(wo, d);
+  d["seconds_total"] = SecondsSince(start);
+  rep.Add(Make("sound_outer_steps", sampled > 0 && counter == 0,
+               Str(counter, " of ", sampled,
+                   " safe states sampled in outer cells with M >= 1 reach the goal in fewer than "
+                   "M steps (F <= gamma^M): ",
+                   found.found, " witnesses found, ", shorter, " shorter than M, ", in_goal,
+                   " already in the goal",
+                   found.found ? Str("; least witness steps - M = ", least_margin) : "",
+                   "; need 0"),
+               d));
+  summary["sound_outer_steps"] = {{"counterexamples", counter}, {"samples", sampled}};
 }
 
 }  // namespace
@@ -533,11 +554,12 @@ void VerifySound(const VerifyInputs& in, const VerifyOptions& opt, Report& rep, 
   }
   if (opt.simulate && opt.witness) {
     VerifyOuterWitness(in, opt, names, rep, summary);
+    VerifyOuterSteps(in, opt, names, rep, summary);
   } else {
-    rep.Add({"sound_outer_witness", "not_applicable", "simulation disabled (--no-simulate)",
-             json::object()});
+    for (const char* name : {"sound_outer_witness", "sound_outer_steps"})
+      rep.Add({name, "not_applicable", "simulation disabled (--no-simulate)", json::object()});
   }
-  if (cont->exact_reference() == ExactReference::kAccBraking) VerifyAccBracket(in, opt, rep, summary);
+  if (cont->exact_reference() == ExactReference::kAccBraking) VerifyAccBracket(in, opt, rep, summary);  // acc_checks.cpp
 }
 
 }  // namespace frdp::verify::parts
