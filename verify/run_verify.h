@@ -41,7 +41,7 @@
 //                       inner cell outside the goal and none elsewhere, 1 ≤ hold ≤ N, the
 //                       cell counts of result.json (exact).
 //   sound_inner_simulation  states sampled uniformly in inner cells with N > 0 (a cell by
-//                       volume, a uniform point in it), closed loop under the inner
+//                       volume, a uniform point in it; one in the goal is drawn again), closed loop under the inner
 //                       controller (the least-N inner cell's inner_policy, held inner_hold
 //                       steps) with SUNDIALS, h watched over every step by root finding and
 //                       the box at dt/substeps: all must reach the goal within N(start) steps.

@@ -196,11 +196,34 @@ void VerifyInnerSimulation(const VerifyInputs& in, const VerifyOptions& opt,
              "no inner cell outside the goal (N > 0) to sample", json::object()});
     return;
   }
-  const int samples = opt.simulation.samples;
+  // Starts already in the goal prove nothing and are drawn again (counted).
   std::mt19937_64 rng(opt.seed);
-  std::vector<std::vector<double>> x0(samples, std::vector<double>(g.dim()));
-  std::vector<std::int64_t> start_cell(samples);
-  for (int s = 0; s < samples; ++s) start_cell[s] = sampler.Draw(rng, x0[s].data());
+  std::vector<std::vector<double>> x0;
+  std::vector<std::int64_t> start_cell;
+  std::int64_t draws = 0, in_goal = 0;
+  {
+    const std::unique_ptr<ModelWorkspace> ws = m.NewWorkspace();
+    std::vector<double> x(g.dim());
+    const std::int64_t cap =
+        std::min<std::int64_t>(opt.simulation.max_draws, 1000LL * (opt.simulation.samples + 1));
+    while (static_cast<int>(x0.size()) < opt.simulation.samples && draws < cap) {
+      ++draws;
+      const std::int64_t c = sampler.Draw(rng, x.data());
+      if (m.InGoal(x.data(), ws.get()) && !m.Violates(x.data(), ws.get())) {
+        ++in_goal;
+        continue;
+      }
+      x0.push_back(x);
+      start_cell.push_back(c);
+    }
+  }
+  const int samples = static_cast<int>(x0.size());
+  if (samples == 0) {
+    rep.Add({"sound_inner_simulation", "not_applicable",
+             Str("every one of ", draws, " states drawn in inner cells (N > 0) is in the goal"),
+             {{"draws", draws}, {"started_in_goal", in_goal}}});
+    return;
+  }
   // The inner claim is tube safety: the constraints over the whole of every step.
   IntegratorOptions io = opt.simulation.integrator;
   const int substeps = io.between.substeps;
@@ -242,12 +265,14 @@ void VerifyInnerSimulation(const VerifyInputs& in, const VerifyOptions& opt,
   rep.Add(Make(
       "sound_inner_simulation", reached == samples,
       Str(reached, " of ", samples,
-          " states sampled uniformly in inner cells (N > 0) reach the goal within their "
-          "cell's N steps under the inner controller, constraints watched between samples "
-          "(Wilson 95 % [",
+          " states sampled uniformly in inner cells (N > 0) outside the goal (", in_goal,
+          " drawn in it were drawn again) reach the goal within their cell's N steps under "
+          "the inner controller, constraints watched between samples (Wilson 95 % [",
           100 * ci.lo, ", ", 100 * ci.hi, "] %); ", samples - reached,
           " counterexamples; need all"),
       {{"samples", samples},
+       {"draws", draws},
+       {"drawn_in_goal", in_goal},
        {"inner_cells_sampled", sampler.cells()},
        {"inner_volume_sampled", sampler.volume()},
        {"reached_goal", reached},
