@@ -12,9 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <map>
 #include <sstream>
 
 #include "common/progress.h"
@@ -191,7 +191,8 @@ TEST(VerifySound, AccMediumBracketPassesTheSimulationAndTheClosedForm) {
 // models/examples/unicycle.toml (three walls, bounds from its expressions) on a grid of
 // 0.25 m and 2π/24: no closed form, so the simulation and the search are the only judges.
 TEST(VerifySound, UnicycleModelFileBracketPassesAndPlantedErrorsAreFound) {
-  const Grid g({{"x", "m", 0, 10, 41}, {"y", "m", 0, 10, 41}, {"theta", "rad", -M_PI, M_PI, 24, true}});
+  const Grid g(
+      {{"x", "m", 0, 10, 41}, {"y", "m", 0, 10, 41}, {"theta", "rad", -M_PI, M_PI, 24, true}});
   const SoundRun s = Solve(Example("unicycle.toml"), &g, "");
   const Report ok = RunChecks(s, s.bracket, 200);
   EXPECT_EQ(Named(ok, "sound_bracket").status, "pass");
@@ -201,7 +202,8 @@ TEST(VerifySound, UnicycleModelFileBracketPassesAndPlantedErrorsAreFound) {
   // search has nothing to disprove.
   EXPECT_EQ(Named(ok, "sound_outer_witness").status, "not_applicable")
       << Named(ok, "sound_outer_witness").message;
-  EXPECT_EQ(Named(ok, "sound_outer_steps").status, "pass") << Named(ok, "sound_outer_steps").message;
+  EXPECT_EQ(Named(ok, "sound_outer_steps").status, "pass")
+      << Named(ok, "sound_outer_steps").message;
   for (const Check& c : ok.checks) EXPECT_NE(c.name, "sound_acc_exact") << "a model file has none";
   const Report steps = RunChecks(s, PlantOuterSteps(s.bracket, 40), 200);
   const Check& st = Named(steps, "sound_outer_steps");
@@ -226,7 +228,8 @@ int RunFrdp(const std::string& args, std::string* out) {
   const std::string log = (fs::temp_directory_path() /
                            ("frdp-test-verify-sound-" + std::to_string(::getpid()) + ".txt"))
                               .string();
-  const int status = std::system((std::string(FRDP_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  const int status =
+      std::system((std::string(FRDP_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
   std::stringstream ss;
   ss << std::ifstream(log).rdbuf();
   *out = ss.str();
@@ -235,11 +238,15 @@ int RunFrdp(const std::string& args, std::string* out) {
 }
 
 TEST(VerifySoundCommand, ReportsTheBracketChecksAndRefusesARunWithoutInnerHold) {
-  const fs::path dir = fs::temp_directory_path() / ("frdp-test-verify-sound-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("frdp-test-verify-sound-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   std::string out;
-  ASSERT_EQ(RunFrdp("solve acc --grid acc-coarse --semantics sound --no-figures -q -o " +
-                        dir.string(), &out), 0) << out;
+  ASSERT_EQ(
+      RunFrdp("solve acc --grid acc-coarse --semantics sound --no-figures -q -o " + dir.string(),
+              &out),
+      0)
+      << out;
   // Without the simulations (the library tests above run them): the closed-form checks.
   ASSERT_EQ(RunFrdp("verify " + dir.string() + " -q --no-simulate", &out), 0) << out;
   const auto v = nlohmann::json::parse(std::ifstream(dir / "verify.json"));

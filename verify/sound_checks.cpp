@@ -10,7 +10,6 @@
 #include <random>
 
 #include "common/error.h"
-#include "control/controller.h"
 #include "sound/cell_image.h"
 #include "verify/check_parts.h"
 
@@ -76,8 +75,9 @@ std::int64_t InnerCellOf(const Grid& g, const std::vector<std::int32_t>& inner, 
 
 // How a closed loop under the inner controller ended.
 enum class InnerEnd { kGoal, kViolation, kViolationBetween, kLeftBox, kLeftInner, kLate };
-constexpr const char* kInnerEndName[] = {"goal",     "violation",         "violation_between_samples",
-                                         "left_box", "left_inner_region", "over_step_bound"};
+constexpr const char* kInnerEndName[] = {
+    "goal",     "violation",         "violation_between_samples",
+    "left_box", "left_inner_region", "over_step_bound"};
 
 struct InnerRun {
   std::vector<double> x0, x_end;
@@ -91,9 +91,8 @@ struct InnerRun {
 // constraints watched by root finding (flow's between-sample check) and the box checked at
 // every sub-step end, g and the goal at every sample. The claim is the goal within N(start)
 // steps with no violation.
-InnerRun RunInner(const ContinuousModel& m, const Grid& g, const VerifyInputs& in,
-                  const double* x0, std::int64_t start, int substeps, FlowIntegrator& flow,
-                  ModelWorkspace* ws) {
+InnerRun RunInner(const ContinuousModel& m, const Grid& g, const VerifyInputs& in, const double* x0,
+                  std::int64_t start, int substeps, FlowIntegrator& flow, ModelWorkspace* ws) {
   const int n = g.dim();
   InnerRun r;
   r.x0.assign(x0, x0 + n);
@@ -139,8 +138,8 @@ json PointJson(const std::vector<std::string>& names, const std::vector<double>&
 void VerifyBracketArrays(const VerifyInputs& in, Report& rep) {
   const std::int64_t cells = in.grid->size();
   const int A = in.model->num_actions();
-  std::int64_t inner = 0, outer = 0, not_in_outer = 0, m_above_n = 0, bad_policy = 0,
-               bad_hold = 0, bad_value = 0, first = -1;
+  std::int64_t inner = 0, outer = 0, not_in_outer = 0, m_above_n = 0, bad_policy = 0, bad_hold = 0,
+               bad_value = 0, first = -1;
   for (std::int64_t c = 0; c < cells; ++c) {
     const int N = in.inner[c], M = in.outer[c], a = in.inner_policy[c], k = in.inner_hold[c];
     const std::int64_t before = not_in_outer + m_above_n + bad_policy + bad_hold + bad_value;
@@ -162,23 +161,23 @@ void VerifyBracketArrays(const VerifyInputs& in, Report& rep) {
                      stated_outer = snd.at("outer").at("cells").get<std::int64_t>();
   const bool ok = not_in_outer + m_above_n + bad_policy + bad_hold + bad_value == 0 &&
                   inner == stated_inner && outer == stated_outer;
-  rep.Add(Make("sound_bracket", ok,
-               Str("inner.npy: ", inner, " cells (result.json: ", stated_inner, "), outer.npy: ",
-                   outer, " (", stated_outer, "); ", not_in_outer,
-                   " inner cells outside the outer region, ", m_above_n,
-                   " with M > N (need F <= gamma^M and F >= gamma^N), ", bad_policy,
-                   " with a wrong inner_policy entry, ", bad_hold,
-                   " with a wrong inner_hold entry, ", bad_value, " values below -1"),
-               {{"inner_cells", inner},
-                {"outer_cells", outer},
-                {"stated_inner_cells", stated_inner},
-                {"stated_outer_cells", stated_outer},
-                {"inner_outside_outer", not_in_outer},
-                {"outer_steps_above_inner_steps", m_above_n},
-                {"bad_inner_policy", bad_policy},
-                {"bad_inner_hold", bad_hold},
-                {"bad_values", bad_value},
-                {"first_bad_cell", NodeJson(*in.grid, first)}}));
+  rep.Add(
+      Make("sound_bracket", ok,
+           Str("inner.npy: ", inner, " cells (result.json: ", stated_inner, "), outer.npy: ", outer,
+               " (", stated_outer, "); ", not_in_outer, " inner cells outside the outer region, ",
+               m_above_n, " with M > N (need F <= gamma^M and F >= gamma^N), ", bad_policy,
+               " with a wrong inner_policy entry, ", bad_hold, " with a wrong inner_hold entry, ",
+               bad_value, " values below -1"),
+           {{"inner_cells", inner},
+            {"outer_cells", outer},
+            {"stated_inner_cells", stated_inner},
+            {"stated_outer_cells", stated_outer},
+            {"inner_outside_outer", not_in_outer},
+            {"outer_steps_above_inner_steps", m_above_n},
+            {"bad_inner_policy", bad_policy},
+            {"bad_inner_hold", bad_hold},
+            {"bad_values", bad_value},
+            {"first_bad_cell", NodeJson(*in.grid, first)}}));
 }
 
 // sound_inner_simulation.
@@ -219,7 +218,8 @@ void VerifyInnerSimulation(const VerifyInputs& in, const VerifyOptions& opt,
   }
   const int samples = static_cast<int>(x0.size());
   if (samples == 0) {
-    rep.Add({"sound_inner_simulation", "not_applicable",
+    rep.Add({"sound_inner_simulation",
+             "not_applicable",
              Str("every one of ", draws, " states drawn in inner cells (N > 0) is in the goal"),
              {{"draws", draws}, {"started_in_goal", in_goal}}});
     return;
@@ -293,9 +293,9 @@ void VerifyInnerSimulation(const VerifyInputs& in, const VerifyOptions& opt,
        {"internal_steps", internal_steps},
        {"seed", opt.seed},
        {"seconds", seconds}}));
-  summary["sound_inner_simulation"] = {
-      {"fraction_reached", double(reached) / samples}, {"wilson95", {ci.lo, ci.hi}},
-      {"seconds", seconds}};
+  summary["sound_inner_simulation"] = {{"fraction_reached", double(reached) / samples},
+                                       {"wilson95", {ci.lo, ci.hi}},
+                                       {"seconds", seconds}};
 }
 
 // Per cell outside the outer region (outer < 0): whether some test point of it is safe (the
@@ -395,7 +395,8 @@ void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
     if (next_to) band.push_back(c);
   }
   if (outside.empty()) {
-    rep.Add({"sound_outer_witness", "not_applicable",
+    rep.Add({"sound_outer_witness",
+             "not_applicable",
              Str("no cell outside the outer region has a safe test point (", unsafe_cells,
                  " cells outside it, all unsafe at their centre, corners and ", kTestPoints,
                  " seeded points): nothing to disprove"),
@@ -462,15 +463,14 @@ void VerifyOuterWitness(const VerifyInputs& in, const VerifyOptions& opt,
   AddSearchOptions(wo, d);
   d["seconds_total"] = SecondsSince(start);
   const bool ok = sampled > 0 && counter == 0;
-  rep.Add(Make("sound_outer_witness", ok,
-               Str(counter, " of ", sampled,
-                   " safe states sampled outside the outer region (", got_class[0],
-                   " uniformly, ", got_class[1],
-                   " in its neighbouring cells) are FR: ", ws_result.found,
-                   " witnesses found (beam ", wo.beam, ", ", wo.horizon, " steps, ", wo.budget,
-                   " integrations per sample), ", in_goal, " in the goal (Wilson 95 % [",
-                   100 * ci.lo, ", ", 100 * ci.hi, "] %); need 0"),
-               d));
+  rep.Add(Make(
+      "sound_outer_witness", ok,
+      Str(counter, " of ", sampled, " safe states sampled outside the outer region (", got_class[0],
+          " uniformly, ", got_class[1], " in its neighbouring cells) are FR: ", ws_result.found,
+          " witnesses found (beam ", wo.beam, ", ", wo.horizon, " steps, ", wo.budget,
+          " integrations per sample), ", in_goal, " in the goal (Wilson 95 % [", 100 * ci.lo, ", ",
+          100 * ci.hi, "] %); need 0"),
+      d));
   summary["sound_outer_witness"] = {
       {"counterexamples", counter}, {"samples", sampled}, {"seconds", SecondsSince(start)}};
 }
@@ -546,15 +546,15 @@ void VerifyOuterSteps(const VerifyInputs& in, const VerifyOptions& opt,
   d["counterexamples"] = bad;
   AddSearchOptions(wo, d);
   d["seconds_total"] = SecondsSince(start);
-  rep.Add(Make("sound_outer_steps", sampled > 0 && counter == 0,
-               Str(counter, " of ", sampled,
-                   " safe states sampled in outer cells with M >= 1 reach the goal in fewer than "
-                   "M steps (F <= gamma^M): ",
-                   found.found, " witnesses found, ", shorter, " shorter than M, ", in_goal,
-                   " already in the goal",
-                   found.found ? Str("; least witness steps - M = ", least_margin) : "",
-                   "; need 0"),
-               d));
+  rep.Add(
+      Make("sound_outer_steps", sampled > 0 && counter == 0,
+           Str(counter, " of ", sampled,
+               " safe states sampled in outer cells with M >= 1 reach the goal in fewer than "
+               "M steps (F <= gamma^M): ",
+               found.found, " witnesses found, ", shorter, " shorter than M, ", in_goal,
+               " already in the goal",
+               found.found ? Str("; least witness steps - M = ", least_margin) : "", "; need 0"),
+           d));
   summary["sound_outer_steps"] = {{"counterexamples", counter}, {"samples", sampled}};
 }
 
@@ -563,9 +563,9 @@ void VerifyOuterSteps(const VerifyInputs& in, const VerifyOptions& opt,
 void VerifySound(const VerifyInputs& in, const VerifyOptions& opt, Report& rep, json& summary) {
   const std::int64_t cells = in.grid->size();
   for (const auto* a : {&in.inner, &in.outer, &in.inner_policy, &in.inner_hold})
-    FRDP_THROW_UNLESS(static_cast<std::int64_t>(a->size()) == cells,
-                      Str("a sound run's bracket array has ", a->size(), " entries, the grid ",
-                          cells, " cells"));
+    FRDP_THROW_UNLESS(
+        static_cast<std::int64_t>(a->size()) == cells,
+        Str("a sound run's bracket array has ", a->size(), " entries, the grid ", cells, " cells"));
   VerifyBracketArrays(in, rep);
   const auto* cont = dynamic_cast<const ContinuousModel*>(in.model);
   FRDP_ASSERT(cont != nullptr);
@@ -581,10 +581,13 @@ void VerifySound(const VerifyInputs& in, const VerifyOptions& opt, Report& rep, 
     VerifyOuterWitness(in, opt, names, rep, summary);
     VerifyOuterSteps(in, opt, names, rep, summary);
   } else {
+    const char* why =
+        opt.simulate ? "witness search disabled" : "simulation disabled (--no-simulate)";
     for (const char* name : {"sound_outer_witness", "sound_outer_steps"})
-      rep.Add({name, "not_applicable", "simulation disabled (--no-simulate)", json::object()});
+      rep.Add({name, "not_applicable", why, json::object()});
   }
-  if (cont->exact_reference() == ExactReference::kAccBraking) VerifyAccBracket(in, opt, rep, summary);  // acc_checks.cpp
+  if (cont->exact_reference() == ExactReference::kAccBraking)
+    VerifyAccBracket(in, opt, rep, summary);  // acc_checks.cpp
 }
 
 }  // namespace frdp::verify::parts
