@@ -1,7 +1,9 @@
 // The parts of VerifySolution (run_verify.h), one file per kind of check:
 //   solution_checks.cpp   checks of any value array with its greedy policy
-//   acc_checks.cpp        ACC's exact braking and level-set references (acc_exact.h)
+//   acc_checks.cpp        ACC's exact braking and level-set references (acc_exact.h), and
+//                         a sound run's bracket against them
 //   simulation_checks.cpp closed-loop simulation and the witnesses of infeasibility
+//   sound_checks.cpp      a --semantics sound run's inner and outer regions
 //   run_verify.cpp        tabular exact solve, FRPI's region expansion, the driver
 #pragma once
 
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "common/progress.h"
+#include "verify/acc_exact.h"
 #include "verify/run_verify.h"
 
 namespace frdp::verify::parts {
@@ -53,6 +56,9 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
                  const std::vector<double>* region, bool full, Report& rep, json& summary,
                  std::vector<double>* Fpi_out);
 
+/// ACC's parameters as acc_exact.h takes them, from the model's.
+AccParams AccParamsOf(const ParamSet& params);
+
 /// acc_braking, acc_level_sets and, given a simulation, acc_simulation_consistency.
 void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
                double b_s, const SimulationResult* sim, Report& rep, json& summary);
@@ -61,5 +67,14 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
 SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
                                   const std::vector<double>& F, double b_s, Report& rep,
                                   json& summary);
+
+/// A sound run's bracket against ACC's closed form: sound_acc_exact (acc_checks.cpp).
+void VerifyAccBracket(const VerifyInputs& in, const VerifyOptions& opt, Report& rep,
+                      json& summary);
+
+/// sound_bracket, sound_inner_simulation, sound_outer_witness, sound_outer_steps and, for
+/// models declaring the ACC braking reference, sound_acc_exact (in.inner etc. hold the
+/// bracket).
+void VerifySound(const VerifyInputs& in, const VerifyOptions& opt, Report& rep, json& summary);
 
 }  // namespace frdp::verify::parts
