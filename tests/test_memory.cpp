@@ -7,8 +7,9 @@
 // process has raised the peak. glibc serves allocations above its mmap threshold with
 // mmap and returns them at free; it raises the threshold (up to 32 MB) after such a free,
 // so that a freed array of these test grids could stay resident in the heap. Arrays of
-// large grids are always above 32 MB; the test fixes the threshold at 1 MB to measure
-// these grids the way large ones behave.
+// large grids are always above 32 MB; the test fixes the threshold at 64 KB to measure
+// these grids the way large ones behave (the build's per-node classes and kinds, freed once
+// the table holds them as runs, are 0.5–3 MB here and would otherwise stay in the heap).
 #include <gtest/gtest.h>
 #include <malloc.h>
 
@@ -38,7 +39,7 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
   SuccessorOptions so;
   so.rewards = false;  // as frdp solve builds it
   const double estimate = EstimateSolveBytes(c, g, so, kernel, precision);
-  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  mallopt(M_MMAP_THRESHOLD, 1 << 16);
   {
     // The process's fixed costs, which the estimate leaves out: the OpenMP threads and
     // their stacks, the integrator's and the kernels' first use.
@@ -69,6 +70,15 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
     const FrSolution s = SolveRiskyBellman(t, m.gamma(), o, quiet);
     EXPECT_EQ(s.summary.termination, Termination::kConverged);
     after = ProcessStatusBytes("VmHWM");
+    if (const RowRuns* runs = t.class_runs()) {
+      const TableLayout& l = t.layout();
+      std::printf("sink runs %lld (budget %.0f), terminal runs %lld (budget %.0f), free %lld\n",
+                  static_cast<long long>(runs->runs()),
+                  l.SinkRunBudget() * double(l.sub_size) * l.num_actions,
+                  static_cast<long long>(t.kind_runs()->runs()),
+                  l.TerminalRunBudget() * double(l.sub_size),
+                  static_cast<long long>(t.free_nodes().size()));
+    }
   }
   EXPECT_GT(before, 0);
   std::printf("%lld nodes: estimate %.2f MB (%.2f B/node), peak added %.2f MB (%.2f B/node)\n",

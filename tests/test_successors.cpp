@@ -113,6 +113,16 @@ TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) 
   } else {
     EXPECT_EQ(ti.stats().pairs_wrapping, 0);
   }
+  // Where the rows lead, the invariant table keeps its classes and kinds only as runs along
+  // the rows; the kinds, like the stencils below, must be the explicit table's everywhere.
+  EXPECT_EQ(ti.class_runs() != nullptr, ti.layout().RowsLead());
+  EXPECT_EQ(ti.kind_runs() != nullptr, ti.layout().RowsLead());
+  std::int64_t kinds_differ = 0;
+  for (std::int64_t i = 0; i < te.num_nodes(); ++i) kinds_differ += te.kind(i) != ti.kind(i);
+  EXPECT_EQ(kinds_differ, 0);
+  for (NodeKind k : {NodeKind::kFree, NodeKind::kGoal, NodeKind::kViolation})
+    EXPECT_EQ(ti.count(k), te.count(k));
+  EXPECT_EQ(ti.count(NodeKind::kFree), static_cast<std::int64_t>(te.free_nodes().size()));
   // Snapping moves a fraction by < 1e-10, so a weight by < 2e-10.
   const double tol = 2e-10 + 1e-12;
   double worst_w = 0;
@@ -162,6 +172,89 @@ TEST_P(InvariantStorage, GivesTheSameStencilAndQAsTheExplicitTableForEveryPair) 
     ASSERT_NEAR(de[i], di[i], (ti.stencil_size() * 2e-10 + 1e-12) / (1 - model->gamma())) << i;
 }
 
+// The run-length codes against the dense codes they replace: random columns of rows whose
+// codes (0 mostly, 1-3 in stretches, sometimes adjacent) change at random rows; every row's
+// code read back, the runs sorted, non-empty, maximal (a run ends where its code changes),
+// and as many as the dense sequence has stretches of one non-zero code.
+TEST(RowRuns, ReproduceTheDenseCodesTheyEncode) {
+  std::mt19937 rng(20261218);
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::int64_t S = 1 + rng() % 37, R = 1 + rng() % 300;
+    const int per = 1 + static_cast<int>(rng() % 5);
+    const double toggle = std::uniform_real_distribution<double>(0.005, 0.5)(rng);
+    std::vector<std::uint8_t> dense(S * per * R);  // [(s · per + k) · R + r]
+    std::bernoulli_distribution flip(toggle);
+    for (std::int64_t q = 0; q < S * per; ++q) {
+      std::uint8_t c = rng() % 2 ? 0 : 1 + rng() % 3;
+      for (std::int64_t r = 0; r < R; ++r) {
+        if (flip(rng)) c = rng() % 2 ? 0 : 1 + rng() % 3;
+        dense[q * R + r] = c;
+      }
+    }
+    std::int64_t counted = -1;
+    const RowRuns runs = ScanRowRuns(
+        S, R, per,
+        [&](std::int64_t s, std::int64_t r, std::uint8_t* c) {
+          for (int k = 0; k < per; ++k) c[k] = dense[(s * per + k) * R + r];
+        },
+        [&](std::int64_t n) { counted = n; });
+    ASSERT_EQ(runs.sequences(), S * per);
+    EXPECT_EQ(counted, runs.runs());
+    std::int64_t stretches = 0;
+    for (std::int64_t q = 0; q < S * per; ++q) {
+      for (std::int64_t r = 0; r < R; ++r) {
+        ASSERT_EQ(runs.At(q, r), dense[q * R + r]) << "trial " << trial << " q " << q << " r " << r;
+        stretches += dense[q * R + r] != 0 && (r == 0 || dense[q * R + r - 1] != dense[q * R + r]);
+      }
+      for (std::int32_t j = runs.ptr[q]; j < runs.ptr[q + 1]; ++j) {
+        ASSERT_LT(runs.begin[j], runs.end[j]);
+        ASSERT_NE(runs.code[j], 0);
+        if (j > runs.ptr[q]) {
+          ASSERT_LE(runs.end[j - 1], runs.begin[j]);
+          if (runs.end[j - 1] == runs.begin[j]) {
+            ASSERT_NE(runs.code[j - 1], runs.code[j]);
+          }
+        }
+      }
+    }
+    EXPECT_EQ(runs.runs(), stretches);
+    EXPECT_DOUBLE_EQ(runs.bytes(), 9.0 * stretches + 4.0 * (S * per + 1));
+  }
+}
+
+// The free-node bits against the ascending list they replace: random sets (empty, full,
+// sparse, dense, sizes around word boundaries) iterated, indexed and iterated from the k-th.
+TEST(FreeNodes, ReproduceTheAscendingListTheyEncode) {
+  std::mt19937 rng(1812);
+  for (int trial = 0; trial < 60; ++trial) {
+    const std::int64_t n = trial < 6 ? std::int64_t{0} + (trial * 63) / 2 : 1 + rng() % 2000;
+    const double p = trial % 5 == 0 ? 1.0 : trial % 7 == 0 ? 0.0
+                                           : std::uniform_real_distribution<double>(0, 1)(rng);
+    std::vector<std::uint8_t> in(n);
+    std::bernoulli_distribution take(p);
+    std::vector<std::int64_t> list;
+    for (std::int64_t i = 0; i < n; ++i)
+      if ((in[i] = take(rng))) list.push_back(i);
+    const FreeNodes f(n, [&](std::int64_t i) { return in[i] != 0; });
+    ASSERT_EQ(f.size(), static_cast<std::int64_t>(list.size()));
+    EXPECT_EQ(f.empty(), list.empty());
+    std::vector<std::int64_t> walked(f.begin(), f.end()), by_word;
+    EXPECT_EQ(walked, list) << "trial " << trial;
+    for (std::int64_t w = 0; w < f.words(); ++w)
+      f.ForEachInWord(w, [&](std::int64_t i) { by_word.push_back(i); });
+    EXPECT_EQ(by_word, list);
+    for (std::int64_t k = 0; k < f.size(); ++k) ASSERT_EQ(f[k], list[k]) << "trial " << trial;
+    for (std::int64_t i = 0; i < n; ++i) ASSERT_EQ(f.contains(i), in[i] != 0);
+    for (int probe = 0; probe < 5 && !list.empty(); ++probe) {
+      const std::int64_t k = rng() % list.size();
+      std::vector<std::int64_t> tail(f.at(k), f.end());
+      EXPECT_EQ(tail, std::vector<std::int64_t>(list.begin() + k, list.end()));
+    }
+    EXPECT_TRUE(f.at(f.size()) == f.end());
+    EXPECT_DOUBLE_EQ(f.bytes(), 8.0 * (2 * ((n + 63) / 64) + 1));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Successors, InvariantStorage, ::testing::ValuesIn(StorageCases()),
                          [](const auto& info) { return info.param.label; });
 
@@ -187,11 +280,11 @@ TEST(Successors, InvariantStorageIsRefusedWithoutDriftFreeAxes) {
 TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   // The estimate the CLI refuses grids with is the invariant one: 2-bit pair classes (15
   // actions in 4 bytes per node) plus the sub-node stencils (and wrap steps), not 12 K bytes
-  // per pair, node kinds and free-node list (9 bytes per node) and, with the default scalar
+  // per pair, node kinds (a byte per node) and the free nodes (a bit per node and a count per 64) and, with the default scalar
   // sweep, three value arrays (24 bytes per node). With --kernel columns: two value arrays
   // and the column sweep's plan (column, row and step per sub-node stencil entry; at most
   // one run of wrapped pairs per 8 phase rows of a sub-node and action, 9 bytes each; the
-  // sink and terminal runs at their budgets, lines = 9 · 7 · 8 rows / 8).
+  // sink and terminal runs at their budgets, 9 bytes each, lines = 9 · 7 · 8 rows / 8).
   const auto model = Make("quad-track");
   const auto& c = dynamic_cast<const ContinuousModel&>(*model);
   const Grid g = LoadGrid("quad-track-coarse", *model);
@@ -202,14 +295,15 @@ TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   const double pairs = double(g.size()) * c.num_actions();
   const std::int64_t sub = 5 * 5 * 5 * 5;
   const double table =
-      g.size() * 4.0 + sub * c.num_actions() * g.stencil_size() * (12.0 + 4.0) + g.size() * 9.0;
+      g.size() * 4.0 + sub * c.num_actions() * g.stencil_size() * (12.0 + 4.0) + g.size() * 1.0 +
+      16.0 * std::ceil(g.size() / 64.0) + 8.0;
   EXPECT_DOUBLE_EQ(est, table + g.size() * 24.0);
   const double lines = 9 * 7;
   const double sa = double(sub) * c.num_actions();
   EXPECT_DOUBLE_EQ(EstimateSolveBytes(c, g, o, SweepKernel::kColumns),
                    table + g.size() * 16.0 + sa * g.stencil_size() * (8.0 + 4.0) +
                        pairs / 8 * 9.0 + sa * (4.0 + 9.0 * (2 + lines / 4)) +
-                       sub * (4.0 + 8.0 * (2 + lines)));
+                       sub * (4.0 + 9.0 * (2 + lines)));
   o.storage = TableStorage::kExplicit;
   EXPECT_GT(EstimateSolveBytes(c, g, o), 15 * est);
   Progress quiet(false);

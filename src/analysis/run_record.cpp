@@ -19,10 +19,8 @@ std::vector<std::int64_t> NodeShape(const Grid& g) {
 TableSummary SummarizeTable(const SuccessorTable& t) {
   TableSummary s;
   s.nodes = t.num_nodes();
-  for (NodeKind k : t.kinds()) {
-    s.goal += k == NodeKind::kGoal;
-    s.violation += k == NodeKind::kViolation;
-  }
+  s.goal = t.count(NodeKind::kGoal);
+  s.violation = t.count(NodeKind::kViolation);
   s.free = static_cast<std::int64_t>(t.free_nodes().size());
   s.num_actions = t.num_actions();
   s.stencil_size = t.stencil_size();

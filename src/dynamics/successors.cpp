@@ -35,26 +35,76 @@ SuccessorTable SuccessorTable::Explicit(std::vector<NodeKind> kind, int num_acti
 }
 
 void SuccessorTable::ListFreeNodes() {
-  // Counted first: a list grown by push_back keeps up to twice its size in capacity.
   // A slab lists the nodes of its owned columns only (layout_.Owned).
-  std::int64_t nf = 0;
-  for (std::int64_t i = 0; i < num_nodes(); ++i)
-    nf += kind_[i] == NodeKind::kFree && layout_.Owned(i);
-  free_nodes_.clear();
-  free_nodes_.reserve(nf);
-  for (std::int64_t i = 0; i < num_nodes(); ++i)
-    if (kind_[i] == NodeKind::kFree && layout_.Owned(i)) free_nodes_.push_back(i);
+  free_nodes_ = FreeNodes(num_nodes(), [&](std::int64_t i) {
+    return kind_[i] == NodeKind::kFree && layout_.Owned(i);
+  });
+}
+
+std::int64_t SuccessorTable::count(NodeKind k) const {
+  std::int64_t n = 0;
+  if (!runs_) {
+    for (NodeKind ki : kind_) n += ki == k;
+    return n;
+  }
+  std::int64_t terminal = 0;
+  for (std::int64_t j = 0; j < kind_runs_.runs(); ++j) {
+    const std::int64_t len = kind_runs_.end[j] - kind_runs_.begin[j];
+    terminal += len;
+    if (kind_runs_.code[j] == static_cast<std::uint8_t>(k)) n += len;
+  }
+  return k == NodeKind::kFree ? num_nodes() - terminal : n;
 }
 
 std::vector<double> SuccessorTable::InitialValues() const {
   std::vector<double> v(num_nodes() + 2, 0.0);
-  for (std::int64_t i = 0; i < num_nodes(); ++i) {
+  if (runs_) {
+    const std::int64_t S = layout_.sub_size;
+    for (std::int64_t s = 0; s < S; ++s)
+      for (std::int32_t j = kind_runs_.ptr[s]; j < kind_runs_.ptr[s + 1]; ++j)
+        for (std::int64_t r = kind_runs_.begin[j]; r < kind_runs_.end[j]; ++r)
+          v[r * S + s] = kind_runs_.code[j] == static_cast<std::uint8_t>(NodeKind::kGoal) ? 1.0 : -1.0;
+  }
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(kind_.size()); ++i) {
     if (kind_[i] == NodeKind::kGoal) v[i] = 1.0;
     if (kind_[i] == NodeKind::kViolation) v[i] = -1.0;
   }
   v[goal_sink()] = 1.0;
   v[violation_sink()] = -1.0;
   return v;
+}
+
+void SuccessorTable::EncodeRuns() {
+  FRDP_ASSERT(layout_.RowsLead() && !runs_);
+  const std::int64_t S = layout_.sub_size, R = layout_.rows();
+  const int A = num_actions();
+  const double values = 16.0 * double(num_nodes());  // the solve's value arrays to come
+  // Runs beyond the budget exceed the estimate printed before the table was built by 9
+  // bytes each: that, and the value arrays still to come, must fit in what is left.
+  auto within = [&](const char* what, double budget) {
+    return [=](std::int64_t runs) {
+      const double excess = 9.0 * (double(runs) - budget);
+      if (excess > 0)
+        RequireMemory(Str("the successor table's ", what, " (", runs, " runs, beyond the budget of ",
+                          budget, ") and the value arrays"),
+                      excess + values, 0);
+    };
+  };
+  class_runs_ = ScanRowRuns(
+      S, R, A,
+      [&](std::int64_t s, std::int64_t r, std::uint8_t* c) {
+        for (int a = 0; a < A; ++a) c[a] = static_cast<std::uint8_t>(StoredClass(r * S + s, a));
+      },
+      within("sink runs", layout_.SinkRunBudget() * double(S) * A));
+  kind_runs_ = ScanRowRuns(
+      S, R, 1,
+      [&](std::int64_t s, std::int64_t r, std::uint8_t* c) {
+        c[0] = static_cast<std::uint8_t>(kind_[r * S + s]);
+      },
+      within("terminal runs", layout_.TerminalRunBudget() * double(S)));
+  runs_ = true;
+  std::vector<std::uint8_t>().swap(pair_class_);
+  std::vector<NodeKind>().swap(kind_);
 }
 
 void SuccessorTable::PairStencil(std::int64_t node, int a, std::int32_t* idx_out,
@@ -407,7 +457,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
       return false;
     };
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < t.free_nodes_.size(); ++k) {
+    for (std::int64_t k = 0; k < t.free_nodes_.size(); ++k) {
       if (progress.cancelled()) continue;  // End() throws Cancelled after the region
       const std::int64_t i = t.free_nodes_[k];
       grid.Multi(layout.GridNode(i), multi.data());
@@ -495,6 +545,13 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
     }
   }
   progress.End();
+  if (layout.RowsLead()) {
+    std::vector<double>().swap(offset);  // the build's transients, before the runs are made
+    std::vector<int>().swap(rel_lo_drift);
+    std::vector<double>().swap(rel_frac_drift);
+    std::vector<std::vector<double>>().swap(paths);
+    t.EncodeRuns();
+  }
   t.stats_.pairs_to_goal = to_goal;
   t.stats_.pairs_to_violation = to_violation;
   t.stats_.out_of_box = oob;

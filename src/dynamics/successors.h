@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "common/progress.h"
+#include "dynamics/free_nodes.h"
+#include "dynamics/row_runs.h"
 #include "dynamics/table_layout.h"
 #include "grid/grid.h"
 #include "model/model.h"
@@ -30,8 +32,9 @@ enum class NodeKind : std::uint8_t { kFree = 0, kGoal = 1, kViolation = 2 };
 
 /// How a pair's successor is stored. Explicit tables store every pair as kStencil (a sink is
 /// then an entry of weight 1 naming it); invariant tables classify each pair at its exact
-/// successor. Stored in two bits per pair (TableLayout::ClassBytesPerNode); the values are
-/// part of the interface.
+/// successor. Stored in two bits per pair (TableLayout::ClassBytesPerNode), or where the
+/// rows lead (TableLayout::RowsLead) as runs along the rows of each (sub-node, action); the
+/// values are part of the interface.
 enum class PairClass : std::uint8_t {
   kStencil = 0,    // K entries: node (or sink) base + idx[k] with weight w[k]
   kGoal = 1,       // the goal sink
@@ -85,10 +88,21 @@ class SuccessorTable {
   std::int32_t violation_sink() const { return static_cast<std::int32_t>(num_nodes() + 1); }
 
   /// g(x)(1+c(x)) = 1 → goal, c(x) = -1 → violation, else free.
-  NodeKind kind(std::int64_t node) const { return kind_[node]; }
-  const std::vector<NodeKind>& kinds() const { return kind_; }
-  /// The nodes that are neither goal nor violation, ascending.
-  const std::vector<std::int64_t>& free_nodes() const { return free_nodes_; }
+  NodeKind kind(std::int64_t node) const {
+    if (!runs_) return kind_[node];
+    const std::int64_t S = layout_.sub_size;
+    return static_cast<NodeKind>(kind_runs_.At(node % S, node / S));
+  }
+  /// Nodes of kind k.
+  std::int64_t count(NodeKind k) const;
+  /// Where the rows lead (TableLayout::RowsLead): the runs of non-kStencil pair classes per
+  /// (sub-node s, action a), sequence s · num_actions + a, and of terminal nodes per
+  /// sub-node (code = NodeKind), which are the table's only record of classes and kinds;
+  /// nullptr for tables stored per node.
+  const RowRuns* class_runs() const { return runs_ ? &class_runs_ : nullptr; }
+  const RowRuns* kind_runs() const { return runs_ ? &kind_runs_ : nullptr; }
+  /// The nodes that are neither goal nor violation, ascending (one bit per node).
+  const FreeNodes& free_nodes() const { return free_nodes_; }
   /// Whether r(x, u) is stored (SuccessorOptions::rewards).
   bool has_rewards() const { return !reward_.empty(); }
   /// r(x, u) of a pair (the expected reward for tabular models).
@@ -154,11 +168,19 @@ class SuccessorTable {
     return (sub * num_actions() + a) * static_cast<std::int64_t>(layout_.K);
   }
   std::int64_t SubNodeScattered(std::int64_t node) const;
-  void ListFreeNodes();  // free_nodes_ from kind_, allocated at its exact size
+  void ListFreeNodes();  // free_nodes_ from kind_
+  // Where the rows lead: class_runs_ and kind_runs_ from pair_class_ and kind_, which are
+  // freed. Runs beyond the layout's budgets must fit in the memory left with the solve's
+  // value arrays (UserError otherwise).
+  void EncodeRuns();
   // Invariant storage: the 2-bit class of (node, a), four actions per byte, each node's
   // classes in its own ClassBytesPerNode() bytes (so that threads writing different nodes
   // never share a byte).
   PairClass StoredClass(std::int64_t node, int a) const {
+    if (runs_) {
+      const std::int64_t S = layout_.sub_size;
+      return static_cast<PairClass>(class_runs_.At(node % S * num_actions() + a, node / S));
+    }
     const std::uint8_t b = pair_class_[node * class_bytes_ + (a >> 2)];
     return static_cast<PairClass>((b >> ((a & 3) * 2)) & 3);
   }
@@ -170,8 +192,10 @@ class SuccessorTable {
   std::vector<std::uint8_t> pair_class_;  // invariant: 2-bit PairClass per (node, action)
   std::int64_t class_bytes_ = 0;          // invariant: bytes of pair_class_ per node
   std::vector<std::int32_t> wrap_step_;   // invariant: per (s, a, k, wrap axis)
-  std::vector<NodeKind> kind_;
-  std::vector<std::int64_t> free_nodes_;
+  std::vector<NodeKind> kind_;             // per node (empty once runs_)
+  bool runs_ = false;                     // classes and kinds held as the runs below
+  RowRuns class_runs_, kind_runs_;
+  FreeNodes free_nodes_;
   SuccessorStats stats_;
 };
 

@@ -1,6 +1,7 @@
 #include "dynamics/table_layout.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/error.h"
 
@@ -112,21 +113,46 @@ TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
   return l;
 }
 
-double EstimateTableBytes(const TableLayout& l) {
+namespace {
+
+// Bytes of the pair classes and node kinds as kept: 2 bits per pair and a byte per node, or
+// where the rows lead the runs at their budgets (9 bytes each, an int32 per sequence).
+double ClassAndKindBytes(const TableLayout& l) {
+  const double n = static_cast<double>(l.num_nodes);
+  if (!l.invariant()) return n;  // classes are entries of the explicit stencils
+  if (!l.RowsLead()) return n * double(l.ClassBytesPerNode()) + n;
+  const double SA = double(l.sub_size) * l.num_actions;
+  return SA * (4.0 + 9.0 * l.SinkRunBudget()) + double(l.sub_size) * (4.0 + 9.0 * l.TerminalRunBudget());
+}
+
+}  // namespace
+
+double EstimateHeldTableBytes(const TableLayout& l) {
   const double n = static_cast<double>(l.num_nodes);
   const double pairs = n * l.num_actions;
   const double entry = l.K * (4.0 + 8.0);  // int32 index, float64 weight
   const double wrap = l.K * 4.0 * static_cast<double>(l.wrap_axes.size());  // int32 steps
-  const double table = l.invariant() ? n * double(l.ClassBytesPerNode()) +
-                                           double(l.sub_size) * l.num_actions * (entry + wrap)
+  const double table = l.invariant() ? double(l.sub_size) * l.num_actions * (entry + wrap)
                                      : pairs * entry;
   const double reward = l.rewards ? pairs * 8.0 : 0.0;
+  const double free_list = 16.0 * std::ceil(n / 64) + 8.0;  // a bit per node, a count per word
+  return table + reward + ClassAndKindBytes(l) + free_list;
+}
+
+double EstimateTableBytes(const TableLayout& l) {
+  const double n = static_cast<double>(l.num_nodes);
   const double flows = double(l.sub_size) * l.num_actions;
   const double between = !l.between ? 0.0
                          : l.between_path_doubles > 0
                              ? flows * (8.0 * double(l.between_path_doubles) + 24.0)
-                             : flows;             // std::vector per flow, or one byte
-  return table + reward + between + n * (1 + 8);  // node kinds, free-node list
+                             : flows;  // std::vector per flow, or one byte
+  const double per_node = l.RowsLead() ? n * double(l.ClassBytesPerNode()) + n : 0.0;
+  // The successor offsets (a double per axis) and, invariant, the drift-free cells (an int
+  // and a double per drift-free axis) of every flow.
+  const double dim = double(l.drift_free_axes.size() + l.sub_node_axes.size());
+  const double offsets =
+      flows * (8.0 * dim + (l.invariant() ? 12.0 * double(l.drift_free_axes.size()) : 0.0));
+  return EstimateHeldTableBytes(l) + between + per_node + offsets;
 }
 
 std::string DescribeTableRequest(const Grid& grid, const TableLayout& l) {

@@ -94,6 +94,32 @@ struct TableLayout {
   bool invariant() const { return storage == TableStorage::kInvariant; }
   /// Invariant storage: bytes of 2-bit pair classes per node (four actions per byte).
   std::int64_t ClassBytesPerNode() const { return (num_actions + 3) / 4; }
+  /// Invariant storage with the drift-free axes leading and none periodic (sub_div = 1): node
+  /// i is row r = i / sub_size of column (sub-node) s = i % sub_size. Such a table holds its
+  /// pair classes and node kinds as runs along the rows (dynamics/row_runs.h), not per node.
+  bool RowsLead() const { return invariant() && sub_div == 1 && wrap_axes.empty(); }
+  std::int64_t rows() const { return sub_size > 0 ? num_nodes / sub_size : 0; }
+  /// Nodes of the trailing periodic drift-free axis when it is the only wrap axis and the
+  /// sub-node block is followed by it alone (sub_div = its nodes, stride 1), else 0.
+  std::int64_t TrailingPeriod() const {
+    if (sub_div <= 1 || wrap_axes.size() != 1) return 0;
+    return wrap_axes[0].stride == 1 && wrap_axes[0].n == sub_div ? wrap_axes[0].n : 0;
+  }
+  /// Lines of a column: its rows divided by the nodes of the innermost row axis (the trailing
+  /// periodic axis if there is one). Pair classes and node kinds change along a column where
+  /// a line enters or leaves the goal or the constraint set, a few times per line.
+  double RowLines() const {
+    if (!invariant() || sub_size <= 0) return 0.0;
+    const std::int64_t P = TrailingPeriod();
+    return double(rows()) / double(P > 0 ? P : last_row_axis_nodes);
+  }
+  /// Run budgets, which the memory estimate counts before anything is built: runs of sink
+  /// pairs per (sub-node, action), 2 + RowLines / 4 (the quadrotor hover and ACC grids have
+  /// 1–6), and runs of terminal nodes per column, 2 + RowLines. Runs beyond them (a model
+  /// whose goal or constraint set crosses each line many times) are kept only if the excess
+  /// and the solve's value arrays fit in the memory left (UserError otherwise).
+  double SinkRunBudget() const { return 2.0 + 0.25 * RowLines(); }
+  double TerminalRunBudget() const { return 2.0 + RowLines(); }
   /// The grid's node of local node i (the identity for a whole-grid table).
   std::int64_t GridNode(std::int64_t i) const {
     if (columns.whole()) return i;
@@ -118,9 +144,13 @@ bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid);
 TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
                             const SuccessorOptions& options);
 
-/// Bytes a table of this layout holds: stencils (int32 index, float64 weight per entry),
-/// pair classes and wrap steps (invariant), rewards, node kinds and the free-node list, and
-/// what the between-sample check keeps while the table is built (recorded paths or flags).
+/// Bytes a table of this layout holds once built: stencils (int32 index, float64 weight per
+/// entry), pair classes and wrap steps (invariant; as runs at their budgets where the rows
+/// lead), rewards, node kinds (runs where the rows lead) and the free nodes (a bit per node).
+double EstimateHeldTableBytes(const TableLayout& layout);
+/// Bytes the build holds at its peak: the above, plus what is freed when it is done — the
+/// successor offsets of every flow, where the rows lead the per-node classes and kinds the
+/// runs are made from, and what the between-sample check keeps (recorded paths or flags).
 double EstimateTableBytes(const TableLayout& layout);
 
 /// "grid 'NAME' (N nodes x A actions, invariant table)": what a memory refusal names.

@@ -40,39 +40,16 @@ SimdLevel BestSimdLevel() {
   return SimdLevel::kGeneric;
 }
 
-namespace {
-
-// The trailing periodic axis the column layout can carry (its nodes, 0 if none): the
-// sub-node block is followed by exactly one drift-free axis, periodic, of stride 1.
-std::int64_t TrailingPeriod(const TableLayout& l) {
-  if (l.sub_div <= 1 || l.wrap_axes.size() != 1) return 0;
-  const TableLayout::WrapAxis& w = l.wrap_axes[0];
-  return w.stride == 1 && w.n == l.sub_div ? w.n : 0;
-}
-
-}  // namespace
-
 bool ColumnSweep::Applies(const TableLayout& l) {
   // Drift-free axes leading with none periodic (s = i mod sub_size, no wrapped pairs), or in
   // addition one trailing periodic axis (wrapped pairs read their seam-crossing entries one
   // period back).
   const bool leading = l.sub_div == 1 && l.wrap_axes.empty();
-  return l.invariant() && (leading || TrailingPeriod(l) > 0) && l.sub_size > 0 && l.K >= 1;
+  return l.invariant() && (leading || l.TrailingPeriod() > 0) && l.sub_size > 0 && l.K >= 1;
 }
 
 bool ColumnSweep::PreferredByDefault(const TableLayout& l) {
-  return Applies(l) && TrailingPeriod(l) == 0;
-}
-
-double ColumnSweep::SinkRunBudget(const TableLayout& l) { return 2.0 + 0.25 * RowLines(l); }
-
-double ColumnSweep::TerminalRunBudget(const TableLayout& l) { return 2.0 + RowLines(l); }
-
-double ColumnSweep::RowLines(const TableLayout& l) {
-  if (!Applies(l)) return 0.0;
-  const double rows = double(l.num_nodes) / double(l.sub_size);
-  const std::int64_t P = TrailingPeriod(l);
-  return rows / static_cast<double>(P > 0 ? P : l.last_row_axis_nodes);
+  return Applies(l) && l.TrailingPeriod() == 0;
 }
 
 double ColumnSweep::PlanBytes(const TableLayout& l) {
@@ -82,23 +59,15 @@ double ColumnSweep::PlanBytes(const TableLayout& l) {
   const double wraps = static_cast<double>(l.wrap_axes.size());
   const double SA = double(l.sub_size) * l.num_actions;
   double plan = SA * l.K * (8.0 + 4.0 * wraps);
-  if (wraps > 0) plan += double(l.num_nodes) * l.num_actions / TrailingPeriod(l) * 9.0;
-  // The sink runs (9 bytes, CSR by an int32 per (s, a)) and the terminal runs (8 bytes, an
-  // int32 per column) at their budgets, which the constructor enforces.
-  plan +=
-      SA * (4.0 + 9.0 * SinkRunBudget(l)) + double(l.sub_size) * (4.0 + 8.0 * TerminalRunBudget(l));
+  if (wraps > 0) plan += double(l.num_nodes) * l.num_actions / l.TrailingPeriod() * 9.0;
+  // Where the rows lead the sink and terminal runs are the table's own (its record of pair
+  // classes and node kinds). Otherwise the plan makes them: 9 bytes each, CSR by an int32
+  // per (s, a) or column, at their budgets, which the constructor enforces.
+  if (!l.RowsLead())
+    plan += SA * (4.0 + 9.0 * l.SinkRunBudget()) +
+            double(l.sub_size) * (4.0 + 9.0 * l.TerminalRunBudget());
   return plan;
 }
-
-namespace {
-
-// The open run of non-zero values of one sequence scanned value by value.
-struct RunScanner {
-  std::uint8_t open = 0;
-  std::int32_t start = 0;
-};
-
-}  // namespace
 
 ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level) {
   FRDP_THROW_UNLESS(Applies(t), "the column sweep needs a translation-invariant table");
@@ -123,7 +92,7 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
   const TableLayout& layout = t.layout();
   const std::int64_t S = layout.sub_size, R = t.num_nodes() / S;
   const int A = t.num_actions(), K = t.stencil_size();
-  period_ = TrailingPeriod(layout);
+  period_ = layout.TrailingPeriod();
   const std::int64_t P = std::max<std::int64_t>(period_, 1);
   columns_ = S;
   args_.rows = R;
@@ -181,87 +150,40 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
     }
   }
 
-  // Sink runs per (s, a) over r, and terminal-node runs per column: two passes (count,
-  // fill) over the pair classes in node order, each thread owning a contiguous range of columns.
-  const std::int64_t SA = S * A;
-  run_ptr_.assign(SA + 1, 0);
-  term_ptr_.assign(S + 1, 0);
-  std::vector<RunScanner> scan(SA), tscan(S);
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<std::int32_t> fill_at, tfill_at;
-    if (pass == 1) {
-      for (std::int64_t e = 0; e < SA; ++e) run_ptr_[e + 1] += run_ptr_[e];
-      for (std::int64_t s = 0; s < S; ++s) term_ptr_[s + 1] += term_ptr_[s];
-      FRDP_THROW_UNLESS(run_ptr_[SA] >= 0 && run_ptr_[SA] < std::numeric_limits<std::int32_t>::max(),
-                        "column sweep: too many sink runs");
-      // Sink runs, and at most one run of wrapped pairs per line of P rows.
-      const double sink_budget =
-          (SinkRunBudget(layout) + (period_ > 0 ? RowLines(layout) : 0.0)) * double(SA);
-      const double term_budget = TerminalRunBudget(layout) * double(S);
-      const double excess = 9.0 * std::max(0.0, double(run_ptr_[SA]) - sink_budget) +
-                            8.0 * std::max(0.0, double(term_ptr_[S]) - term_budget);
-      // Beyond the budgets the estimate printed before the table was built is exceeded by
-      // `excess`: that, and the two value arrays still to come, must fit in what is left.
-      if (excess > 0)
-        RequireMemory(Str("the column sweep's plan (", run_ptr_[SA], " sink runs and ", term_ptr_[S],
-                          " terminal runs, beyond the budgets of ", sink_budget, " and ",
-                          term_budget, ") and the value arrays"),
-                      excess + 16.0 * double(t.num_nodes()), 0);
-      run_begin_.resize(run_ptr_[SA]);
-      run_end_.resize(run_ptr_[SA]);
-      run_cls_.resize(run_ptr_[SA]);
-      term_begin_.resize(term_ptr_[S]);
-      term_end_.resize(term_ptr_[S]);
-      fill_at.assign(run_ptr_.begin(), run_ptr_.end() - 1);
-      tfill_at.assign(term_ptr_.begin(), term_ptr_.end() - 1);
-      std::fill(scan.begin(), scan.end(), RunScanner{});
-      std::fill(tscan.begin(), tscan.end(), RunScanner{});
-    }
-    auto close = [&](std::int64_t e, const RunScanner& sc, std::int32_t end) {
-      if (pass == 0) {
-        ++run_ptr_[e + 1];
-      } else {
-        const std::int32_t j = fill_at[e]++;
-        run_begin_[j] = sc.start;
-        run_end_[j] = end;
-        run_cls_[j] = sc.open;
-      }
+  // Sink runs per (s, a) over r, and terminal-node runs per column: the table's own where the
+  // rows lead, else scanned from its per-node classes and kinds (with the wrapped pairs'
+  // runs, at most one per line of P rows).
+  sinks_ = t.class_runs();
+  terms_ = t.kind_runs();
+  if (!sinks_) {
+    const double values = 16.0 * double(t.num_nodes());
+    auto within = [&](const char* what, double budget) {
+      // Beyond the budget the estimate printed before the table was built is exceeded by 9
+      // bytes a run: that, and the value arrays still to come, must fit in what is left.
+      return [=](std::int64_t runs) {
+        const double excess = 9.0 * (double(runs) - budget);
+        if (excess > 0)
+          RequireMemory(Str("the column sweep's ", what, " (", runs, " runs, beyond the budget of ",
+                            budget, ") and the value arrays"),
+                        excess + values, 0);
+      };
     };
-    auto tclose = [&](std::int64_t s, const RunScanner& sc, std::int32_t end) {
-      if (pass == 0) {
-        ++term_ptr_[s + 1];
-      } else {
-        const std::int32_t j = tfill_at[s]++;
-        term_begin_[j] = sc.start;
-        term_end_[j] = end;
-      }
-    };
-#pragma omp parallel
-    {
-      const int nt = omp_get_num_threads(), me = omp_get_thread_num();
-      const std::int64_t s_lo = S * me / nt, s_hi = S * (me + 1) / nt;
-      for (std::int64_t r = 0; r <= R; ++r) {
-        for (std::int64_t s = s_lo; s < s_hi; ++s) {
-          const std::int64_t i = r < R ? NodeOf(s, r) : 0;
-          const std::uint8_t tk = r < R && t.kind(i) != NodeKind::kFree ? 1 : 0;
-          RunScanner& ts = tscan[s];
-          if (tk != ts.open) {
-            if (ts.open) tclose(s, ts, static_cast<std::int32_t>(r));
-            ts.open = tk;
-            ts.start = static_cast<std::int32_t>(r);
-          }
-          for (int a = 0; a < A; ++a) {
-            const std::uint8_t c = r < R ? static_cast<std::uint8_t>(t.pair_class(i, a)) : 0;
-            RunScanner& sc = scan[s * A + a];
-            if (c != sc.open) {
-              if (sc.open) close(s * A + a, sc, static_cast<std::int32_t>(r));
-              sc.open = c;
-              sc.start = static_cast<std::int32_t>(r);
-            }
-          }
-        }
-      }
-    }
+    own_sinks_ = ScanRowRuns(
+        S, R, A,
+        [&](std::int64_t s, std::int64_t r, std::uint8_t* c) {
+          const std::int64_t i = NodeOf(s, r);
+          for (int a = 0; a < A; ++a) c[a] = static_cast<std::uint8_t>(t.pair_class(i, a));
+        },
+        within("sink runs",
+               (layout.SinkRunBudget() + (period_ > 0 ? layout.RowLines() : 0.0)) * double(S * A)));
+    own_terms_ = ScanRowRuns(
+        S, R, 1,
+        [&](std::int64_t s, std::int64_t r, std::uint8_t* c) {
+          c[0] = t.kind(NodeOf(s, r)) != NodeKind::kFree ? 1 : 0;
+        },
+        within("terminal runs", layout.TerminalRunBudget() * double(S)));
+    sinks_ = &own_sinks_;
+    terms_ = &own_terms_;
   }
   args_.col = col_.data();
   args_.row = row_.data();
@@ -270,15 +192,15 @@ ColumnSweep::ColumnSweep(const SuccessorTable& t, Semantics sem, SimdLevel level
   args_.sure_row = sure_row_.data();
   args_.step = step_.data();
   args_.sure_step = sure_step_.data();
-  args_.run_ptr = run_ptr_.data();
-  args_.run_begin = run_begin_.data();
-  args_.run_end = run_end_.data();
-  args_.run_cls = run_cls_.data();
+  args_.run_ptr = sinks_->ptr.data();
+  args_.run_begin = sinks_->begin.data();
+  args_.run_end = sinks_->end.data();
+  args_.run_cls = sinks_->code.data();
   args_.sink_value[1] = 1.0;   // the goal sink
   args_.sink_value[2] = -1.0;  // the violation sink
-  args_.term_ptr = term_ptr_.data();
-  args_.term_begin = term_begin_.data();
-  args_.term_end = term_end_.data();
+  args_.term_ptr = terms_->ptr.data();
+  args_.term_begin = terms_->begin.data();
+  args_.term_end = terms_->end.data();
 }
 
 namespace {

@@ -73,20 +73,9 @@ class ColumnSweep {
   static bool PreferredByDefault(const SuccessorTable& t) { return PreferredByDefault(t.layout()); }
   /// Bytes the plan of a table of this layout holds at most (0 where it does not Apply):
   /// source column and row per sub-node stencil entry, the steps along a trailing periodic
-  /// axis, the runs of wrapped pairs, and the sink and terminal runs at their budgets.
+  /// axis, the runs of wrapped pairs, and, unless the rows lead (the table's own runs are
+  /// read then, TableLayout::RowsLead), the sink and terminal runs at the layout's budgets.
   static double PlanBytes(const TableLayout& layout);
-  /// Lines of a column: its rows divided by the nodes of the innermost row axis (the
-  /// trailing periodic axis if there is one). Pair classes and node kinds change along a column
-  /// where a line enters or leaves the goal or the constraint set, a few times per line.
-  static double RowLines(const TableLayout& layout);
-  /// The plan's run budgets, which PlanBytes (and so the memory estimate printed before the
-  /// table is built) counts: sink runs per (sub-node, action), 2 + RowLines / 4 (the
-  /// quadrotor hover and ACC grids have 1–6), and terminal runs per column, 2 + RowLines. A
-  /// table beyond them (a model whose goal or constraint set crosses each line many times)
-  /// is planned only if the excess and the solve's value arrays fit in the memory left
-  /// (UserError otherwise).
-  static double SinkRunBudget(const TableLayout& layout);
-  static double TerminalRunBudget(const TableLayout& layout);
   /// Plans the sweep (stencils per column, sink runs); `t` must outlive the object.
   /// Throws UserError if !Applies(t), `level` is not supported here, or the table's runs
   /// exceed the budgets by more than the memory left.
@@ -97,8 +86,8 @@ class ColumnSweep {
   std::int64_t columns() const { return columns_; }
   /// Size of a transposed value array.
   std::int64_t column_values() const { return columns_ * args_.stride; }
-  /// Runs of sink pairs in the plan (its size: 9 bytes each).
-  std::int64_t sink_runs() const { return static_cast<std::int64_t>(run_begin_.size()); }
+  /// Runs of sink pairs the sweep reads (9 bytes each; the table's own where the rows lead).
+  std::int64_t sink_runs() const { return sinks_->runs(); }
 
   /// The node at row r of column s.
   std::int64_t NodeOf(std::int64_t s, std::int64_t r) const {
@@ -155,9 +144,9 @@ class ColumnSweep {
   std::int64_t columns_ = 0;
   std::int64_t period_ = 0;  // nodes of the trailing periodic axis, 0 if none
   std::vector<std::int32_t> col_, row_, sure_col_, sure_row_, step_, sure_step_;
-  std::vector<std::int32_t> run_ptr_, run_begin_, run_end_;
-  std::vector<std::uint8_t> run_cls_;
-  std::vector<std::int32_t> term_ptr_, term_begin_, term_end_;
+  const RowRuns* sinks_ = nullptr;  // the table's runs, or own_sinks_
+  const RowRuns* terms_ = nullptr;  // the table's runs, or own_terms_
+  RowRuns own_sinks_, own_terms_;
 };
 
 }  // namespace frdp

@@ -1,5 +1,7 @@
 #include "solve/memory_estimate.h"
 
+#include <algorithm>
+
 #include "common/memory.h"
 #include "solve/column_sweep.h"
 
@@ -20,7 +22,8 @@ double EstimateSolveBytes(const TableLayout& layout, SweepKernel kernel, Precisi
   const bool f32 = columns && precision == Precision::kFloat32;
   const double arrays = f32 ? n * 12.0 : n * 8.0 * (columns ? 2 : 3);
   const double plan = columns ? ColumnSweep::PlanBytes(layout) : 0.0;
-  return EstimateTableBytes(layout) + arrays + plan;
+  // The build's transients (dynamics/table_layout.h) are freed before the solve begins.
+  return std::max(EstimateTableBytes(layout), EstimateHeldTableBytes(layout) + arrays + plan);
 }
 
 double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,

@@ -143,15 +143,14 @@ double ApplyOnFreeNodes(const SuccessorTable& t, const std::vector<double>& X,
                         std::vector<double>& out, const Update& update) {
   out = X;
   double change = 0;
-  const std::vector<std::int64_t>& free = t.free_nodes();
-  const std::int64_t nf = static_cast<std::int64_t>(free.size());
+  const FreeNodes& free = t.free_nodes();
 #pragma omp parallel for schedule(static) reduction(max : change)
-  for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = free[k];
-    const double v = update(X.data(), i);
-    out[i] = v;
-    change = std::max(change, std::abs(v - X[i]));
-  }
+  for (std::int64_t w = 0; w < free.words(); ++w)
+    free.ForEachInWord(w, [&](std::int64_t i) {
+      const double v = update(X.data(), i);
+      out[i] = v;
+      change = std::max(change, std::abs(v - X[i]));
+    });
   return change;
 }
 

@@ -17,14 +17,14 @@ double ApplyRiskyBellman(const SuccessorTable& t, double gamma, const std::vecto
 void GreedyRiskyPolicy(const SuccessorTable& t, const std::vector<double>& F, Semantics sem,
                        std::vector<std::int32_t>& policy) {
   policy.assign(t.num_nodes(), -1);
-  const std::vector<std::int64_t>& free = t.free_nodes();
-  const std::int64_t nf = static_cast<std::int64_t>(free.size());
+  const FreeNodes& free = t.free_nodes();
 #pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < nf; ++k) {
-    int best = 0;
-    MaxQ(t, F.data(), free[k], sem, &best);
-    policy[free[k]] = best;
-  }
+  for (std::int64_t w = 0; w < free.words(); ++w)
+    free.ForEachInWord(w, [&](std::int64_t i) {
+      int best = 0;
+      MaxQ(t, F.data(), i, sem, &best);
+      policy[i] = best;
+    });
 }
 
 }  // namespace frdp

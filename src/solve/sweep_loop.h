@@ -230,8 +230,9 @@ class BlockGaussSeidel {
 #pragma omp parallel for schedule(dynamic, 1) reduction(max : change)
     for (int b = 0; b < blocks_; ++b) {
       const Reader read{F.data(), previous_.data(), node_lo_[b], node_lo_[b + 1]};
-      for (std::int64_t k = chunk_[b]; k < chunk_[b + 1]; ++k) {
-        const std::int64_t i = t.free_nodes()[k];
+      auto it = t.free_nodes().at(chunk_[b]);
+      for (std::int64_t k = chunk_[b]; k < chunk_[b + 1]; ++k, ++it) {
+        const std::int64_t i = *it;
         const double v = value(read, i);
         change = std::max(change, std::abs(v - previous_[i]));
         F[i] = v;
