@@ -13,6 +13,7 @@ add_library(frdp_core STATIC
   model/data_dirs.cpp
   dynamics/integrator.cpp
   dynamics/successors.cpp
+  dynamics/successor_table.cpp
   dynamics/table_layout.cpp
   sound/cell_image.cpp
   sound/bracket.cpp
