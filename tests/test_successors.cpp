@@ -280,8 +280,8 @@ TEST(Successors, InvariantStorageIsRefusedWithoutDriftFreeAxes) {
 TEST(Successors, QuadTrackUsesTheInvariantTableAndItsEstimate) {
   // The estimate the CLI refuses grids with is the invariant one: 2-bit pair classes (15
   // actions in 4 bytes per node) plus the sub-node stencils (and wrap steps), not 12 K bytes
-  // per pair, node kinds (a byte per node) and the free nodes (a bit per node and a count per 64) and, with the default scalar
-  // sweep, three value arrays (24 bytes per node). With --kernel columns: two value arrays
+  // per pair, node kinds (a byte per node) and the free nodes (a bit per node and a count
+  // per 64) and, with the default scalar sweep, three value arrays (24 bytes per node). With --kernel columns: two value arrays
   // and the column sweep's plan (column, row and step per sub-node stencil entry; at most
   // one run of wrapped pairs per 8 phase rows of a sub-node and action, 9 bytes each; the
   // sink and terminal runs at their budgets, 9 bytes each, lines = 9 · 7 · 8 rows / 8).

@@ -21,7 +21,8 @@ class FreeNodes {
   FreeNodes() = default;
   /// The nodes i < n with is_free(i).
   template <typename IsFree>
-  FreeNodes(std::int64_t n, const IsFree& is_free) : bits_((n + 63) / 64, 0), before_(bits_.size() + 1, 0) {
+  FreeNodes(std::int64_t n, const IsFree& is_free)
+      : bits_((n + 63) / 64, 0), before_(bits_.size() + 1, 0) {
 #pragma omp parallel for schedule(static)
     for (std::int64_t w = 0; w < words(); ++w) {
       std::uint64_t b = 0;
@@ -86,7 +87,9 @@ class FreeNodes {
 
    private:
     friend class FreeNodes;
-    iterator(const FreeNodes* s, std::int64_t w, std::uint64_t b) : s_(s), w_(w), b_(b) { Settle(); }
+    iterator(const FreeNodes* s, std::int64_t w, std::uint64_t b) : s_(s), w_(w), b_(b) {
+      Settle();
+    }
     void Settle() {  // to the next word with a free node, or the end (w_ = words, b_ = 0)
       while (b_ == 0 && ++w_ < s_->words()) b_ = s_->bits_[w_];
       if (b_ == 0) w_ = s_->words();

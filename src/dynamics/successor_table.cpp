@@ -32,9 +32,8 @@ SuccessorTable SuccessorTable::Explicit(std::vector<NodeKind> kind, int num_acti
 
 void SuccessorTable::ListFreeNodes() {
   // A slab lists the nodes of its owned columns only (layout_.Owned).
-  free_nodes_ = FreeNodes(num_nodes(), [&](std::int64_t i) {
-    return kind_[i] == NodeKind::kFree && layout_.Owned(i);
-  });
+  free_nodes_ = FreeNodes(
+      num_nodes(), [&](std::int64_t i) { return kind_[i] == NodeKind::kFree && layout_.Owned(i); });
 }
 
 std::int64_t SuccessorTable::count(NodeKind k) const {
@@ -59,7 +58,8 @@ std::vector<double> SuccessorTable::InitialValues() const {
     for (std::int64_t s = 0; s < S; ++s)
       for (std::int32_t j = kind_runs_.ptr[s]; j < kind_runs_.ptr[s + 1]; ++j)
         for (std::int64_t r = kind_runs_.begin[j]; r < kind_runs_.end[j]; ++r)
-          v[r * S + s] = kind_runs_.code[j] == static_cast<std::uint8_t>(NodeKind::kGoal) ? 1.0 : -1.0;
+          v[r * S + s] =
+              kind_runs_.code[j] == static_cast<std::uint8_t>(NodeKind::kGoal) ? 1.0 : -1.0;
   }
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(kind_.size()); ++i) {
     if (kind_[i] == NodeKind::kGoal) v[i] = 1.0;
@@ -81,8 +81,8 @@ void SuccessorTable::EncodeRuns() {
     return [=](std::int64_t runs) {
       const double excess = 9.0 * (double(runs) - budget);
       if (excess > 0)
-        RequireMemory(Str("the successor table's ", what, " (", runs, " runs, beyond the budget of ",
-                          budget, ") and the value arrays"),
+        RequireMemory(Str("the successor table's ", what, " (", runs,
+                          " runs, beyond the budget of ", budget, ") and the value arrays"),
                       excess + values, 0);
     };
   };

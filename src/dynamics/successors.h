@@ -64,7 +64,7 @@ struct SuccessorStats {
   std::int64_t pairs_between_samples = 0;     // with BetweenSamples on: pairs whose exact
                                               // successor is safe but whose step meets a
                                               // constraint before dt (counted as violations)
-  std::int64_t integrations = 0;         // ODE solves performed
+  std::int64_t integrations = 0;              // ODE solves performed
   double seconds = 0;
 };
 
@@ -192,7 +192,7 @@ class SuccessorTable {
   std::vector<std::uint8_t> pair_class_;  // invariant: 2-bit PairClass per (node, action)
   std::int64_t class_bytes_ = 0;          // invariant: bytes of pair_class_ per node
   std::vector<std::int32_t> wrap_step_;   // invariant: per (s, a, k, wrap axis)
-  std::vector<NodeKind> kind_;             // per node (empty once runs_)
+  std::vector<NodeKind> kind_;            // per node (empty once runs_)
   bool runs_ = false;                     // classes and kinds held as the runs below
   RowRuns class_runs_, kind_runs_;
   FreeNodes free_nodes_;

@@ -122,7 +122,8 @@ double ClassAndKindBytes(const TableLayout& l) {
   if (!l.invariant()) return n;  // classes are entries of the explicit stencils
   if (!l.RowsLead()) return n * double(l.ClassBytesPerNode()) + n;
   const double SA = double(l.sub_size) * l.num_actions;
-  return SA * (4.0 + 9.0 * l.SinkRunBudget()) + double(l.sub_size) * (4.0 + 9.0 * l.TerminalRunBudget());
+  return SA * (4.0 + 9.0 * l.SinkRunBudget()) +
+         double(l.sub_size) * (4.0 + 9.0 * l.TerminalRunBudget());
 }
 
 }  // namespace
@@ -132,8 +133,8 @@ double EstimateHeldTableBytes(const TableLayout& l) {
   const double pairs = n * l.num_actions;
   const double entry = l.K * (4.0 + 8.0);  // int32 index, float64 weight
   const double wrap = l.K * 4.0 * static_cast<double>(l.wrap_axes.size());  // int32 steps
-  const double table = l.invariant() ? double(l.sub_size) * l.num_actions * (entry + wrap)
-                                     : pairs * entry;
+  const double table =
+      l.invariant() ? double(l.sub_size) * l.num_actions * (entry + wrap) : pairs * entry;
   const double reward = l.rewards ? pairs * 8.0 : 0.0;
   const double free_list = 16.0 * std::ceil(n / 64) + 8.0;  // a bit per node, a count per word
   return table + reward + ClassAndKindBytes(l) + free_list;

@@ -1,8 +1,9 @@
 // What one solve needs at peak, for refusing grids before anything is allocated: the larger
 // of the table's build (dynamics/table_layout.h, EstimateTableBytes) and the solve — the
 // table as held (EstimateHeldTableBytes), the column sweep's plan where the solve takes it
-// (ColumnSweep::PlanBytes), and the solver's value arrays per node. An upper bound of the peak resident memory of `frdp solve` (less the process's
-// fixed size, code and libraries), bench/README.md lists the arrays.
+// (ColumnSweep::PlanBytes), and the solver's value arrays per node. An upper bound of the
+// peak resident memory of `frdp solve` (less the process's fixed size, code and libraries),
+// bench/README.md lists the arrays.
 #pragma once
 
 #include <cstdint>
