@@ -14,92 +14,6 @@
 
 namespace frdp {
 
-SuccessorTable SuccessorTable::Explicit(std::vector<NodeKind> kind, int num_actions, int K,
-                                        std::vector<std::int32_t> idx, std::vector<double> w,
-                                        std::vector<double> reward) {
-  SuccessorTable t;
-  t.layout_.num_nodes = static_cast<std::int64_t>(kind.size());
-  t.layout_.num_actions = num_actions;
-  t.layout_.K = K;
-  t.layout_.rewards = !reward.empty();
-  const std::int64_t entries = t.layout_.pairs() * K;
-  FRDP_ASSERT(static_cast<std::int64_t>(idx.size()) == entries &&
-              static_cast<std::int64_t>(w.size()) == entries);
-  FRDP_ASSERT(reward.empty() || static_cast<std::int64_t>(reward.size()) == t.layout_.pairs());
-  t.kind_ = std::move(kind);
-  t.ListFreeNodes();
-  t.idx_ = std::move(idx);
-  t.w_ = std::move(w);
-  t.reward_ = std::move(reward);
-  return t;
-}
-
-void SuccessorTable::ListFreeNodes() {
-  // Counted first: a list grown by push_back keeps up to twice its size in capacity.
-  // A slab lists the nodes of its owned columns only (layout_.Owned).
-  std::int64_t nf = 0;
-  for (std::int64_t i = 0; i < num_nodes(); ++i)
-    nf += kind_[i] == NodeKind::kFree && layout_.Owned(i);
-  free_nodes_.clear();
-  free_nodes_.reserve(nf);
-  for (std::int64_t i = 0; i < num_nodes(); ++i)
-    if (kind_[i] == NodeKind::kFree && layout_.Owned(i)) free_nodes_.push_back(i);
-}
-
-std::vector<double> SuccessorTable::InitialValues() const {
-  std::vector<double> v(num_nodes() + 2, 0.0);
-  for (std::int64_t i = 0; i < num_nodes(); ++i) {
-    if (kind_[i] == NodeKind::kGoal) v[i] = 1.0;
-    if (kind_[i] == NodeKind::kViolation) v[i] = -1.0;
-  }
-  v[goal_sink()] = 1.0;
-  v[violation_sink()] = -1.0;
-  return v;
-}
-
-void SuccessorTable::PairStencil(std::int64_t node, int a, std::int32_t* idx_out,
-                                 double* w_out) const {
-  const int K = stencil_size();
-  const std::int64_t sub = SubNode(node);
-  const StencilView v = View(node, sub, a);
-  if (v.cls == PairClass::kGoal || v.cls == PairClass::kViolation) {
-    std::fill(idx_out, idx_out + K, v.cls == PairClass::kGoal ? goal_sink() : violation_sink());
-    std::fill(w_out, w_out + K, 0.0);
-    w_out[0] = 1.0;
-    return;
-  }
-  const StencilView s = v.cls == PairClass::kWraps ? SubStencil(sub, a) : v;
-  if (v.cls == PairClass::kWraps) {
-    WrappedIndices(node, sub, a, idx_out);
-  } else {
-    for (int k = 0; k < K; ++k) idx_out[k] = static_cast<std::int32_t>(v.base + v.idx[k]);
-  }
-  std::copy(s.w, s.w + K, w_out);
-}
-
-std::int64_t SuccessorTable::SubNodeScattered(std::int64_t node) const {
-  std::int64_t s = 0;
-  for (const TableLayout::SubAxis& ax : layout_.sub_axes)
-    s += (node / ax.stride) % ax.n * ax.sub_stride;
-  return s;
-}
-
-void SuccessorTable::WrappedIndices(std::int64_t node, std::int64_t sub, int a,
-                                    std::int32_t* idx_out) const {
-  const std::vector<TableLayout::WrapAxis>& wrap = layout_.wrap_axes;
-  const int P = static_cast<int>(wrap.size());
-  std::array<std::int32_t, kMaxDim> m;
-  for (int p = 0; p < P; ++p) m[p] = static_cast<std::int32_t>(node / wrap[p].stride % wrap[p].n);
-  const std::int64_t e = SubEntry(sub, a);
-  const std::int32_t* step = &wrap_step_[e * P];
-  for (int k = 0; k < stencil_size(); ++k) {
-    std::int64_t j = node + idx_[e + k];
-    for (int p = 0; p < P; ++p)
-      if (m[p] + step[k * P + p] >= wrap[p].n) j -= wrap[p].stride * wrap[p].n;
-    idx_out[k] = static_cast<std::int32_t>(j);
-  }
-}
-
 namespace {
 
 void RequireIndexable(const Grid& grid) {
@@ -407,7 +321,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
       return false;
     };
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < t.free_nodes_.size(); ++k) {
+    for (std::int64_t k = 0; k < t.free_nodes_.size(); ++k) {
       if (progress.cancelled()) continue;  // End() throws Cancelled after the region
       const std::int64_t i = t.free_nodes_[k];
       grid.Multi(layout.GridNode(i), multi.data());
@@ -499,6 +413,13 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
     }
   }
   progress.End();
+  if (layout.RowsLead()) {
+    std::vector<double>().swap(offset);  // the build's transients, before the runs are made
+    std::vector<int>().swap(rel_lo_drift);
+    std::vector<double>().swap(rel_frac_drift);
+    std::vector<std::vector<double>>().swap(paths);
+    t.EncodeRuns();
+  }
   t.stats_.pairs_to_goal = to_goal;
   t.stats_.pairs_to_violation = to_violation;
   t.stats_.out_of_box = oob;
