@@ -16,6 +16,7 @@ add_library(frdp_core STATIC
   dynamics/table_layout.cpp
   sound/cell_image.cpp
   sound/bracket.cpp
+  sound/predecessors.cpp
   solve/fr_operator.cpp
   solve/risky_bellman.cpp
   solve/memory_estimate.cpp

@@ -61,6 +61,7 @@ add_dependencies(test_between_samples frdp)
 # The sound semantics (src/sound/); acc-fine's bracket against the exact set is long.
 add_frdp_test(test_sound SOURCES test_sound.cpp LIBS frdp_core frdp_verify nlohmann_json::nlohmann_json)
 add_dependencies(test_sound frdp)
+add_frdp_test(test_sound_predecessors SOURCES test_sound_predecessors.cpp LIBS frdp_core)
 add_frdp_test(test_sound_long SOURCES test_sound.cpp LIBS frdp_core frdp_verify
               nlohmann_json::nlohmann_json LABELS long)
 target_compile_definitions(test_sound_long PRIVATE FRDP_SOUND_LONG)

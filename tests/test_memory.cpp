@@ -19,6 +19,8 @@
 
 #include "common/memory.h"
 #include "solve/column_sweep.h"
+#include "sound/bracket.h"
+#include "sound/cell_image.h"
 #include "solve/memory_estimate.h"
 #include "solve/solver.h"
 #include "solver_cases.h"
@@ -123,6 +125,61 @@ TEST(MemoryEstimate, BoundsThePeakOfAFloat32AccColumnSolve) {
   const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto, Precision::kFloat32, 1e-6);
   EXPECT_LE(r.used, r.estimate);
   EXPECT_GT(r.used, 0.5 * r.estimate);
+}
+
+}  // namespace
+}  // namespace frdp
+
+namespace frdp {
+namespace {
+
+// The sound bracket (sound/bracket.h) on ACC: the peak that its cell images and both fixed
+// points add stays below CellImages::EstimateBytes + EstimateBracketBytes, with the
+// invariant predecessor lists and with the explicit tables.
+Measured SoundAndMeasure(const Grid& g, TableStorage storage) {
+  const auto m = solver_cases::Make("acc");
+  const auto& c = dynamic_cast<const ContinuousModel&>(*m);
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  {
+    Progress quiet(false);
+    const Grid wg = UniformGrid(*m, {41, 21}, Interpolation::kMultilinear);
+    const sound::CellImages images(c, wg, IntegratorOptions{}, 4, quiet);
+    sound::SolveBracket(c, wg, images, 0, quiet, storage);
+  }
+  {
+    std::ofstream reset("/proc/self/clear_refs");  // "5": VmHWM := VmRSS
+    reset << "5";
+  }
+  const double before = ProcessStatusBytes("VmRSS");
+  double estimate = 0, after = 0;
+  {
+    Progress quiet(false);
+    const sound::CellImages images(c, g, IntegratorOptions{}, 4, quiet);
+    const sound::Bracket b = sound::SolveBracket(c, g, images, 0, quiet, storage);
+    EXPECT_EQ(b.invariant, storage != TableStorage::kExplicit);
+    estimate = sound::CellImages::EstimateBytes(c, g, 4) +
+               sound::EstimateBracketBytes(g, images, b.invariant);
+    after = ProcessStatusBytes("VmHWM");
+  }
+  std::printf("%lld cells: estimate %.2f MB, peak added %.2f MB\n",
+              static_cast<long long>(g.size()), estimate / 1e6, (after - before) / 1e6);
+  return {estimate, after - before};
+}
+
+TEST(MemoryEstimate, BoundsThePeakOfAnAccSoundBracketWithInvariantLists) {
+  const auto m = solver_cases::Make("acc");
+  const Measured r =
+      SoundAndMeasure(UniformGrid(*m, {1001, 501}, Interpolation::kMultilinear), TableStorage::kAuto);
+  EXPECT_LE(r.used, r.estimate);
+  EXPECT_GT(r.used, 0.4 * r.estimate);
+}
+
+TEST(MemoryEstimate, BoundsThePeakOfAnAccSoundBracketWithExplicitTables) {
+  const auto m = solver_cases::Make("acc");
+  const Measured r = SoundAndMeasure(UniformGrid(*m, {401, 201}, Interpolation::kMultilinear),
+                                     TableStorage::kExplicit);
+  EXPECT_LE(r.used, r.estimate);
+  EXPECT_GT(r.used, 0.4 * r.estimate);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "models/file_model.h"
 #include "sound/bracket.h"
 #include "sound/cell_image.h"
+#include "sound/predecessors.h"
 #include "verify/acc_exact.h"
 #include "verify/witness.h"
 
@@ -39,7 +40,8 @@ struct SoundCase {
 };
 
 SoundCase Solve(const std::string& model, const Grid* grid, const std::string& grid_name,
-                const std::vector<std::string>& sets = {}, int max_hold = 4) {
+                const std::vector<std::string>& sets = {}, int max_hold = 4,
+                TableStorage storage = TableStorage::kAuto) {
   SoundCase s;
   // A model file by its path (models/examples/...), or a built-in model by its name.
   const bool file = model.size() > 5 && model.substr(model.size() - 5) == ".toml";
@@ -51,7 +53,7 @@ SoundCase Solve(const std::string& model, const Grid* grid, const std::string& g
   Progress quiet(false);
   s.images =
       std::make_unique<sound::CellImages>(s.cont(), s.grid, IntegratorOptions{}, max_hold, quiet);
-  s.bracket = sound::SolveBracket(s.cont(), s.grid, *s.images, 0, quiet);
+  s.bracket = sound::SolveBracket(s.cont(), s.grid, *s.images, 0, quiet, storage);
   return s;
 }
 

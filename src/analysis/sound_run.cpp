@@ -29,6 +29,7 @@ nlohmann::json DescribeBracket(const sound::Bracket& b, const sound::CellImages&
         {"volume", undecided},
         {"fraction_of_box", undecided / box_volume}}},
       {"box_volume", box_volume},
+      {"predecessors", b.invariant ? "invariant" : "explicit"},
       {"predecessor_entries", b.predecessor_entries},
       {"assumptions",
        {{"action", "held constant over each step dt (zero-order hold)"},
@@ -71,7 +72,11 @@ nlohmann::json DescribeBracket(const sound::Bracket& b, const sound::CellImages&
         {"bracket_checks_s", b.checks_seconds},
         {"bracket_table_s", b.table_seconds},
         {"bracket_inner_s", b.inner_seconds},
-        {"bracket_outer_s", b.outer_seconds}}}};
+        {"bracket_outer_s", b.outer_seconds},
+        {"bracket_checks_cpu_s", b.checks_cpu_seconds},
+        {"bracket_table_cpu_s", b.table_cpu_seconds},
+        {"bracket_inner_cpu_s", b.inner_cpu_seconds},
+        {"bracket_outer_cpu_s", b.outer_cpu_seconds}}}};
 }
 
 SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& options,
@@ -101,7 +106,8 @@ SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& o
   {
     const sound::CellImages images(*model, p.grid, p.successors.integrator, sound.max_hold,
                                    progress);
-    r.bracket = sound::SolveBracket(*model, p.grid, images, p.successors.memory_limit, progress);
+    r.bracket = sound::SolveBracket(*model, p.grid, images, p.successors.memory_limit, progress,
+                                    p.successors.storage);
     for (std::int64_t c = 0; c < p.grid.size(); ++c) r.box_volume += sound::CellVolume(p.grid, c);
     described = DescribeBracket(r.bracket, images, r.box_volume);
     described["assumptions"]["interval_bounds"] =
@@ -112,7 +118,7 @@ SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& o
             : "analytic (the built-in model's own)";
     described["memory_estimate_bytes"] =
         sound::CellImages::EstimateBytes(*model, p.grid, sound.max_hold) +
-        sound::EstimateBracketBytes(p.grid, images.num_moves(), images.max_cells_met());
+        sound::EstimateBracketBytes(p.grid, images, r.bracket.invariant);
     described["max_hold_steps"] = sound.max_hold;
   }
   const sound::Bracket& b = r.bracket;

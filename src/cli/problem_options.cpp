@@ -56,8 +56,9 @@ void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* a) {
                   "suffix, in [1, 2^50] bytes; default: MemAvailable");
   cmd->add_option("--threads", a->threads, ThreadsHelp());
   cmd->add_option("--table", a->table,
-                  "successor storage: auto (translation-invariant where the model's drift-free "
-                  "axes allow it), explicit, invariant" +
+                  "successor storage (with --semantics sound also the bracket's predecessors): "
+                  "auto (translation-invariant where the model's drift-free axes allow it), "
+                  "explicit, invariant" +
                       dflt(ToString(SuccessorOptions{}.storage)));
   cmd->add_option("--interpolation", a->interpolation,
                   "off-node values: multilinear (2^n corners) or simplex (Kuhn, n+1 corners); "

@@ -6,12 +6,7 @@
 
 namespace frdp {
 
-namespace {
-
-// The model's drift-free axes on this grid that are uniform, sorted. A translation along a
-// drift-free axis maps nodes onto nodes, and so a stencil onto a stencil, only where the
-// spacing is uniform; a non-uniform drift-free axis is a sub-node axis of the table.
-std::vector<int> DriftFreeAxes(const ContinuousModel& model, const Grid& grid) {
+std::vector<int> UniformDriftFreeAxes(const ContinuousModel& model, const Grid& grid) {
   std::vector<int> d = model.drift_free_axes();
   std::sort(d.begin(), d.end());
   d.erase(std::unique(d.begin(), d.end()), d.end());
@@ -19,6 +14,8 @@ std::vector<int> DriftFreeAxes(const ContinuousModel& model, const Grid& grid) {
   std::erase_if(d, [&](int k) { return !grid.axis(k).uniform(); });
   return d;
 }
+
+namespace {
 
 void CheckGridMatchesModel(const ContinuousModel& model, const Grid& grid) {
   const auto state = model.state();
@@ -35,7 +32,7 @@ void CheckGridMatchesModel(const ContinuousModel& model, const Grid& grid) {
 }  // namespace
 
 bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid) {
-  return !DriftFreeAxes(model, grid).empty();
+  return !UniformDriftFreeAxes(model, grid).empty();
 }
 
 TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
@@ -47,7 +44,7 @@ TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
   l.num_actions = model.num_actions();
   l.K = grid.stencil_size();
   l.rewards = options.rewards;
-  l.drift_free_axes = DriftFreeAxes(model, grid);
+  l.drift_free_axes = UniformDriftFreeAxes(model, grid);
   FRDP_THROW_UNLESS(options.storage != TableStorage::kInvariant || !l.drift_free_axes.empty(),
                     Str("model '", model.name(), "' on grid '", grid.name(),
                         "' does not admit invariant storage (it has no uniform drift-free "

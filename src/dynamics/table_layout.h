@@ -108,6 +108,12 @@ struct TableLayout {
   std::int64_t pairs() const { return num_nodes * num_actions; }
 };
 
+/// The model's drift-free axes on this grid that are uniform, sorted: a translation along
+/// a drift-free axis maps nodes onto nodes (and so a stencil onto a stencil, or a cell's
+/// image onto the image of the translated cell, sound/cell_image.h) only where the spacing
+/// is uniform; a non-uniform drift-free axis counts as a sub-node axis.
+std::vector<int> UniformDriftFreeAxes(const ContinuousModel& model, const Grid& grid);
+
 /// Whether a continuous model on this grid admits translation-invariant storage: it has a
 /// drift-free axis on which the grid is uniform (non-uniform ones count as sub-node axes).
 bool InvariantStorageApplies(const ContinuousModel& model, const Grid& grid);

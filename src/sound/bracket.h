@@ -24,17 +24,21 @@
 // ⊆ O: the bracket holds for both readings of "safe between samples".
 //
 // Both fixed points run on a worklist: the predecessors of each cell (the (cell, action)
-// pairs whose image meets it, CSR tables filled in parallel with every list in pair order)
-// are visited once, when the cell is won; a pair's counter of unwon cells met reaches zero
-// when its last cell is won. The inner table holds only the pairs that can win a cell and
-// their cells outside the goal; the outer fixed point scans its single steps and a small
-// extra table with the other single steps.
+// pairs whose image meets it, in pair order) are visited once, when the cell is won; a
+// pair's counter of unwon cells met reaches zero when its last cell is won. Where the
+// images are translation invariant (drift-free axes) the predecessors are enumerated from
+// per-key lists of source offsets (sound/predecessors.h) and the pairs that cannot win a
+// cell are filtered as they come; otherwise explicit CSR tables are filled in parallel with
+// every list in pair order: the inner table with only the pairs that can win a cell and
+// their cells outside the goal, a small extra table with the other single steps for the
+// outer fixed point. Both give the same lists in the same order, so the same arrays.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "common/progress.h"
+#include "dynamics/table_layout.h"
 #include "sound/cell_image.h"
 
 namespace frdp::sound {
@@ -49,22 +53,36 @@ struct Bracket {
   std::vector<std::int32_t> outer_steps;
   std::int64_t inner_cells = 0, outer_cells = 0;
   double inner_volume = 0, outer_volume = 0;
-  std::int64_t predecessor_entries = 0;  // entries of the inner and the extra outer table
+  /// Whether the predecessors were enumerated from the invariant lists
+  /// (sound/predecessors.h) instead of the explicit tables.
+  bool invariant = false;
+  /// Entries of the inner and the extra outer table, or of the invariant lists.
+  std::int64_t predecessor_entries = 0;
   int inner_layers = 0, outer_layers = 0;
   double seconds = 0;
-  /// Wall seconds per phase: cell and pair checks, predecessor table, inner and outer
-  /// fixed points.
+  /// Wall seconds per phase: cell and pair checks, predecessor table (or invariant lists),
+  /// inner and outer fixed points.
   double checks_seconds = 0, table_seconds = 0, inner_seconds = 0, outer_seconds = 0;
+  /// The same phases in process CPU seconds (all threads; std::clock).
+  double checks_cpu_seconds = 0, table_cpu_seconds = 0, inner_cpu_seconds = 0,
+         outer_cpu_seconds = 0;
 };
 
-/// Bytes SolveBracket needs at peak besides the images (an upper bound: every pair meeting
-/// images.max_cells_met() cells).
-double EstimateBracketBytes(const Grid& grid, int num_actions, std::int64_t max_cells_met);
+/// Bytes SolveBracket needs at peak besides the images, an upper bound: for the explicit
+/// tables every pair meeting images.max_cells_met() cells, for the invariant lists every
+/// (key, move) (`invariant`: Bracket::invariant of the run).
+double EstimateBracketBytes(const Grid& grid, const CellImages& images, bool invariant);
 
-/// Both fixed points. Throws UserError (naming the grid, the estimate and the limit) when
-/// the predecessor table would not fit in `memory_limit` bytes (0 = MemAvailable), before
-/// allocating it.
+/// Both fixed points. The predecessors (the pairs whose image meets a cell) come from the
+/// invariant lists of sound/predecessors.h where the images are translation invariant
+/// (storage auto or invariant: a drift-free axis, and every node's cell range on it the same
+/// offset of the node) and from explicit tables otherwise (or with storage explicit); both
+/// visit them in the same order, so all four arrays are the same. Throws UserError (naming
+/// the grid, the estimate and the limit) when an array or table would not fit in
+/// `memory_limit` bytes (0 = MemAvailable), before allocating it, and when storage is
+/// invariant where it does not apply.
 Bracket SolveBracket(const ContinuousModel& model, const Grid& grid, const CellImages& images,
-                     std::uint64_t memory_limit, Progress& progress);
+                     std::uint64_t memory_limit, Progress& progress,
+                     TableStorage storage = TableStorage::kAuto);
 
 }  // namespace frdp::sound

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "common/error.h"
+#include "dynamics/table_layout.h"
 
 namespace frdp::sound {
 namespace {
@@ -136,7 +137,7 @@ void GrowthRadius(int n, const double* L, double dt, const double* r0, double* r
 }
 
 double CellImages::EstimateBytes(const ContinuousModel& model, const Grid& grid, int max_hold) {
-  const std::vector<int> free = model.drift_free_axes();
+  const std::vector<int> free = UniformDriftFreeAxes(model, grid);
   double keys = 1;
   for (int d = 0; d < grid.dim(); ++d)
     if (std::find(free.begin(), free.end(), d) == free.end()) keys *= grid.axis(d).n;
@@ -158,7 +159,7 @@ CellImages::CellImages(const ContinuousModel& model, const Grid& grid,
                     Str("model '", model.name(),
                         "' gives no interval bounds (f, its Jacobian, h and g over a box: "
                         "ContinuousModel::interval_bounds), which --semantics sound needs"));
-  const std::vector<int> free = model.drift_free_axes();
+  const std::vector<int> free = UniformDriftFreeAxes(model, grid);
   key_stride_.assign(dim_, 0);
   std::int64_t keys = 1;
   for (int d = dim_ - 1; d >= 0; --d) {
@@ -249,7 +250,8 @@ CellImages::CellImages(const ContinuousModel& model, const Grid& grid,
       Str("model '", model.name(), "': no a-priori tube enclosure for ", failure, " over dt = ", dt,
           " s even with 64 Picard sub-steps; --semantics sound needs a smaller dt"));
   integrations_ = 2 * keys * A;
-  // Upper bound of the cells one image meets: per axis, the widest image in cells plus 2.
+  // Upper bound of the cells one image meets: per axis, the widest image in cells plus 2
+  // (CellsMet's count is at most width/h + 1 + 2·1e-9 + 1; 1e-6 covers the rounding).
   max_cells_met_ = 1;
   for (int d = 0; d < n; ++d) {
     double widest = 0;
@@ -257,7 +259,7 @@ CellImages::CellImages(const ContinuousModel& model, const Grid& grid,
       if (std::isfinite(rel_[p + d])) widest = std::max(widest, rel_[p + n + d] - rel_[p + d]);
     const Axis& ax = grid.axis(d);
     max_cells_met_ *=
-        std::min<std::int64_t>(ax.n, static_cast<std::int64_t>(widest / ax.spacing()) + 2);
+        std::min<std::int64_t>(ax.n, static_cast<std::int64_t>(widest / ax.spacing() + 2 + 1e-6));
   }
   seconds_ = SecondsSince(start);
   progress.End();

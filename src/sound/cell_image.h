@@ -24,7 +24,7 @@
 //      the largest ε used).
 //   4. Image I = [Φ(c) − r − ε, Φ(c) + r + ε] ∩ E, and every box widened by a relative
 //      1e-9 (of the axis' extent) for rounding, which is far below any spacing.
-// Drift-free axes (ContinuousModel::drift_free_axes) make all of this translation-
+// Drift-free axes (uniform ones, dynamics/table_layout.h) make all of this translation-
 // invariant along them, so it is computed once per value of the other coordinates.
 #pragma once
 
@@ -51,10 +51,12 @@ struct CellRange {
   }
 };
 /// (Inline, with floor and ceil by integer conversion where the value fits: it runs for
-/// every image the bracket enumerates.)
-inline CellRange CellsMet(const Axis& ax, double a, double b) {
+/// every image the bracket enumerates.) Unclipped: the range on the axis extended beyond
+/// its ends (as on a periodic axis), which CellsMet clips on a non-periodic one.
+inline constexpr double kCellSlack = 1e-9;  // cells touched within rounding count as met
+inline CellRange CellsMetUnclipped(const Axis& ax, double a, double b) {
   const double h = ax.spacing();
-  constexpr double kSlack = 1e-9;  // cells touched within rounding count as met
+  constexpr double kSlack = kCellSlack;
   constexpr double kFits = 1e9;
   const double qa = (a - ax.lo) / h - 0.5 - kSlack, qb = (b - ax.lo) / h + 0.5 + kSlack;
   auto ceil_int = [](double q) {
@@ -67,7 +69,10 @@ inline CellRange CellsMet(const Axis& ax, double a, double b) {
     const int t = static_cast<int>(q);
     return t - (q < t ? 1 : 0);
   };
-  CellRange r{ceil_int(qa), floor_int(qb)};
+  return CellRange{ceil_int(qa), floor_int(qb)};
+}
+inline CellRange CellsMet(const Axis& ax, double a, double b) {
+  CellRange r = CellsMetUnclipped(ax, a, b);
   if (!ax.periodic) {
     r.j0 = std::max(r.j0, 0);
     r.j1 = std::min(r.j1, ax.n - 1);
@@ -128,6 +133,8 @@ class CellImages {
   std::int64_t Key(std::int64_t index) const;
   std::int64_t num_keys() const { return num_keys_; }
   bool drift_free(int d) const { return key_stride_[d] == 0; }
+  /// The key is Σ_d coordinate_d · key_stride(d) over the other axes (C order over them).
+  std::int64_t key_stride(int d) const { return key_stride_[d]; }
   /// The most cells one image can meet (an upper bound, for memory estimates).
   std::int64_t max_cells_met() const { return max_cells_met_; }
   /// The largest integration error bound ε used, per axis (dim entries).
