@@ -84,7 +84,8 @@ void ExpectListsEnumerateTheMeetingPairs(const Case& s) {
   const sound::RangeCache cache(g, im);
   ASSERT_TRUE(cache.offsets_exact());
   const sound::InvariantPredecessors lists(g, im, cache, 0);
-  std::vector<std::int64_t> scratch, got;
+  sound::InvariantPredecessors::Scratch scratch;
+  std::vector<std::int64_t> got;
   std::int64_t pairs_met = 0;
   for (std::int64_t j = 0; j < g.size(); ++j) {
     got.clear();

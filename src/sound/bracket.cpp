@@ -449,7 +449,7 @@ Bracket SolveBracketWith(const ContinuousModel& model, const Grid& grid, const C
           ((pflag[c * A + a] & kInner) && remaining[c * A + a] == 0))
         offer(c, images.hold(a), a);
   }
-  std::vector<std::int64_t> scratch;
+  InvariantPredecessors::Scratch scratch;
   CellBoxes boxes(images, grid, cache);
   const int W = (A + 63) / 64;
   for (std::size_t steps = 0; steps < bucket.size(); ++steps) {

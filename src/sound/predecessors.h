@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sound/cell_image.h"
@@ -81,26 +82,30 @@ class InvariantPredecessors {
   /// 64-bit words of a move bit set.
   int words() const { return words_; }
 
+  /// Buffers of ForEach across a periodic seam, reused between calls.
+  struct Scratch {
+    std::vector<std::pair<std::int64_t, std::int64_t>> sources;
+    std::vector<std::uint64_t> merged;
+  };
   /// Calls fn(c, bits) for every cell c with a move whose image meets cell j, in increasing
   /// c, bits (words() words) the set of those moves: fn's pairs c·A + a, a ascending, are
-  /// then in increasing pair order. `scratch` is reused between calls (used only where a
-  /// periodic drift-free axis wraps).
+  /// then in increasing pair order.
   template <class Fn>
-  void ForEach(std::int64_t j, std::vector<std::int64_t>& scratch, Fn&& fn) const {
+  void ForEach(std::int64_t j, Scratch& scratch, Fn&& fn) const {
     if (!wraps_) {
       Sources(all_, j, [&](std::int64_t c, std::int64_t e) { fn(c, &bits_[e * words_]); });
       return;
     }
     // Across a seam the sources are sorted by cell; two runs of one cell (offsets a period
     // apart, from different moves: their bit sets are disjoint) are merged.
-    scratch.clear();
+    auto& order = scratch.sources;
+    auto& merged = scratch.merged;
+    order.clear();
+    merged.resize(words_);
     const bool wrapped =
-        Sources(all_, j, [&](std::int64_t c, std::int64_t e) { scratch.push_back(c), scratch.push_back(e); });
-    const std::size_t m = scratch.size() / 2;
-    std::vector<std::pair<std::int64_t, std::int64_t>> order(m);
-    for (std::size_t i = 0; i < m; ++i) order[i] = {scratch[2 * i], scratch[2 * i + 1]};
+        Sources(all_, j, [&](std::int64_t c, std::int64_t e) { order.emplace_back(c, e); });
+    const std::size_t m = order.size();
     if (wrapped) std::sort(order.begin(), order.end());
-    std::vector<std::uint64_t> merged(words_);
     for (std::size_t i = 0; i < m;) {
       std::fill(merged.begin(), merged.end(), 0);
       std::size_t k = i;
