@@ -6,8 +6,8 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <ctime>
+#include <limits>
 #include <memory>
 
 #include "common/error.h"
@@ -353,7 +353,9 @@ Bracket SolveBracketWith(const ContinuousModel& model, const Grid& grid, const C
           // The invariant path's counter: the cells the image meets outside the goal.
           const std::int64_t p = c * A + a;
           if (!(f & kMayCover)) {
-            remaining[p] = static_cast<Counter>(boxes.CountCells(a, lo.data(), hi.data()));
+            const std::int64_t met = boxes.CountCells(a, lo.data(), hi.data());
+            FRDP_ASSERT(met <= images.max_cells_met());  // so that kNever is never reached
+            remaining[p] = static_cast<Counter>(met);
             continue;
           }
           cflag[c] |= kAnyCover;
