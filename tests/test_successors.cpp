@@ -380,13 +380,12 @@ TEST(Successors, ExitsCountedAsGoalThroughOneFaceMakeItsOneStepExitsWorthGamma) 
   EXPECT_EQ(t.stats().out_of_box_face, base.stats().out_of_box_face);
   EXPECT_GT(t.stats().pairs_to_goal, base.stats().pairs_to_goal);
   EXPECT_LE(t.stats().pairs_to_goal - base.stats().pairs_to_goal, base.stats().out_of_box_face[2]);
-  const std::vector<NodeKind>& kind = t.kinds();
   int checked = 0;
   double x[2];
   for (std::int64_t i = 0; i < g.size(); ++i) {
     EXPECT_GE(f1.F[i], f0.F[i] - 1e-8) << i;  // F is monotone in the goal
     g.Point(i, x);
-    if (kind[i] != NodeKind::kFree || x[1] != -5.0) continue;
+    if (t.kind(i) != NodeKind::kFree || x[1] != -5.0) continue;
     if (std::abs(x[0] + x[1] * 0.1 - 0.005) > 10) continue;
     EXPECT_NEAR(f1.F[i], gamma, 1e-8) << "Δs = " << x[0];
     EXPECT_LT(f0.F[i], gamma - 0.01) << "Δs = " << x[0];  // far from the goal without it
