@@ -12,6 +12,7 @@ add_library(frdp_core STATIC
   model/grid_spec.cpp
   model/data_dirs.cpp
   dynamics/integrator.cpp
+  dynamics/shifted_paths.cpp
   dynamics/successors.cpp
   dynamics/table_layout.cpp
   sound/cell_image.cpp

@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "cli_util.h"
 #include "common/error.h"
 #include "dynamics/integrator.h"
+#include "dynamics/shifted_paths.h"
 #include "dynamics/successors.h"
 #include "io/npy.h"
 #include "model/grid_spec.h"
@@ -235,9 +238,228 @@ TEST(BetweenSamples, MemoryEstimateCountsTheRecordedPaths) {
   const TableLayout off = PlanTableLayout(p.cm(), p.grid, o);
   o.integrator.between.on = true;
   const TableLayout on = PlanTableLayout(p.cm(), p.grid, o);
-  // One sub-node (x and y are drift-free) x 9 actions, (8 + 1) points of 2 doubles each.
+  // One sub-node (x and y are drift-free) x 9 actions, (8 + 1) points of 2 doubles each,
+  // a vector (24 bytes), its source (8) and one 64-bit word of candidate bits for the
+  // 7 x 7 shifts.
   EXPECT_EQ(on.between_path_doubles, 18);
-  EXPECT_DOUBLE_EQ(EstimateTableBytes(on) - EstimateTableBytes(off), 9 * (8.0 * 18 + 24));
+  EXPECT_EQ(on.between_shifts, 49);
+  EXPECT_DOUBLE_EQ(EstimateTableBytes(on) - EstimateTableBytes(off),
+                   9 * (8.0 * 18 + 24 + 8 + 8));
+}
+
+// ------------------------------------------------------------ pruning the shifted paths
+
+// The table built with pruned shifts (dynamics/shifted_paths.h) against the one checking
+// every shift: the same pair classes and stencils (indices and weights bitwise) and the same
+// F bitwise. Returns the pairs that violate only between samples.
+std::int64_t ExpectPrunedEqualsUnpruned(const ContinuousModel& m, const Grid& g,
+                                        double rtol = 1e-10) {
+  SuccessorOptions o;
+  o.integrator.rtol = rtol;
+  o.integrator.between.on = true;
+  o.storage = TableStorage::kInvariant;
+  Progress quiet(false);
+  const SuccessorTable pruned = BuildSuccessors(m, g, o, quiet);
+  o.prune_shifts = false;
+  const SuccessorTable all = BuildSuccessors(m, g, o, quiet);
+  EXPECT_EQ(pruned.stats().pairs_between_samples, all.stats().pairs_between_samples);
+  EXPECT_EQ(pruned.stats().pairs_to_violation, all.stats().pairs_to_violation);
+  EXPECT_EQ(pruned.stats().pairs_to_goal, all.stats().pairs_to_goal);
+  EXPECT_EQ(pruned.free_nodes(), all.free_nodes());
+  const int K = pruned.stencil_size();
+  std::vector<std::int32_t> i1(K), i2(K);
+  std::vector<double> w1(K), w2(K);
+  std::int64_t differ = 0;
+  for (std::int64_t i : pruned.free_nodes())
+    for (int a = 0; a < pruned.num_actions(); ++a) {
+      pruned.PairStencil(i, a, i1.data(), w1.data());
+      all.PairStencil(i, a, i2.data(), w2.data());
+      differ += i1 != i2 || std::memcmp(w1.data(), w2.data(), K * sizeof(double)) != 0;
+    }
+  EXPECT_EQ(differ, 0);
+  const std::vector<double> F1 = SolveRiskyBellman(pruned, m.gamma(), {}, quiet).F;
+  const std::vector<double> F2 = SolveRiskyBellman(all, m.gamma(), {}, quiet).F;
+  EXPECT_EQ(F1.size(), F2.size());
+  EXPECT_EQ(std::memcmp(F1.data(), F2.data(), F1.size() * sizeof(double)), 0);
+  return all.stats().pairs_between_samples;
+}
+
+TEST(ShiftedPaths, PrunedTableEqualsTheUnprunedOneOnTheThinWall) {
+  for (const std::vector<std::string>& sets :
+       {std::vector<std::string>{}, std::vector<std::string>{"ux_min=1", "uy_max=0"}}) {
+    const Problem p = Load(ThinWallText(), sets);
+    EXPECT_GT(ExpectPrunedEqualsUnpruned(p.cm(), p.grid), 0);
+  }
+}
+
+// The Safety Gym models (8 hazards as outside_circle constraints) on small grids (the car's
+// stiff flows with a looser tolerance, to keep the test short: both tables use it).
+TEST(ShiftedPaths, PrunedTableEqualsTheUnprunedOneOnPointAndCarGoal) {
+  struct Case {
+    std::string file;
+    std::vector<int> sizes;
+    double rtol;
+  };
+  for (const auto& [file, sizes, rtol] :
+       {Case{"point_goal.toml", {21, 21, 8, 5}, 1e-10}, Case{"car_goal.toml", {21, 21, 4, 3, 3}, 1e-6}}) {
+    const auto mf = models::ReadModelFile(std::string(FRDP_SOURCE_DIR) + "/models/safety/" + file);
+    const std::unique_ptr<Model> model = mf->entry().make(mf->entry().defaults());
+    const auto& cm = dynamic_cast<const ContinuousModel&>(*model);
+    std::vector<Axis> axes;
+    const std::vector<StateAxis> st = cm.state();
+    for (size_t d = 0; d < st.size(); ++d)
+      axes.push_back({st[d].name, st[d].unit, st[d].lo, st[d].hi, sizes[d], st[d].periodic, {}});
+    const Grid g(axes, Interpolation::kSimplex, "small");
+    EXPECT_GT(ExpectPrunedEqualsUnpruned(cm, g, rtol), 0) << file;
+  }
+}
+
+// A disc hazard of radius 0.5 at (1.5, 1.5), an expression constraint (a wavy ceiling) and a
+// small box, on the 7 x 7 lattice of spacing 0.5; drift-free x and y.
+constexpr const char* kDisc = R"toml(name = "disc"
+dt = 0.5
+gamma = 0.9
+[[state]]
+name = "x"
+unit = "m"
+lo = 0.0
+hi = 3.0
+[[state]]
+name = "y"
+unit = "m"
+lo = 0.0
+hi = 3.0
+[[action]]
+name = "ux"
+unit = "m/s"
+lo = -1.0
+hi = 1.0
+levels = 3
+[dynamics]
+x = "ux"
+y = "0"
+[[constraint]]
+outside_circle = { center = { x = 1.5, y = 1.5 }, radius = 0.5 }
+[[constraint]]
+h = "y - 2.9 + 0.05*sin(3*x)"
+[[constraint]]
+outside_box = { x = [2.6, 2.7], y = [0.2, 0.4] }
+)toml";
+
+struct Disc {
+  std::shared_ptr<const models::ModelFile> file = models::ParseModelFile(kDisc, "disc.toml");
+  std::unique_ptr<Model> model = file->entry().make(file->entry().defaults());
+  Grid grid{{{"x", "m", 0, 3, 7, false, {}}, {"y", "m", 0, 3, 7, false, {}}},
+            Interpolation::kMultilinear,
+            "disc-7"};
+  const ContinuousModel& cm() const { return dynamic_cast<const ContinuousModel&>(*model); }
+};
+
+// For one recorded path (all points but the last checked): the pruned check and the
+// unpruned one agree at every shift. Returns the shifts pruned.
+std::int64_t ExpectPrunedShiftsAgree(const Disc& d, const std::vector<double>& path,
+                                     std::vector<bool>* meets = nullptr) {
+  ShiftedPaths pruned(d.cm(), d.grid, {0, 1}, 1), all(d.cm(), d.grid, {0, 1}, 1, false);
+  EXPECT_TRUE(pruned.pruning());
+  EXPECT_FALSE(all.pruning());
+  const double x0[2] = {0, 0};
+  for (ShiftedPaths* s : {&pruned, &all}) {
+    *s->path(0) = path;
+    s->Finish(0, 0, x0);
+  }
+  const auto ws = d.cm().NewWorkspace();
+  std::int64_t pruned_shifts = 0;
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 7; ++j) {
+      const int multi[2] = {i, j};
+      const double x[2] = {d.grid.axis(0).node(i), d.grid.axis(1).node(j)};
+      // The reference: h at every shifted point but the last, by hand.
+      bool ref = false;
+      for (size_t k = 0; k + 2 < path.size(); k += 2) {
+        const double y[2] = {x[0] + path[k], x[1] + path[k + 1]};
+        ref |= d.cm().Violates(y, ws.get());
+      }
+      EXPECT_EQ(all.Meets(0, x, multi, ws.get()), ref) << i << ", " << j;
+      EXPECT_EQ(pruned.Meets(0, x, multi, ws.get()), ref) << i << ", " << j;
+      EXPECT_TRUE(!ref || pruned.MayMeet(0, multi)) << i << ", " << j;
+      pruned_shifts += !pruned.MayMeet(0, multi);
+      if (meets) meets->push_back(ref);
+    }
+  EXPECT_EQ(pruned.Candidates(0), 49 - pruned_shifts);
+  EXPECT_EQ(all.Candidates(0), 49);
+  return pruned_shifts;
+}
+
+TEST(ShiftedPaths, PruningKeepsAShiftWhosePathGrazesAHazard) {
+  const Disc d;
+  // From the node (1.0, 1.0) the first point lies 1e-12 inside the disc, the second on its
+  // circle (h = 0: safe, obstacles are open) from the node (1.0, 1.5); the last point (far
+  // inside) is the successor, not checked here.
+  const double a = 0.5 - (0.5 - 1e-12) / std::sqrt(2.0);
+  const std::vector<double> path = {a, a, 0.0, 0.0, 0.5, 0.5};
+  const auto ws = d.cm().NewWorkspace();
+  const double graze[2] = {1.0 + a, 1.0 + a}, face[2] = {1.0, 1.5};
+  ASSERT_TRUE(d.cm().Violates(graze, ws.get()));
+  ASSERT_FALSE(d.cm().Violates(face, ws.get()));
+  std::vector<bool> meets;
+  EXPECT_GT(ExpectPrunedShiftsAgree(d, path, &meets), 0);
+  EXPECT_TRUE(meets[2 * 7 + 2]);  // (1.0, 1.0): the grazing point
+  ShiftedPaths pruned(d.cm(), d.grid, {0, 1}, 1);
+  *pruned.path(0) = path;
+  const double x0[2] = {0, 0};
+  pruned.Finish(0, 0, x0);
+  const int far[2] = {0, 0}, graze_at[2] = {2, 2};
+  EXPECT_TRUE(pruned.MayMeet(0, graze_at));
+  EXPECT_FALSE(pruned.MayMeet(0, far));
+  // Only the point on the circle: every shift safe, the touching one still a candidate.
+  const std::vector<double> touch = {0.0, 0.0, 0.1, 0.0};
+  ShiftedPaths t(d.cm(), d.grid, {0, 1}, 1);
+  *t.path(0) = touch;
+  t.Finish(0, 0, x0);
+  const int on_circle[2] = {2, 3};  // (1.0, 1.5)
+  const double at[2] = {1.0, 1.5};
+  EXPECT_TRUE(t.MayMeet(0, on_circle));
+  EXPECT_FALSE(t.Meets(0, at, on_circle, ws.get()));
+  // The agreement at every shift; the shifts that meet a constraint are the nodes that
+  // violate themselves (the first point is the node): the disc's centre and the row
+  // y = 3 above the ceiling.
+  std::vector<bool> self;
+  ExpectPrunedShiftsAgree(d, touch, &self);
+  EXPECT_EQ(std::count(self.begin(), self.end(), true), 1 + 7);
+}
+
+TEST(ShiftedPaths, PrunedShiftsAreSafeOnRandomPaths) {
+  const Disc d;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> step(-0.3, 0.3);
+  std::int64_t pruned = 0, met = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<double> path;
+    double px = 0, py = 0;
+    for (int k = 0; k < 6; ++k) {
+      px += step(rng);
+      py += step(rng);
+      path.insert(path.end(), {px, py});
+    }
+    std::vector<bool> meets;
+    pruned += ExpectPrunedShiftsAgree(d, path, &meets);
+    met += std::count(meets.begin(), meets.end(), true);
+  }
+  // Both outcomes occur often, and most safe shifts are pruned.
+  EXPECT_GT(met, 300 * 49 / 10);
+  EXPECT_GT(pruned, (300 * 49 - met) / 2);
+}
+
+// A drift-free axis that is not uniform on the grid is a sub-node axis whose flows are
+// copied from its first node: each copy must check its source's path from its own start.
+TEST(ShiftedPaths, FlowsCopiedAlongANonUniformDriftFreeAxisAreChecked) {
+  Problem p = Load(ThinWallText());
+  std::vector<Axis> axes = {p.grid.axis(0), p.grid.axis(1)};
+  axes[0].nodes = {0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0};  // the same nodes, given as a list
+  p.grid = Grid(axes, p.grid.interpolation(), "thin-wall-listed-x");
+  const std::vector<double> ref = ReferenceF(p, true);
+  const std::vector<double> F = SolvedF(p, true, TableStorage::kInvariant);
+  for (std::int64_t i = 0; i < p.grid.size(); ++i) EXPECT_NEAR(F[i], ref[i], 1e-9) << i;
 }
 
 TEST(InflateCell, ObstacleGrowsByHalfTheSpacingOnEachSide) {

@@ -194,17 +194,20 @@ class FileModel final : public ContinuousModel, public IntervalBounds {
   }
   void ConstraintEnclosure(const double* lo, const double* hi, double* hlo,
                            double* hhi) const override {
-    for (size_t i = 0; i < constraints_.size(); ++i) {
-      const Native& c = constraints_[i];
-      bool first = true;
-      ForEachWrapped(lo, hi, PeriodicUsed(c, h_iv_), [&](const Interval* x) {
-        Interval v = Range(c, h_iv_, x);
-        if (c.slot < 0 && !c.inside) v = -v;
-        hlo[i] = first ? v.lo : std::min(hlo[i], v.lo);
-        hhi[i] = first ? v.hi : std::max(hhi[i], v.hi);
-        first = false;
-      });
-    }
+    for (size_t i = 0; i < constraints_.size(); ++i)
+      ConstraintEnclosureOf(static_cast<int>(i), lo, hi, &hlo[i], &hhi[i]);
+  }
+  void ConstraintEnclosureOf(int i, const double* lo, const double* hi, double* hlo,
+                             double* hhi) const override {
+    const Native& c = constraints_[i];
+    bool first = true;
+    ForEachWrapped(lo, hi, PeriodicUsed(c, h_iv_), [&](const Interval* x) {
+      Interval v = Range(c, h_iv_, x);
+      if (c.slot < 0 && !c.inside) v = -v;
+      *hlo = first ? v.lo : std::min(*hlo, v.lo);
+      *hhi = first ? v.hi : std::max(*hhi, v.hi);
+      first = false;
+    });
   }
   void GoalEnclosure(const double* lo, const double* hi, bool* inside,
                      bool* meets) const override {

@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "common/memory.h"
+#include "dynamics/shifted_paths.h"
 
 namespace frdp {
 
@@ -192,12 +193,13 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
   // sub-node and SUNDIALS root finding on h during its integration decides (`flow_met`);
   // with them the flow of a sub-node stands for nodes at other positions, where h differs,
   // so its internal step ends are recorded (`paths`, relative to the start) and the
-  // shifted path is checked at every node below, at the same points root finding watches.
+  // shifted path is checked at every node below, at the same points root finding watches
+  // (dynamics/shifted_paths.h, which also prunes the shifts an enclosure proves safe).
   const BetweenSamples& between = options.integrator.between;
   const bool watch = between.on && model.num_constraints() > 0;
   const bool shifted = watch && ndf > 0;
   std::vector<std::uint8_t> flow_met(watch && !shifted ? num_flows : 0, 0);
-  std::vector<std::vector<double>> paths(shifted ? num_flows : 0);
+  ShiftedPaths paths(model, grid, df, shifted ? num_flows : 0, options.prune_shifts);
   progress.Begin("integrating successors", flow_hi - flow_lo);
   std::int64_t done = 0;
   const double dt = model.dt();
@@ -253,7 +255,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
         if (!watch) {
           flow.Step(x.data(), actions[a].data(), dt, x1.data());
         } else if (shifted) {
-          flow.StepRecorded(x.data(), actions[a].data(), dt, x1.data(), &paths[f]);
+          flow.StepRecorded(x.data(), actions[a].data(), dt, x1.data(), paths.path(f));
         } else {
           double t_hit = dt;
           flow_met[f] = flow.StepChecked(x.data(), actions[a].data(), dt, x1.data(), &t_hit);
@@ -287,6 +289,16 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
     }
   }
   t.stats_.integrations = integrated;
+  if (shifted) {  // a flow copied along a non-uniform drift-free axis checks its source's path
+#pragma omp parallel for schedule(dynamic, 16)
+    for (std::int64_t f = flow_lo; f < flow_hi; ++f) {
+      std::array<int, kMaxDim> multi;
+      std::array<double, kMaxDim> x0;
+      sub_multi(f / A, multi.data());
+      for (int d = 0; d < n; ++d) x0[d] = grid.axis(d).node(multi[d]);
+      paths.Finish(f, any_copied ? canonical(f / A) * A + f % A : f, x0.data());
+    }
+  }
 
   // Invariant storage: the stencil of (s, a) relative to its node. On a drift-free axis k
   // the successor coordinate is node + δ_k, i.e. node index i_k + o_k + f_k with
@@ -393,18 +405,10 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
     std::vector<std::int64_t> my_faces(nfaces, 0);
     std::int64_t my_goal = 0, my_violation = 0, my_oob = 0, my_fallbacks = 0, my_wrapping = 0,
                  my_met = 0;
-    std::array<double, kMaxDim> xp;
     // Whether the step of (node x, flow f) meets a constraint before dt (the end point is
     // classified as the successor).
     auto meets_between = [&](std::int64_t f) {
-      if (!shifted) return flow_met[f] != 0;
-      const std::vector<double>& p = paths[f];
-      for (std::size_t j = 0; j + n < p.size(); j += n) {
-        for (int d = 0; d < n; ++d) xp[d] = x[d] + p[j + d];
-        grid.Wrap(xp.data());
-        if (model.Violates(xp.data(), ws.get())) return true;
-      }
-      return false;
+      return shifted ? paths.Meets(f, x.data(), multi.data(), ws.get()) : flow_met[f] != 0;
     };
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < t.free_nodes_.size(); ++k) {

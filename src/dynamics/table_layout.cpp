@@ -63,8 +63,11 @@ TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
   }
   const BetweenSamples& between = options.integrator.between;
   l.between = between.on && model.num_constraints() > 0;
-  if (l.between && !l.drift_free_axes.empty())
+  if (l.between && !l.drift_free_axes.empty()) {
     l.between_path_doubles = static_cast<std::int64_t>(between.substeps + 1) * grid.dim();
+    l.between_shifts = 1;
+    for (int d : l.drift_free_axes) l.between_shifts *= grid.axis(d).n;
+  }
   FRDP_THROW_UNLESS(l.invariant() || options.columns.whole(),
                     Str("grid '", grid.name(), "': a slab of the table needs invariant storage"));
   if (!l.invariant()) return l;
@@ -124,8 +127,10 @@ double EstimateTableBytes(const TableLayout& l) {
   const double flows = double(l.sub_size) * l.num_actions;
   const double between = !l.between ? 0.0
                          : l.between_path_doubles > 0
-                             ? flows * (8.0 * double(l.between_path_doubles) + 24.0)
-                             : flows;             // std::vector per flow, or one byte
+                             ? flows * (8.0 * double(l.between_path_doubles) + 24.0 + 8.0 +
+                                        double((l.between_shifts + 63) / 64 * 8))
+                             : flows;  // a std::vector, its source and candidate bits per
+                                       // flow, or one byte
   return table + reward + between + n * (1 + 8);  // node kinds, free-node list
 }
 

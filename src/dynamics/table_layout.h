@@ -56,6 +56,10 @@ struct SuccessorOptions {
   TableStorage storage = TableStorage::kAuto;  // auto: invariant where the model allows it
   bool rewards = true;  // store r(x, u) per pair (FRPI needs it, F* does not)
   ColumnRange columns;  // the slab to build (default: the whole grid)
+  // Between samples on an invariant table: skip the shifts of a path that an enclosure of
+  // the constraints proves safe (dynamics/shifted_paths.h; the same table). False checks
+  // every shift, for comparison.
+  bool prune_shifts = true;
 };
 
 struct TableLayout {
@@ -87,9 +91,11 @@ struct TableLayout {
 
   // Safety between samples (BetweenSamples on, the model has constraints): with drift-free
   // axes each (sub-node, action) keeps its recorded path while the table is built, about
-  // between_path_doubles values (substeps + 1 internal step ends); without them one flag.
+  // between_path_doubles values (substeps + 1 internal step ends) and a bit per position on
+  // the drift-free axes (between_shifts: the candidate shifts); without them one flag.
   bool between = false;
   std::int64_t between_path_doubles = 0;
+  std::int64_t between_shifts = 0;
 
   bool invariant() const { return storage == TableStorage::kInvariant; }
   /// Invariant storage: bytes of 2-bit pair classes per node (four actions per byte).

@@ -67,6 +67,15 @@ class IntervalBounds {
   /// [hlo_i, hhi_i] ⊇ { h_i(x) : x ∈ box } for every constraint (num_constraints() entries).
   virtual void ConstraintEnclosure(const double* lo, const double* hi, double* hlo,
                                    double* hhi) const = 0;
+  /// The same for constraint i alone (i < num_constraints() ≤ 32); by default the i-th of
+  /// ConstraintEnclosure.
+  virtual void ConstraintEnclosureOf(int i, const double* lo, const double* hi, double* hlo,
+                                     double* hhi) const {
+    double l[32], h[32];
+    ConstraintEnclosure(lo, hi, l, h);
+    *hlo = l[i];
+    *hhi = h[i];
+  }
   /// *inside: every point of the box is in the goal (may be false when unsure);
   /// *meets: some point of the box may be in the goal (false only when none is).
   virtual void GoalEnclosure(const double* lo, const double* hi, bool* inside,
