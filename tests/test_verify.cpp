@@ -507,6 +507,40 @@ TEST_F(VerifyCommand, SimulatesAccCoarseWithoutSuccessesFromExactlyInfeasibleSta
   fs::remove_all(dir);
 }
 
+// --no-witness leaves out the witness search (the simulation checks still run);
+// --witness-budget caps its integrations per claimed-infeasible start (a start stops
+// searching at the first beam step that reaches the cap); a budget below 1 is refused.
+TEST_F(VerifyCommand, BoundsOrSkipsTheWitnessSearch) {
+  const std::string dir = TempDir("accwitness");
+  SolveOnce("acc --grid acc-coarse", dir);
+  auto verify = [&](const std::string& flags) {
+    std::string out;
+    const int rc = RunFrdp("verify " + dir + " -q --samples 20 " + flags, &out);
+    EXPECT_TRUE(rc == 0 || rc == 1) << out;
+    return ReadJson(dir + "/verify.json");
+  };
+  nlohmann::json c, capped;
+  const auto skipped = verify("--no-witness");
+  EXPECT_FALSE(FindCheck(skipped, "witness_infeasible", &c));
+  EXPECT_TRUE(FindCheck(skipped, "simulation_infeasible", &c));
+  EXPECT_TRUE(FindCheck(skipped, "simulation_fr", &c));
+  ASSERT_TRUE(FindCheck(verify("--witness-budget 5"), "witness_infeasible", &capped));
+  const nlohmann::json& b = capped["details"];
+  EXPECT_EQ(b["budget_integrations"], 5);
+  ASSERT_GT(b["starts"].get<int>(), 0);
+  // One beam step of one state is the model's 21 actions: at most that many per start,
+  // and every search ends on the budget unless its first step already ended it (the default
+  // budget, 100000, lets them run to the goal, an empty beam or the horizon).
+  const std::int64_t A = 21;
+  EXPECT_LE(b["integrations"].get<std::int64_t>(), b["starts"].get<std::int64_t>() * A);
+  EXPECT_EQ(b["search_ends"]["horizon"], 0);
+  EXPECT_GT(b["search_ends"]["budget"].get<int>(), 0);
+  std::string out;
+  EXPECT_EQ(RunFrdp("verify " + dir + " -q --witness-budget 0", &out), 2);
+  EXPECT_NE(out.find("--witness-budget"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
 TEST_F(VerifyCommand, FailsNamingTheResidualCheckWhenFIsPerturbed) {
   const std::string dir = TempDir("corrupt");
   SolveOnce("acc --grid acc-coarse", dir);

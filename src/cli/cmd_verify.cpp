@@ -19,11 +19,13 @@ struct VerifyArgs {
   analysis::VerifyRunOptions run;
   std::string sim_policy = ToString(verify::SimulationOptions{}.policy);
   bool no_simulate = false;
+  bool no_witness = false;
 };
 
 int RunVerify(VerifyArgs& a) {
   a.run.checks.simulation.policy = ParseEnum<control::ControllerKind>(a.sim_policy);
   a.run.checks.simulate = !a.no_simulate;
+  a.run.checks.witness = !a.no_witness;
   const analysis::VerifyReport r = analysis::RunVerify(a.run);
   const std::string file = (std::filesystem::path(a.run.run) / "verify.json").string();
   WriteFileAtomic(file, r.json.dump(2) + "\n");
@@ -74,6 +76,13 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str()
       ->check(AtLeast(1));
   cmd->add_flag("--no-simulate", a->no_simulate, "skip the closed-loop simulation");
+  cmd->add_flag("--no-witness", a->no_witness,
+                "skip the witness search from the claimed-infeasible samples (no "
+                "witness_infeasible check; the simulation checks still run)");
+  cmd->add_option("--witness-budget", opt.witness_search.budget,
+                  "integrations the witness search may spend per claimed-infeasible sample")
+      ->capture_default_str()
+      ->check(AtLeast(1));
   cmd->add_option("--between-samples", a->run.between_samples,
                   "true: the simulation (and witness search) count a step whose trajectory "
                   "meets a constraint at any time in (0, dt] as a violation; default: as the "
