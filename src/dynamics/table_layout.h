@@ -59,9 +59,14 @@ struct SuccessorOptions {
   // A diagnostic, not SPEC §2's semantics: bit f (face 2·axis + (0 lo, 1 hi)) set makes a
   // successor that leaves the box through face f count as reaching the goal instead of as
   // a violation, unless it violates a constraint there (the constraint functions are
-  // evaluated outside the box) or its step meets one between samples. The FR region then grows by at
-  // most what box exits through those faces decide: bench/box_exits.cpp. 0: SPEC §2.
+  // evaluated outside the box) or its step meets one between samples. The FR region then
+  // grows by at most what box exits through those faces decide: bench/box_exits.cpp.
+  // 0: SPEC §2.
   std::uint64_t exit_goal_faces = 0;
+  // Between samples on an invariant table: skip the shifts of a path that an enclosure of
+  // the constraints proves safe (dynamics/shifted_paths.h; the same table). False checks
+  // every shift, for comparison.
+  bool prune_shifts = true;
 };
 
 struct TableLayout {
@@ -93,9 +98,11 @@ struct TableLayout {
 
   // Safety between samples (BetweenSamples on, the model has constraints): with drift-free
   // axes each (sub-node, action) keeps its recorded path while the table is built, about
-  // between_path_doubles values (substeps + 1 internal step ends); without them one flag.
+  // between_path_doubles values (substeps + 1 internal step ends) and a bit per position on
+  // the drift-free axes (between_shifts: the candidate shifts); without them one flag.
   bool between = false;
   std::int64_t between_path_doubles = 0;
+  std::int64_t between_shifts = 0;
 
   bool invariant() const { return storage == TableStorage::kInvariant; }
   /// Invariant storage: bytes of 2-bit pair classes per node (four actions per byte).
