@@ -40,6 +40,8 @@ class FreeNodes {
   /// Bytes held: a word and a count per 64 nodes.
   double bytes() const { return 8.0 * double(bits_.size() + before_.size()); }
   bool contains(std::int64_t i) const { return (bits_[i >> 6] >> (i & 63)) & 1; }
+  /// The same set of nodes.
+  bool operator==(const FreeNodes& o) const = default;
 
   /// The k-th free node (0 ≤ k < size()).
   std::int64_t operator[](std::int64_t k) const {

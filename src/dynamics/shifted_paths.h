@@ -78,6 +78,12 @@ class ShiftedPaths {
   std::int64_t num_shifts() const { return num_shifts_; }
   /// Bytes of candidate bits per flow.
   static std::int64_t BytesPerFlow(std::int64_t num_shifts) { return (num_shifts + 63) / 64 * 8; }
+  /// Frees the paths and candidate bits once the table is classified (Meets is then invalid).
+  void Release() {
+    std::vector<std::vector<double>>().swap(paths_);
+    std::vector<std::int64_t>().swap(source_);
+    std::vector<std::uint64_t>().swap(bits_);
+  }
 
  private:
   const ContinuousModel& model_;

@@ -421,7 +421,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
     std::vector<double>().swap(offset);  // the build's transients, before the runs are made
     std::vector<int>().swap(rel_lo_drift);
     std::vector<double>().swap(rel_frac_drift);
-    std::vector<std::vector<double>>().swap(paths);
+    paths.Release();
     t.EncodeRuns();
   }
   t.stats_.pairs_to_goal = to_goal;
