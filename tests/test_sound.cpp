@@ -427,6 +427,19 @@ TEST_F(SoundCli, ModelFilesWithoutEnclosuresAndTabularModelsAreRefused) {
   EXPECT_EQ(tab.code, 2);
   EXPECT_NE(tab.output.find("needs a continuous model"), std::string::npos) << tab.output;
 }
+
+TEST_F(SoundCli, NonUniformGridsAreRefusedBeforeAnyWork) {
+  // Cells are boxes of the uniform spacing around the nodes: on a graded axis they would
+  // neither tile the box nor cover it, so the bracket would not be sound.
+  const std::string grid = Out("acc-graded.toml");
+  std::ofstream(grid) << "model = \"acc\"\n[[axis]]\nname = \"ds\"\nn = 41\n"
+                         "grade = {at = 0.0, ratio = 3.0}\n[[axis]]\nname = \"dv\"\nn = 21\n";
+  const auto r = Frdp("solve acc --grid " + grid + " --semantics sound -q -o " + Out("graded"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("axis 'ds' of grid"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is non-uniform"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(Out("graded")));
+}
 #endif  // FRDP_SOUND_LONG
 
 }  // namespace

@@ -95,6 +95,11 @@ SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& o
                         "' gives no interval bounds of f, its Jacobian, h and g over a box "
                         "(ContinuousModel::interval_bounds); the built-in acc, quad-hover and "
                         "quad-track and model files give them"));
+  for (const Axis& ax : p.grid.axes())  // cells are boxes of the uniform spacing around nodes
+    FRDP_THROW_UNLESS(ax.uniform(),
+                      Str("--semantics sound: axis '", ax.name, "' of grid '", p.grid.name(),
+                          "' is non-uniform; the sound mode's cells (a box of the spacing "
+                          "around each node) need uniform axes"));
   RunDir::ValidateTarget(p.out);
   Progress progress(!args.quiet);
   RequireMemory(Str("the sound mode's cell images on grid '", p.grid.name(), "'"),
