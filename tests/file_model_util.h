@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "model/model.h"
+#include "model/registry.h"
 #include "models/file_model.h"
 
 namespace frdp {
@@ -22,6 +23,17 @@ inline std::string Example(const std::string& name) {
 inline std::unique_ptr<Model> MakeFromFile(const std::string& path) {
   const auto file = models::ReadModelFile(path);
   return file->entry().make(file->entry().defaults());
+}
+
+// A model file by its path (ending in .toml) or a built-in model by its name, with its
+// defaults and then the assignments `sets` ("name=value").
+inline std::unique_ptr<Model> MakeModelOrFile(const std::string& model,
+                                              const std::vector<std::string>& sets = {}) {
+  const bool file = model.ends_with(".toml");
+  const ModelEntry entry = file ? models::ReadModelFile(model)->entry() : FindModel(model);
+  ParamSet p = entry.defaults();
+  for (const auto& a : sets) p.SetAssignment(a);
+  return file ? entry.make(p) : MakeModel(model, p);
 }
 
 // A small model; the bad-input tests edit one line of it.

@@ -3,6 +3,7 @@
 // (verify/acc_exact.h), and the inner region's controller in closed-loop SUNDIALS
 // simulation (ACC and the quadrotor).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <filesystem>
@@ -10,14 +11,13 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <omp.h>
 #include <random>
 #include <vector>
 
 #include "cli_util.h"
-#include "file_model_util.h"
 #include "common/progress.h"
 #include "dynamics/integrator.h"
+#include "file_model_util.h"
 #include "io/npy.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
@@ -25,37 +25,12 @@
 #include "sound/bracket.h"
 #include "sound/cell_image.h"
 #include "sound/predecessors.h"
+#include "sound_case.h"
 #include "verify/acc_exact.h"
 #include "verify/witness.h"
 
 namespace frdp {
 namespace {
-
-struct SoundCase {
-  std::unique_ptr<Model> model;
-  Grid grid;
-  std::unique_ptr<sound::CellImages> images;
-  sound::Bracket bracket;
-  const ContinuousModel& cont() const { return static_cast<const ContinuousModel&>(*model); }
-};
-
-SoundCase Solve(const std::string& model, const Grid* grid, const std::string& grid_name,
-                const std::vector<std::string>& sets = {}, int max_hold = 4,
-                TableStorage storage = TableStorage::kAuto) {
-  SoundCase s;
-  // A model file by its path (models/examples/...), or a built-in model by its name.
-  const bool file = model.size() > 5 && model.substr(model.size() - 5) == ".toml";
-  const ModelEntry entry = file ? models::ReadModelFile(model)->entry() : FindModel(model);
-  ParamSet p = entry.defaults();
-  for (const auto& a : sets) p.SetAssignment(a);
-  s.model = file ? entry.make(p) : MakeModel(model, p);
-  s.grid = grid ? *grid : LoadGrid(grid_name, *s.model);
-  Progress quiet(false);
-  s.images =
-      std::make_unique<sound::CellImages>(s.cont(), s.grid, IntegratorOptions{}, max_hold, quiet);
-  s.bracket = sound::SolveBracket(s.cont(), s.grid, *s.images, 0, quiet, storage);
-  return s;
-}
 
 // The radius is rounded upwards by a relative 1e-12: it lies in [exact, exact (1 + 2e-12)].
 void ExpectUpwardsOf(double r, double exact) {
@@ -130,7 +105,7 @@ std::vector<std::vector<double>> CellPoints(const Grid& g, std::int64_t c, int r
 // (`model`: the built-in acc, or models/examples/acc.toml with its automatic bounds).
 void ExpectAccBracketAroundTheExactSet(const std::string& grid_name,
                                        const std::string& model = "acc") {
-  const SoundCase s = Solve(model, nullptr, grid_name);
+  const SoundCase s = SolveSoundCase(model, nullptr, grid_name);
   const verify::AccParams ap;  // the defaults are ACC's defaults
   std::mt19937_64 rng(7);
   std::int64_t checked_in = 0, checked_out = 0;
@@ -181,8 +156,8 @@ TEST(SoundBracket, AccModelFileBracketsTheExactDiscreteBrakingSet) {
 // acc.toml's automatic bounds are exact on its affine f and on its box and |ds| conditions,
 // as the built-in's analytic ones are: the same bracket, cell for cell.
 TEST(SoundBracket, AccModelFileGivesTheBuiltInBracket) {
-  const SoundCase file = Solve(Example("acc.toml"), nullptr, "acc-coarse");
-  const SoundCase built_in = Solve("acc", nullptr, "acc-coarse");
+  const SoundCase file = SolveSoundCase(Example("acc.toml"), nullptr, "acc-coarse");
+  const SoundCase built_in = SolveSoundCase("acc", nullptr, "acc-coarse");
   EXPECT_EQ(file.bracket.inner_steps, built_in.bracket.inner_steps);
   EXPECT_EQ(file.bracket.outer_steps, built_in.bracket.outer_steps);
   EXPECT_EQ(file.bracket.inner_action, built_in.bracket.inner_action);
@@ -193,9 +168,11 @@ TEST(SoundBracket, AccModelFileGivesTheBuiltInBracket) {
 TEST(SoundBracket, TheBracketAndItsControllerDoNotDependOnTheThreadCount) {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  const SoundCase one = Solve("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
+  const SoundCase one =
+      SolveSoundCase("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
   omp_set_num_threads(3);
-  const SoundCase three = Solve("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
+  const SoundCase three =
+      SolveSoundCase("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
   omp_set_num_threads(threads);
   EXPECT_GT(one.bracket.inner_cells, 100);
   EXPECT_EQ(one.bracket.inner_steps, three.bracket.inner_steps);
@@ -205,8 +182,8 @@ TEST(SoundBracket, TheBracketAndItsControllerDoNotDependOnTheThreadCount) {
 }
 
 TEST(SoundBracket, UndecidedVolumeShrinksFromCoarseToMedium) {
-  const SoundCase coarse = Solve("acc", nullptr, "acc-coarse");
-  const SoundCase medium = Solve("acc", nullptr, "acc-medium");
+  const SoundCase coarse = SolveSoundCase("acc", nullptr, "acc-coarse");
+  const SoundCase medium = SolveSoundCase("acc", nullptr, "acc-medium");
   auto undecided = [](const SoundCase& s) {
     return s.bracket.outer_volume - s.bracket.inner_volume;
   };
@@ -283,7 +260,7 @@ void ExpectInnerControllerReachesTheGoal(const SoundCase& s, int samples) {
 }
 
 TEST(SoundBracket, AccInnerControllerReachesTheGoalSafelyInSimulation) {
-  ExpectInnerControllerReachesTheGoal(Solve("acc", nullptr, "acc-medium"), 400);
+  ExpectInnerControllerReachesTheGoal(SolveSoundCase("acc", nullptr, "acc-medium"), 400);
 }
 
 TEST(SoundBracket, QuadHoverInnerControllerReachesTheGoalSafelyInSimulation) {
@@ -294,7 +271,8 @@ TEST(SoundBracket, QuadHoverInnerControllerReachesTheGoalSafelyInSimulation) {
                 {"zdot", "m/s", -1, 1, 5},
                 {"theta", "rad", -0.25, 0.25, 5},
                 {"thetadot", "rad/s", -1.5, 1.5, 5}});
-  const SoundCase s = Solve("quad-hover", &g, "", {"goal_r2=0.04", "dT_levels=-0.005,0,0.005"}, 2);
+  const SoundCase s =
+      SolveSoundCase("quad-hover", &g, "", {"goal_r2=0.04", "dT_levels=-0.005,0,0.005"}, 2);
   EXPECT_GT(s.bracket.inner_cells, 0);
   ExpectInnerControllerReachesTheGoal(s, 200);
 }
@@ -302,8 +280,9 @@ TEST(SoundBracket, QuadHoverInnerControllerReachesTheGoalSafelyInSimulation) {
 TEST(SoundBracket, UnicycleModelFileInnerControllerReachesTheGoalSafelyInSimulation) {
   // models/examples/unicycle.toml (three walls, bounds from its expressions) on a grid of
   // 0.25 m and 2π/24.
-  const Grid g({{"x", "m", 0, 10, 41}, {"y", "m", 0, 10, 41}, {"theta", "rad", -M_PI, M_PI, 24, true}});
-  const SoundCase s = Solve(Example("unicycle.toml"), &g, "");
+  const Grid g(
+      {{"x", "m", 0, 10, 41}, {"y", "m", 0, 10, 41}, {"theta", "rad", -M_PI, M_PI, 24, true}});
+  const SoundCase s = SolveSoundCase(Example("unicycle.toml"), &g, "");
   EXPECT_GT(s.bracket.inner_cells, 0);
   ExpectInnerControllerReachesTheGoal(s, 200);
 }
@@ -335,7 +314,7 @@ void ExpectNoWitnessOutsideTheOuterRegion(const SoundCase& s, int starts, int bu
 }
 
 TEST(SoundBracket, NoAccWitnessStartsOutsideTheOuterRegion) {
-  ExpectNoWitnessOutsideTheOuterRegion(Solve("acc", nullptr, "acc-medium"), 40, 20000);
+  ExpectNoWitnessOutsideTheOuterRegion(SolveSoundCase("acc", nullptr, "acc-medium"), 40, 20000);
 }
 
 using test_util::CliTest;

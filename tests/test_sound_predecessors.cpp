@@ -22,34 +22,12 @@
 #include "sound/bracket.h"
 #include "sound/cell_image.h"
 #include "sound/predecessors.h"
+#include "sound_case.h"
 
 namespace frdp {
 namespace {
 
-struct Case {
-  std::unique_ptr<Model> model;
-  Grid grid;
-  std::unique_ptr<sound::CellImages> images;
-  const ContinuousModel& cont() const { return static_cast<const ContinuousModel&>(*model); }
-};
-
-// A built-in model by its name or a model file by its path, on `grid` (or its named grid).
-Case Make(const std::string& model, const Grid* grid, const std::string& grid_name = "",
-          const std::vector<std::string>& sets = {}, int max_hold = 4) {
-  Case s;
-  const bool file = model.size() > 5 && model.substr(model.size() - 5) == ".toml";
-  const ModelEntry entry = file ? models::ReadModelFile(model)->entry() : FindModel(model);
-  ParamSet p = entry.defaults();
-  for (const auto& a : sets) p.SetAssignment(a);
-  s.model = file ? entry.make(p) : MakeModel(model, p);
-  s.grid = grid ? *grid : LoadGrid(grid_name, *s.model);
-  Progress quiet(false);
-  s.images =
-      std::make_unique<sound::CellImages>(s.cont(), s.grid, IntegratorOptions{}, max_hold, quiet);
-  return s;
-}
-
-sound::Bracket Bracket(const Case& s, TableStorage storage) {
+sound::Bracket Bracket(const SoundCase& s, TableStorage storage) {
   Progress quiet(false);
   return sound::SolveBracket(s.cont(), s.grid, *s.images, 0, quiet, storage);
 }
@@ -57,7 +35,7 @@ sound::Bracket Bracket(const Case& s, TableStorage storage) {
 // For every cell j: the pairs whose image meets it, by CellsMet on every pair's absolute
 // image, in increasing pair order, are the pairs ForEach enumerates; the cells with such a
 // one-step pair are ForEachSingleStepSource's.
-void ExpectListsEnumerateTheMeetingPairs(const Case& s) {
+void ExpectListsEnumerateTheMeetingPairs(const SoundCase& s) {
   const Grid& g = s.grid;
   const sound::CellImages& im = *s.images;
   const int A = im.num_moves(), n = g.dim();
@@ -73,8 +51,9 @@ void ExpectListsEnumerateTheMeetingPairs(const Case& s) {
         std::vector<std::int64_t> next;
         for (std::int64_t base : cells)
           for (int k = 0; k < r.count(g.axis(d)); ++k) {
-            const int jd = g.axis(d).periodic ? ((r.j0 + k) % g.axis(d).n + g.axis(d).n) % g.axis(d).n
-                                              : r.j0 + k;
+            const int jd = g.axis(d).periodic
+                               ? ((r.j0 + k) % g.axis(d).n + g.axis(d).n) % g.axis(d).n
+                               : r.j0 + k;
             next.push_back(base + jd * g.stride(d));
           }
         cells.swap(next);
@@ -112,29 +91,31 @@ Grid AccPeriodic(int n_ds, int n_dv) {
 
 TEST(SoundPredecessors, AccListsHoldExactlyThePairsMeetingEachCell) {
   const Grid g({{"ds", "m", -10, 10, 81}, {"dv", "m/s", -5, 5, 41}});
-  ExpectListsEnumerateTheMeetingPairs(Make("acc", &g));
+  ExpectListsEnumerateTheMeetingPairs(MakeSoundCase("acc", &g));
 }
 
 TEST(SoundPredecessors, ListsAcrossAPeriodicDriftFreeAxisHoldExactlyThePairs) {
   const Grid g = AccPeriodic(60, 21);
-  ExpectListsEnumerateTheMeetingPairs(Make("acc", &g, "", {"u_max=4"}));
+  ExpectListsEnumerateTheMeetingPairs(MakeSoundCase("acc", &g, "", {"u_max=4"}));
 }
 
 TEST(SoundPredecessors, UnicycleAndQuadrotorListsHoldExactlyThePairs) {
   // Two drift-free axes, the periodic θ a key axis; the quadrotor's x and z drift-free.
-  const Grid u({{"x", "m", 0, 10, 21}, {"y", "m", 0, 10, 21}, {"theta", "rad", -M_PI, M_PI, 12, true}});
-  ExpectListsEnumerateTheMeetingPairs(Make(Example("unicycle.toml"), &u));
+  const Grid u(
+      {{"x", "m", 0, 10, 21}, {"y", "m", 0, 10, 21}, {"theta", "rad", -M_PI, M_PI, 12, true}});
+  ExpectListsEnumerateTheMeetingPairs(MakeSoundCase(Example("unicycle.toml"), &u));
   const Grid q({{"x", "m", -0.8, 0.8, 9},
                 {"z", "m", -0.5, 0.5, 7},
                 {"xdot", "m/s", -1, 1, 3},
                 {"zdot", "m/s", -1, 1, 3},
                 {"theta", "rad", -0.25, 0.25, 3},
                 {"thetadot", "rad/s", -1.5, 1.5, 3}});
-  ExpectListsEnumerateTheMeetingPairs(Make("quad-hover", &q, "", {"dT_levels=-0.005,0,0.005"}, 2));
+  ExpectListsEnumerateTheMeetingPairs(
+      MakeSoundCase("quad-hover", &q, "", {"dT_levels=-0.005,0,0.005"}, 2));
 }
 
 // The invariant lists and the explicit tables give the same bracket, bit for bit.
-void ExpectTheExplicitBracket(const Case& s, std::int64_t min_inner) {
+void ExpectTheExplicitBracket(const SoundCase& s, std::int64_t min_inner) {
   const sound::Bracket inv = Bracket(s, TableStorage::kAuto);
   const sound::Bracket exp = Bracket(s, TableStorage::kExplicit);
   EXPECT_TRUE(inv.invariant);
@@ -150,26 +131,30 @@ void ExpectTheExplicitBracket(const Case& s, std::int64_t min_inner) {
 }
 
 TEST(SoundPredecessors, AccInvariantBracketIsTheExplicitOne) {
-  ExpectTheExplicitBracket(Make("acc", nullptr, "acc-medium"), 50000);
+  ExpectTheExplicitBracket(MakeSoundCase("acc", nullptr, "acc-medium"), 50000);
   // A larger goal: more moves complete in the same layer, more tie-breaks.
-  ExpectTheExplicitBracket(Make("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"}), 100);
+  ExpectTheExplicitBracket(
+      MakeSoundCase("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"}), 100);
   const Grid g = AccPeriodic(120, 61);
-  ExpectTheExplicitBracket(Make("acc", &g, "", {"u_max=4", "goal_ds=0.5", "goal_dv=0.5"}), 100);
+  ExpectTheExplicitBracket(MakeSoundCase("acc", &g, "", {"u_max=4", "goal_ds=0.5", "goal_dv=0.5"}),
+                           100);
 }
 
 TEST(SoundPredecessors, ModelFileAndQuadrotorInvariantBracketIsTheExplicitOne) {
-  const Grid u({{"x", "m", 0, 10, 31}, {"y", "m", 0, 10, 31}, {"theta", "rad", -M_PI, M_PI, 16, true}});
-  ExpectTheExplicitBracket(Make(Example("unicycle.toml"), &u), 100);
-  const Grid m({{"x", "m", 0, 10, 31}, {"y", "m", 0, 10, 31}, {"theta", "rad", -M_PI, M_PI, 16, true}});
-  ExpectTheExplicitBracket(Make(Example("bicycle_maze.toml"), &m), 10);
+  const Grid u(
+      {{"x", "m", 0, 10, 31}, {"y", "m", 0, 10, 31}, {"theta", "rad", -M_PI, M_PI, 16, true}});
+  ExpectTheExplicitBracket(MakeSoundCase(Example("unicycle.toml"), &u), 100);
+  const Grid m(
+      {{"x", "m", 0, 10, 31}, {"y", "m", 0, 10, 31}, {"theta", "rad", -M_PI, M_PI, 16, true}});
+  ExpectTheExplicitBracket(MakeSoundCase(Example("bicycle_maze.toml"), &m), 10);
   const Grid q({{"x", "m", -0.8, 0.8, 17},
                 {"z", "m", -0.5, 0.5, 11},
                 {"xdot", "m/s", -1, 1, 5},
                 {"zdot", "m/s", -1, 1, 5},
                 {"theta", "rad", -0.25, 0.25, 5},
                 {"thetadot", "rad/s", -1.5, 1.5, 5}});
-  ExpectTheExplicitBracket(Make("quad-hover", &q, "", {"goal_r2=0.04", "dT_levels=-0.005,0,0.005"}, 2),
-                           1);
+  ExpectTheExplicitBracket(
+      MakeSoundCase("quad-hover", &q, "", {"goal_r2=0.04", "dT_levels=-0.005,0,0.005"}, 2), 1);
 }
 
 // kToy with a damped p (p' = q − p/2): no axis is drift-free, so auto storage builds the
@@ -178,7 +163,7 @@ TEST(SoundPredecessors, WithoutADriftFreeAxisTheExplicitTablesAreUsed) {
   const std::string path = testing::TempDir() + "/damped_toy.toml";
   std::ofstream(path) << Edit("p = \"q\"", "p = \"q - 0.5*p\"");
   const Grid g({{"p", "m", -1, 1, 21}, {"q", "m/s", -1, 1, 21}});
-  const Case s = Make(path, &g);
+  const SoundCase s = MakeSoundCase(path, &g);
   EXPECT_EQ(s.images->num_keys(), g.size());
   const sound::Bracket b = Bracket(s, TableStorage::kAuto);
   EXPECT_FALSE(b.invariant);

@@ -25,6 +25,7 @@
 #include "models/file_model.h"
 #include "sound/bracket.h"
 #include "sound/cell_image.h"
+#include "sound_case.h"
 #include "verify/acc_exact.h"
 #include "verify/check_parts.h"
 
@@ -33,32 +34,10 @@ namespace fs = std::filesystem;
 namespace frdp::verify {
 namespace {
 
-struct SoundRun {
-  std::unique_ptr<Model> model;
-  Grid grid;
-  sound::Bracket bracket;
-};
-
-SoundRun Solve(const std::string& model, const Grid* grid, const std::string& grid_name,
-               const std::vector<std::string>& sets = {}) {
-  SoundRun s;
-  const bool file = model.size() > 5 && model.substr(model.size() - 5) == ".toml";
-  const ModelEntry entry = file ? models::ReadModelFile(model)->entry() : FindModel(model);
-  ParamSet p = entry.defaults();
-  for (const auto& a : sets) p.SetAssignment(a);
-  s.model = file ? entry.make(p) : MakeModel(model, p);
-  s.grid = grid ? *grid : LoadGrid(grid_name, *s.model);
-  Progress quiet(false);
-  const auto& cont = static_cast<const ContinuousModel&>(*s.model);
-  const sound::CellImages images(cont, s.grid, IntegratorOptions{}, 4, quiet);
-  s.bracket = sound::SolveBracket(cont, s.grid, images, 0, quiet);
-  return s;
-}
-
 // The checks of run_verify.h's sound list on `b` (result.json's counts recounted from it,
 // as a consistent corruption would leave them); without `search`, not the two witness checks
 // (the slow part on ACC's 21 actions).
-Report RunChecks(const SoundRun& s, const sound::Bracket& b, int samples, bool search = true) {
+Report RunChecks(const SoundCase& s, const sound::Bracket& b, int samples, bool search = true) {
   VerifyInputs in;
   in.model = s.model.get();
   in.grid = &s.grid;
@@ -123,7 +102,7 @@ sound::Bracket PlantOuter(const sound::Bracket& b, int lo, int hi) {
 // M < 0 (no state of them is FR) or, with min_outer >= 0, M >= min_outer (F <= gamma^M: the
 // goal is at least M steps away), get N = M = 3 and action 0 held once, up to `count` of them
 // (at least a quarter of that). inner ⊆ outer and M <= N still hold.
-sound::Bracket PlantInner(const SoundRun& s, const sound::Bracket& b, std::int64_t count,
+sound::Bracket PlantInner(const SoundCase& s, const sound::Bracket& b, std::int64_t count,
                           int min_outer = -1) {
   sound::Bracket p = b;
   const auto& m = static_cast<const ContinuousModel&>(*s.model);
@@ -163,7 +142,7 @@ std::int64_t InnerCells(const sound::Bracket& b) {
 // ACC with a goal of 0.3 m and 0.3 m/s on acc-coarse (its inner region is then not a few
 // cells), and acc-medium with the default goal.
 TEST(VerifySound, AccCoarseBracketPassesAndPlantedErrorsAreFound) {
-  const SoundRun s = Solve("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
+  const SoundCase s = SolveSoundCase("acc", nullptr, "acc-coarse", {"goal_ds=0.3", "goal_dv=0.3"});
   ExpectAllPass(RunChecks(s, s.bracket, 100), true);
 
   const Report outer = RunChecks(s, PlantOuter(s.bracket, 3, 10), 100);
@@ -184,7 +163,7 @@ TEST(VerifySound, AccCoarseBracketPassesAndPlantedErrorsAreFound) {
 }
 
 TEST(VerifySound, AccMediumBracketPassesTheSimulationAndTheClosedForm) {
-  const SoundRun s = Solve("acc", nullptr, "acc-medium");
+  const SoundCase s = SolveSoundCase("acc", nullptr, "acc-medium");
   ExpectAllPass(RunChecks(s, s.bracket, 200, false), true, false);
 }
 
@@ -193,7 +172,7 @@ TEST(VerifySound, AccMediumBracketPassesTheSimulationAndTheClosedForm) {
 TEST(VerifySound, UnicycleModelFileBracketPassesAndPlantedErrorsAreFound) {
   const Grid g(
       {{"x", "m", 0, 10, 41}, {"y", "m", 0, 10, 41}, {"theta", "rad", -M_PI, M_PI, 24, true}});
-  const SoundRun s = Solve(Example("unicycle.toml"), &g, "");
+  const SoundCase s = SolveSoundCase(Example("unicycle.toml"), &g, "");
   const Report ok = RunChecks(s, s.bracket, 200);
   EXPECT_EQ(Named(ok, "sound_bracket").status, "pass");
   EXPECT_EQ(Named(ok, "sound_inner_simulation").status, "pass")
