@@ -31,12 +31,7 @@ void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::
   d["fraction_with_witness"] = fraction;
   d["wilson95"] = {ci.lo, ci.hi};
   d["tolerance"] = opt.max_witness;
-  d["beam"] = wo.beam;
-  d["horizon_steps"] = wo.horizon;
-  d["budget_integrations"] = wo.budget;
-  d["revisit_cells"] = wo.revisit;
-  d["search_rtol"] = wo.SearchIntegrator().rtol;
-  d["replay_rtol"] = wo.integrator.rtol / 100;
+  wo.Describe(d);
   rep.Add(
       Make("witness_infeasible", n > 0 && fraction <= opt.max_witness,
            Str(with, " of ", n, " claimed-infeasible samples (", 100 * fraction,

@@ -354,12 +354,7 @@ std::vector<double> OuterGuide(const VerifyInputs& in) {
 void AddSearchOptions(const WitnessOptions& wo, json& d) {
   d["guide"] = "gamma^M on outer cells (outer.npy), -1 outside";
   d["constraint_semantics"] = "g at the sample times only (the outer claim's reading)";
-  d["beam"] = wo.beam;
-  d["horizon_steps"] = wo.horizon;
-  d["budget_integrations"] = wo.budget;
-  d["revisit_cells"] = wo.revisit;
-  d["search_rtol"] = wo.SearchIntegrator().rtol;
-  d["replay_rtol"] = wo.integrator.rtol / 100;
+  wo.Describe(d);
 }
 
 // sound_outer_witness.

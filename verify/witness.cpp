@@ -37,6 +37,22 @@ IntegratorOptions WitnessOptions::SearchIntegrator() const {
   return loose;
 }
 
+IntegratorOptions WitnessOptions::ReplayIntegrator() const {
+  IntegratorOptions tight = integrator;
+  tight.rtol /= 100;
+  tight.atol /= 100;
+  return tight;
+}
+
+void WitnessOptions::Describe(nlohmann::json& d) const {
+  d["beam"] = beam;
+  d["horizon_steps"] = horizon;
+  d["budget_integrations"] = budget;
+  d["revisit_cells"] = revisit;
+  d["search_rtol"] = SearchIntegrator().rtol;
+  d["replay_rtol"] = ReplayIntegrator().rtol;
+}
+
 Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const double* F,
                       const double* x0, const WitnessOptions& o, std::uint64_t seed,
                       FlowIntegrator& flow, ModelWorkspace* ws) {
@@ -206,9 +222,7 @@ WitnessSearch SearchWitnesses(const ContinuousModel& model, const Grid& grid,
   const auto start = std::chrono::steady_clock::now();
   WitnessSearch s;
   s.witnesses.resize(starts.size());
-  IntegratorOptions tight = o.integrator;
-  tight.rtol /= 100;
-  tight.atol /= 100;
+  const IntegratorOptions tight = o.ReplayIntegrator();
   const IntegratorOptions loose = o.SearchIntegrator();
   const bool two = loose.rtol != o.integrator.rtol || loose.atol != o.integrator.atol;
   std::int64_t integrations = 0, found = 0, again = 0;

@@ -52,6 +52,11 @@ struct WitnessOptions {
   /// The search's integrator: `integrator` with both tolerances scaled up by
   /// search_rtol / integrator.rtol when that is > 1.
   IntegratorOptions SearchIntegrator() const;
+  /// The replay's integrator: `integrator` with both tolerances 100x tighter.
+  IntegratorOptions ReplayIntegrator() const;
+  /// Writes the search's settings into a check's details: beam, horizon_steps,
+  /// budget_integrations, revisit_cells, search_rtol and replay_rtol.
+  void Describe(nlohmann::json& details) const;
   /// Empty if valid, else what is wrong.
   std::string Invalid() const;
 };
