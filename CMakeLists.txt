@@ -24,6 +24,10 @@ if(FRDP_FUZZ)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# Aggregates such as Axis {name, unit, lo, hi, n, periodic} (nodes left empty: uniform) and the
+# option structs are initialised by their leading members on purpose; the trailing ones have
+# default member initialisers. GCC 12 warns on every such brace list under -Wextra.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-missing-field-initializers>)
 if(FRDP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -79,7 +79,9 @@ void ExpectAllPass(const Report& r, bool acc, bool search = true) {
     EXPECT_EQ(Named(r, "sound_acc_exact").status, "pass") << Named(r, "sound_acc_exact").message;
   }
   EXPECT_GT(Named(r, "sound_inner_simulation").details["samples"].get<int>(), 0);
-  if (search) EXPECT_GT(Named(r, "sound_outer_witness").details["samples"].get<int>(), 0);
+  if (search) {
+    EXPECT_GT(Named(r, "sound_outer_witness").details["samples"].get<int>(), 0);
+  }
 }
 
 // Plants FR cells outside the outer region: the inner cells with lo <= N <= hi (a shell
