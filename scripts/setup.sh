@@ -10,7 +10,7 @@ type=${FRDP_BUILD_TYPE:-Release}
 
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev libsuitesparse-dev libsundials-dev libcgal-dev libgmp-dev
+  libeigen3-dev libsuitesparse-dev libsundials-dev libcgal-dev libgmp-dev libmpfr-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libmuparser-dev
   libgtest-dev libbenchmark-dev librsvg2-bin python3-numpy python3-scipy time
   pybind11-dev python3-pybind11 python3-pytest python3-dev

@@ -56,6 +56,9 @@ add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frd
 add_frdp_test(test_frpi SOURCES test_frpi.cpp LIBS frdp_analysis)
 add_frdp_test(test_file_model SOURCES test_file_model.cpp LIBS frdp_core)
 add_frdp_test(test_interval_program SOURCES test_interval_program.cpp LIBS frdp_core)
+# The correctly rounded bounds of interval.h against MPFR at 200 bits.
+add_frdp_test(test_interval SOURCES test_interval.cpp LIBS frdp_core ${MPFR_LIBRARY} ${GMP_LIBRARY})
+target_include_directories(test_interval PRIVATE ${MPFR_INCLUDE_DIR})
 add_frdp_test(test_model_file_definitions SOURCES test_model_file_definitions.cpp LIBS frdp_core)
 add_frdp_test(test_simulate SOURCES test_simulate.cpp LIBS frdp_core nlohmann_json::nlohmann_json)
 add_dependencies(test_simulate frdp)

@@ -1,12 +1,14 @@
 #include "models/file_model/interval.h"
 
+#include <mpfr.h>
+
 #include <algorithm>
+#include <mutex>
 #include <numbers>
 
 namespace frdp::models::file_model {
 namespace {
 
-constexpr int kTranscendentalUlps = 4;
 constexpr double kPi = std::numbers::pi;
 
 // Directed rounding of +, ×, ÷ and sqrt from their exact rounding error (error-free
@@ -63,38 +65,143 @@ Interval Checked(double lo, double hi) {
   return {lo, hi};
 }
 
-// [lo, hi] of libm results, kTranscendentalUlps outwards, clipped to [min, max].
-Interval OutT(double lo, double hi, double min = -kInf, double max = kInf) {
-  if (std::isnan(lo) || std::isnan(hi)) return Entire();
-  for (int k = 0; k < kTranscendentalUlps; ++k) {
-    lo = Down(lo);
-    hi = Up(hi);
+// Correctly rounded bounds from MPFR (see interval.h). MPFR's functions return the exact
+// value rounded in the direction asked for, and a ternary value: 0 iff the rounded value
+// is exact, otherwise its sign is that of rounded − exact.
+using MpfrFn = int (*)(mpfr_ptr, mpfr_srcptr, mpfr_rnd_t);
+constexpr mpfr_prec_t kDoubleBits = 53;
+
+std::mutex& NoTlsMutex() {
+  static std::mutex m;
+  return m;
+}
+// Around every use of MPFR here. MPFR's state (exponent range, the cache of π) is
+// per thread when it is built with thread-local storage, as Debian's is; a build without
+// it is serialized here. Every double, and every result rounded down to 53 bits whose
+// double is finite or subnormal, must lie in MPFR's exponent range: the default range
+// (±2^30) does, code elsewhere (CGAL's conversions to double) narrows it for a while, so
+// it is widened here when it does not hold [2^−1074, 2^1024).
+class MpfrScope {
+ public:
+  MpfrScope() {
+    static const bool tls = mpfr_buildopt_tls_p() != 0;
+    if (!tls) lock_ = std::unique_lock<std::mutex>(NoTlsMutex());
+    emin_ = mpfr_get_emin();
+    emax_ = mpfr_get_emax();
+    narrow_ = emin_ > -1073 || emax_ < 1024;  // MPFR's exponents: x = m 2^e, 1/2 ≤ m < 1
+    if (narrow_) {
+      mpfr_set_emin(mpfr_get_emin_min());
+      mpfr_set_emax(mpfr_get_emax_max());
+    }
   }
-  return {std::max(lo, min), std::min(hi, max)};
+  ~MpfrScope() {
+    if (narrow_) {
+      mpfr_set_emin(emin_);
+      mpfr_set_emax(emax_);
+    }
+  }
+  MpfrScope(const MpfrScope&) = delete;
+  MpfrScope& operator=(const MpfrScope&) = delete;
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+  mpfr_exp_t emin_, emax_;
+  bool narrow_;
+};
+
+// [⌊v⌋, ⌈v⌉] in doubles of the exact value v, from r = v rounded down to 53 bits and the
+// ternary value t of that rounding. Rounding r down to a double gives ⌊v⌋: the doubles are
+// 53-bit numbers, and rounding down twice onto nested sets is rounding down once (also
+// below 2^−1022, where mpfr_get_d rounds to the subnormal's fewer bits, and above
+// DBL_MAX, where it gives DBL_MAX). ⌈v⌉ is ⌊v⌋ when v is that double (t = 0 and r equal
+// to it), otherwise the next double up (∞ above DBL_MAX). NaN gives NaN.
+Interval Bracket(mpfr_srcptr r, int t) {
+  if (mpfr_nan_p(r)) return {std::nan(""), std::nan("")};
+  const double lo = mpfr_get_d(r, MPFR_RNDD);
+  return {lo, t == 0 && mpfr_cmp_d(r, lo) == 0 ? lo : Up(lo)};
+}
+// [⌊f(x)⌋, ⌈f(x)⌉] from one correctly rounded evaluation.
+Interval Cr(MpfrFn f, double x) {
+  const MpfrScope scope;
+  MPFR_DECL_INIT(mx, kDoubleBits);
+  MPFR_DECL_INIT(r, kDoubleBits);
+  mpfr_set_d(mx, x, MPFR_RNDN);  // exact
+  return Bracket(r, f(r, mx, MPFR_RNDD));
+}
+// [⌊x^y⌋, ⌈x^y⌉] (IEEE 754 pow's special cases, as C's pow).
+Interval CrPow(double x, double y) {
+  const MpfrScope scope;
+  MPFR_DECL_INIT(mx, kDoubleBits);
+  MPFR_DECL_INIT(my, kDoubleBits);
+  MPFR_DECL_INIT(r, kDoubleBits);
+  mpfr_set_d(mx, x, MPFR_RNDN);
+  mpfr_set_d(my, y, MPFR_RNDN);
+  return Bracket(r, mpfr_pow(r, mx, my, MPFR_RNDD));
 }
 
-template <class F>
-Interval Increasing(const Interval& a, F f, double min = -kInf, double max = kInf) {
-  return OutT(f(a.lo), f(a.hi), min, max);
+// [⌊lo⌋, ⌈hi⌉] (Entire if either is NaN).
+Interval Span(const Interval& lo, const Interval& hi) { return Checked(lo.lo, hi.hi); }
+// An increasing f over a: [⌊f(a.lo)⌋, ⌈f(a.hi)⌉].
+Interval Increasing(const Interval& a, MpfrFn f) {
+  const Interval l = Cr(f, a.lo);
+  return Span(l, a.hi == a.lo ? l : Cr(f, a.hi));
+}
+Interval Decreasing(const Interval& a, MpfrFn f) {
+  const Interval h = Cr(f, a.hi);
+  return Span(h, a.hi == a.lo ? h : Cr(f, a.lo));
 }
 
-// sin (phase = 0) or cos (phase = π/2) over [a, b]: the ends, and ±1 where an extremum
-// lies inside. An extremum of sin is at π/2 + kπ, of cos at kπ: sin(x + phase) = ±1 at
-// x = π/2 − phase + kπ, +1 for even k. Misplacing kπ by δ (rounding) changes the value at
-// the end by O(δ²), far below the 4 ulps of widening for |x| ≤ 1e6; beyond, [−1, 1].
+// Which integers k may have kπ + s in [lo, hi] (s = π/2 if half, else 0; lo, hi finite):
+// kEven if some even k may, kOdd if some odd one may. A superset, never missing one:
+// [lo/π − s/π, hi/π − s/π] is enclosed by rounding outwards with π's bounds from below and
+// above (mpfr_const_pi rounded down and up), and its integers are counted exactly. P bits
+// resolve the fraction of x/π to 2^(e − P) for |x| < 2^e (only tightness depends on it).
+enum : unsigned { kEven = 1, kOdd = 2 };
+template <mpfr_prec_t P>
+unsigned PiMultiplesAt(double lo, double hi, bool half) {
+  MPFR_DECL_INIT(pi_down, P);
+  MPFR_DECL_INIT(pi_up, P);
+  MPFR_DECL_INIT(first, P);
+  MPFR_DECL_INIT(last, P);
+  mpfr_const_pi(pi_down, MPFR_RNDD);
+  mpfr_const_pi(pi_up, MPFR_RNDU);
+  // first ≤ lo/π and last ≥ hi/π: divide by the bound of π that makes the quotient smaller
+  // (larger), given the sign of the dividend.
+  mpfr_set_d(first, lo, MPFR_RNDN);
+  mpfr_div(first, first, lo >= 0 ? pi_up : pi_down, MPFR_RNDD);
+  mpfr_set_d(last, hi, MPFR_RNDN);
+  mpfr_div(last, last, hi >= 0 ? pi_down : pi_up, MPFR_RNDU);
+  if (half) {
+    mpfr_sub_d(first, first, 0.5, MPFR_RNDD);
+    mpfr_sub_d(last, last, 0.5, MPFR_RNDU);
+  }
+  mpfr_ceil(first, first);  // integers of at most e bits: exact
+  mpfr_floor(last, last);
+  if (mpfr_cmp(first, last) > 0) return 0;
+  mpfr_sub(last, last, first, MPFR_RNDN);  // the count − 1, exact
+  if (mpfr_cmp_ui(last, 2) >= 0) return kEven | kOdd;
+  mpfr_div_2ui(pi_down, first, 1, MPFR_RNDN);  // first / 2, exact
+  const unsigned parity = mpfr_integer_p(pi_down) ? kEven : kOdd;
+  return mpfr_zero_p(last) ? parity : kEven | kOdd;
+}
+unsigned PiMultiples(double lo, double hi, bool half) {
+  const MpfrScope scope;
+  // x/π < 2^1023 for every double: 1152 bits leave 128 of fraction; 128 bits leave 68 below 2^60.
+  return std::max(-lo, hi) < 0x1p60 ? PiMultiplesAt<128>(lo, hi, half)
+                                    : PiMultiplesAt<1152>(lo, hi, half);
+}
+
+// sin or cos over a: the ends, and ±1 where an extremum may lie inside: sin(x) = (−1)^k at
+// x = π/2 + kπ, cos(x) = (−1)^k at x = kπ.
 Interval Trig(const Interval& a, bool cosine) {
-  if (!IsFinite(a) || a.hi - a.lo >= 2 * kPi || std::max(-a.lo, a.hi) > 1e6) return {-1, 1};
-  const double fa = cosine ? std::cos(a.lo) : std::sin(a.lo);
-  const double fb = cosine ? std::cos(a.hi) : std::sin(a.hi);
-  double lo = std::min(fa, fb), hi = std::max(fa, fb);
-  const double first = cosine ? 0.0 : kPi / 2;  // the extrema are at first + kπ
-  for (double k = std::ceil((a.lo - first) / kPi); first + k * kPi <= a.hi; k += 1) {
-    if (std::fmod(std::abs(k), 2.0) == 0)
-      hi = 1;
-    else
-      lo = -1;
-  }
-  return OutT(lo, hi, -1, 1);
+  if (!IsFinite(a) || a.hi - a.lo >= 2 * kPi) return {-1, 1};
+  const MpfrFn f = cosine ? mpfr_cos : mpfr_sin;
+  const Interval fa = Cr(f, a.lo), fb = a.hi == a.lo ? fa : Cr(f, a.hi);
+  Interval r = Checked(std::min(fa.lo, fb.lo), std::max(fa.hi, fb.hi));
+  const unsigned k = PiMultiples(a.lo, a.hi, !cosine);
+  if (k & kEven) r.hi = 1;
+  if (k & kOdd) r.lo = -1;
+  return r;
 }
 
 }  // namespace
@@ -149,25 +256,29 @@ Interval PowInt(const Interval& a, double k) {
   if (k == 2) return Sqr(a);
   const bool even = std::fmod(std::abs(k), 2.0) == 0;
   if (k < 0 && a.lo <= 0 && a.hi >= 0) return Entire();
-  if (even && a.lo < 0 && a.hi > 0) {  // straddles 0 with k > 0: from 0 to the larger end
-    const Interval r = OutT(0, std::pow(std::max(-a.lo, a.hi), k), 0);
-    return {0, r.hi};
-  }
+  if (even && a.lo < 0 && a.hi > 0)  // straddles 0 with k > 0: from 0 to the larger end
+    return Checked(0, CrPow(std::max(-a.lo, a.hi), k).hi);
   // Monotone on an interval not straddling 0 (or for odd k > 0).
-  const double x = std::pow(a.lo, k), y = std::pow(a.hi, k);
-  return OutT(std::min(x, y), std::max(x, y), even ? 0.0 : -kInf);
+  const Interval x = CrPow(a.lo, k), y = CrPow(a.hi, k);
+  return Checked(std::min(x.lo, y.lo), std::max(x.hi, y.hi));
 }
 
 Interval PowConst(const Interval& a, double y) {
   if (y == std::floor(y) && std::abs(y) <= 1e15) return PowInt(a, y);
   if (a.lo < 0 || (y < 0 && a.lo <= 0)) return Entire();  // NaN (or ∞) on part of a
-  if (y > 0) return Increasing(a, [y](double v) { return std::pow(v, y); }, 0);
-  return OutT(std::pow(a.hi, y), std::pow(a.lo, y), 0);
+  const Interval l = CrPow(a.lo, y), h = CrPow(a.hi, y);
+  return y > 0 ? Span(l, h) : Span(h, l);  // increasing in x for y > 0, else decreasing
 }
 
 Interval Pow(const Interval& a, const Interval& b) {
   if (a.lo <= 0) return Entire();
-  return Exp(b * Log(a));
+  if (!IsFinite(a) || !IsFinite(b)) return Exp(b * Log(a));
+  // x^y = exp(y ln x) and y ln x is bilinear in (ln x, y), so both extremes over the box
+  // are at its corners.
+  Interval r = CrPow(a.lo, b.lo);
+  for (const Interval& c : {CrPow(a.lo, b.hi), CrPow(a.hi, b.lo), CrPow(a.hi, b.hi)})
+    r = Hull(r, c);
+  return Checked(r.lo, r.hi);
 }
 
 Interval Sqrt(const Interval& a) {
@@ -184,62 +295,51 @@ Interval Sqrt(const Interval& a) {
   return {std::max(down(a.lo), 0.0), up(a.hi)};
 }
 
-Interval Exp(const Interval& a) { return Increasing(a, [](double v) { return std::exp(v); }, 0); }
+Interval Exp(const Interval& a) { return Increasing(a, mpfr_exp); }
 
 Interval Log(const Interval& a) {
   if (a.lo <= 0) return Entire();
-  return Increasing(a, [](double v) { return std::log(v); });
+  return Increasing(a, mpfr_log);
 }
 Interval Log2(const Interval& a) {
   if (a.lo <= 0) return Entire();
-  return Increasing(a, [](double v) { return std::log2(v); });
+  return Increasing(a, mpfr_log2);
 }
 Interval Log10(const Interval& a) {
   if (a.lo <= 0) return Entire();
-  return Increasing(a, [](double v) { return std::log10(v); });
+  return Increasing(a, mpfr_log10);
 }
 
 Interval Sin(const Interval& a) { return Trig(a, false); }
 Interval Cos(const Interval& a) { return Trig(a, true); }
 
 Interval Tan(const Interval& a) {
-  if (!IsFinite(a) || a.hi - a.lo >= kPi || std::max(-a.lo, a.hi) > 1e6) return Entire();
-  // The poles are at π/2 + kπ; one within [lo, hi] (or within 1e-9 of it, for rounding)
-  // makes tan unbounded.
-  const double k = std::ceil((a.lo - 1e-9 - kPi / 2) / kPi);
-  if (kPi / 2 + k * kPi <= a.hi + 1e-9) return Entire();
-  return Increasing(a, [](double v) { return std::tan(v); });
+  if (!IsFinite(a) || a.hi - a.lo >= kPi) return Entire();
+  // A pole π/2 + kπ that may lie within [lo, hi] makes tan unbounded; else it increases.
+  if (PiMultiples(a.lo, a.hi, true) != 0) return Entire();
+  return Increasing(a, mpfr_tan);
 }
 
 Interval Asin(const Interval& a) {
   if (a.lo < -1 || a.hi > 1) return Entire();
-  return Increasing(a, [](double v) { return std::asin(v); }, -2, 2);
+  return Increasing(a, mpfr_asin);
 }
 Interval Acos(const Interval& a) {
   if (a.lo < -1 || a.hi > 1) return Entire();
-  return OutT(std::acos(a.hi), std::acos(a.lo), 0, 4);
+  return Decreasing(a, mpfr_acos);
 }
-Interval Atan(const Interval& a) {
-  return Increasing(a, [](double v) { return std::atan(v); }, -2, 2);
-}
-Interval Sinh(const Interval& a) { return Increasing(a, [](double v) { return std::sinh(v); }); }
-Interval Cosh(const Interval& a) {
-  const Interval m = Abs(a);
-  return OutT(std::cosh(m.lo), std::cosh(m.hi), 1);
-}
-Interval Tanh(const Interval& a) {
-  return Increasing(a, [](double v) { return std::tanh(v); }, -1, 1);
-}
-Interval Asinh(const Interval& a) {
-  return Increasing(a, [](double v) { return std::asinh(v); });
-}
+Interval Atan(const Interval& a) { return Increasing(a, mpfr_atan); }
+Interval Sinh(const Interval& a) { return Increasing(a, mpfr_sinh); }
+Interval Cosh(const Interval& a) { return Increasing(Abs(a), mpfr_cosh); }
+Interval Tanh(const Interval& a) { return Increasing(a, mpfr_tanh); }
+Interval Asinh(const Interval& a) { return Increasing(a, mpfr_asinh); }
 Interval Acosh(const Interval& a) {
   if (a.lo < 1) return Entire();
-  return Increasing(a, [](double v) { return std::acosh(v); }, 0);
+  return Increasing(a, mpfr_acosh);
 }
 Interval Atanh(const Interval& a) {
   if (a.lo <= -1 || a.hi >= 1) return Entire();
-  return Increasing(a, [](double v) { return std::atanh(v); });
+  return Increasing(a, mpfr_atanh);
 }
 
 Interval Atan2(const Interval& y, const Interval& x) {

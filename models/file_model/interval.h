@@ -7,12 +7,17 @@
 //     rounding error is recovered (TwoSum for + −, fma for × ÷ sqrt), and an end whose
 //     exact value lies beyond the rounded one moves one ulp outwards (nextafter), so exact
 //     results stay exact (an affine expression of exact operands is enclosed exactly);
-//   - the transcendental functions move 4 ulps outwards: glibc's table of known maximum
-//     errors ("Errors in Math Functions", libm-test-ulps) lists at most 2 ulps from the
-//     correctly rounded value, so under 2.5 from the exact one, for every function used
-//     here in double precision on x86-64 (tested bounds, not proofs; see README);
-//   - results are then clipped to the function's exact range where it has one (sin in
-//     [−1, 1], exp ≥ 0, ...), which is tighter and still exact.
+//   - the transcendental functions (and pow) are bounded by MPFR, correctly rounded: each
+//     end is the double just below (above) the exact value of the function at an end of
+//     the operand, or the exact value if it is a double (interval.cpp: Bracket), so their
+//     bounds are proofs given MPFR's documented guarantee of correct rounding in every
+//     rounding direction, and the tightest doubles; monotone functions take their ends'
+//     values, sin and cos add ±1 and tan is unbounded where an extremum or pole kπ + s
+//     may lie inside, located with π's bounds from MPFR (mpfr_const_pi rounded down and
+//     up) so that none is missed (at 128 bits below 2^60 and 1152 above, enough to tell
+//     the fraction of x/π for every double: only tightness depends on the precision).
+// The double-precision point evaluations (muParser, IntervalProgram::Value and the
+// step's constants) still call libm.
 // Where a function is undefined or unbounded on part of the operand (sqrt or log of an
 // interval reaching below 0, division by an interval holding 0, tan over a pole) the
 // result is Entire() = [−∞, ∞]: the sound mode then finds no finite enclosure and says so.
@@ -22,9 +27,11 @@
 //
 // Boost.Interval was the alternative; it is not used because its transcendental functions
 // (rounded_transc_std) call the same libm under a changed rounding mode, which glibc does
-// not promise to honour, so the ulp widening above would be needed anyway, and the
-// semantics needed here (Entire on a domain error, the Clarke hulls of interval_program.cpp)
-// are not its own.
+// not promise to honour, and the semantics needed here (Entire on a domain error, the
+// Clarke hulls of interval_program.cpp) are not its own. MPFI (interval functions over
+// MPFR) would give the same bounds at more cost: another dependency (libmpfi-dev), and
+// multi-precision interval objects to allocate and convert per operation, where MPFR at
+// 53 bits (a dependency of CGAL already) gives each bound directly.
 #pragma once
 
 #include <cmath>
