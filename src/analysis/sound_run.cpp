@@ -118,8 +118,9 @@ SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& o
     described["assumptions"]["interval_bounds"] =
         models::FileOf(*model) != nullptr
             ? "from the model file's expressions: interval arithmetic with outward rounding "
-              "(basic operations exact or one ulp out, libm functions 4 ulps out: glibc's "
-              "known maximum errors, measured, not proven) and forward-mode gradients"
+              "(basic operations exact or one ulp out, transcendental functions and pow "
+              "the floor and ceiling of their exact values, correctly rounded by MPFR) and "
+              "forward-mode gradients"
             : "analytic (the built-in model's own)";
     described["memory_estimate_bytes"] =
         sound::CellImages::EstimateBytes(*model, p.grid, sound.max_hold) +
