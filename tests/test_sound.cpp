@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "cli_util.h"
@@ -80,6 +82,90 @@ TEST(TubeEnclosure, HoldsEveryExactAccTrajectoryOverTheStep) {
   }
 }
 
+// The exact ACC flow's largest Δs over [t0, t1] from (s, v) under u (s(t) = s + v t − u t²/2).
+double AccMaxDs(double s, double v, double u, double t0, double t1) {
+  auto at = [&](double t) { return s + v * t - u * t * t / 2; };
+  double best = std::max(at(t0), at(t1));
+  if (u > 0 && v / u > t0 && v / u < t1) best = std::max(best, at(v / u));
+  return best;
+}
+
+// The stepped tubes hold every exact ACC trajectory, step by step, and their Δs bound lies
+// within the overhead derived in sound/cell_image.h: the chain's drift u τ t/2 (its endpoint
+// keeps the sub-step's starting velocity) plus 0.6 u τ² for the last sub-step's Picard
+// enclosure; TubeEnclosure's single Picard step lies 0.6 u dt² above (6 mm at dt = 0.1).
+TEST(SteppedTubes, HoldEveryExactAccTrajectoryWithinTheirDerivedOverhead) {
+  ParamSet p = FindModel("acc").defaults();
+  const auto model = MakeModel("acc", p);
+  const auto& b = *static_cast<const ContinuousModel&>(*model).interval_bounds();
+  const double dt = 0.1;
+  const int steps = 4, substeps = 32;
+  const double tau = dt / substeps;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (const auto& [vlo, vhi] : {std::pair{0.3, 0.32}, {0.02, 0.04}, {-1.0, -0.9}}) {
+    const double lo[2] = {1.0, vlo}, hi[2] = {1.02, vhi};
+    for (double u : {1.0, 0.3, -0.6}) {
+      std::vector<double> tubes(steps * 4);
+      std::vector<const double*> anchor(steps, nullptr);
+      ASSERT_TRUE(
+          sound::SteppedTubes(b, 2, lo, hi, &u, dt, steps, substeps, anchor.data(), tubes.data()));
+      for (int j = 0; j < steps; ++j) {
+        const double* tl = &tubes[4 * j];
+        const double* th = tl + 2;
+        for (int k = 0; k < 500; ++k) {
+          const double s = lo[0] + (hi[0] - lo[0]) * U(rng), v = vlo + (vhi - vlo) * U(rng);
+          const double t = dt * (j + U(rng)), st = s + v * t - u * t * t / 2, vt = v - u * t;
+          ASSERT_TRUE(tl[0] <= st && st <= th[0] && tl[1] <= vt && vt <= th[1])
+              << "step " << j << ", u " << u << ": (" << st << ", " << vt << ") outside";
+        }
+        // Δs is largest at the corner (s_hi, v_hi): s(t) increases with both.
+        const double exact = AccMaxDs(hi[0], vhi, u, j * dt, (j + 1) * dt);
+        const double overhead =
+            0.5 * std::abs(u) * tau * (j + 1) * dt + 0.6 * std::abs(u) * tau * tau;
+        EXPECT_GE(th[0], exact - 1e-12);
+        EXPECT_LE(th[0], exact + overhead + 1e-12) << "step " << j << ", u " << u;
+      }
+    }
+  }
+  // TubeEnclosure from a box still moving up at dt under full braking: 0.6 u dt² above.
+  const double lo[2] = {1.0, 0.3}, hi[2] = {1.02, 0.32}, u = 1;
+  double elo[2], ehi[2];
+  ASSERT_TRUE(sound::TubeEnclosure(b, 2, lo, hi, &u, dt, elo, ehi));
+  EXPECT_NEAR(ehi[0] - AccMaxDs(hi[0], hi[1], u, 0, dt), 0.6 * u * dt * dt, 1e-9);
+}
+
+// CellImages stores those tubes (anchored at the shorter holds' images): on acc-medium the
+// full-braking tube of every hold lies within the stepped tubes' overhead (drift over at
+// most two unanchored steps) of the exact maximum of Δs over the hold, where E alone lay
+// 0.6 u (k dt)² above it.
+TEST(SteppedTubes, AreTheTubesOfAccCellImages) {
+  const SoundCase s = MakeSoundCase("acc", nullptr, "acc-medium");
+  const auto& acc = s.cont();
+  int brake = -1;
+  for (int a = 0; a < acc.num_actions(); ++a)
+    if (acc.actions()[a][0] == 1.0) brake = a;
+  ASSERT_GE(brake, 0);
+  const double dt = acc.dt(), tau = dt / sound::kTubeSubsteps, h = s.grid.axis(1).spacing();
+  const sound::CellImages& im = *s.images;
+  int checked = 0;
+  for (int j = 0; j < s.grid.axis(1).n; j += 7) {
+    const std::int64_t c = s.grid.axis(0).n / 2 * s.grid.stride(0) + j * s.grid.stride(1);
+    const double sc = s.grid.axis(0).node(s.grid.axis(0).n / 2), vc = s.grid.axis(1).node(j);
+    for (int q = 0; q < im.num_holds(); ++q) {
+      const int move = brake * im.num_holds() + q, k = im.hold(move);
+      double lo[2], hi[2];
+      im.Tube(c, move, lo, hi);
+      const double exact = AccMaxDs(sc + h / 2, vc + h / 2, 1.0, 0, k * dt);
+      EXPECT_GE(hi[0], exact);
+      EXPECT_LE(hi[0], exact + 0.5 * tau * 2 * dt + 0.6 * tau * tau + 1e-6)
+          << "v " << vc << ", hold " << k;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 80);
+}
+
 // Points of a cell: its corners, its centre and seeded uniform samples.
 std::vector<std::vector<double>> CellPoints(const Grid& g, std::int64_t c, int random,
                                             std::mt19937_64& rng) {
@@ -122,6 +208,11 @@ void ExpectAccBracketAroundTheExactSet(const std::string& grid_name,
         ++checked_in;
         ASSERT_TRUE(feasible) << grid_name << ": inner cell " << c << " holds the infeasible ("
                               << x[0] << ", " << x[1] << ")";
+        // The inner region is safe between samples too (tube semantics), so inside the
+        // continuous-time braking set, which the sampled one exceeds by u δ²/2.
+        ASSERT_TRUE(verify::AccFeasibleContinuous(x[0], x[1], ap))
+            << grid_name << ": inner cell " << c << " holds (" << x[0] << ", " << x[1]
+            << "), infeasible in continuous time";
         const int kmin = verify::AccMinSteps(x[0], x[1], ap, N);
         ASSERT_GE(kmin, 0) << "the goal is not reachable within the inner bound N = " << N;
         ASSERT_LE(kmin, N);

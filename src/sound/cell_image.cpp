@@ -21,11 +21,11 @@ constexpr double kErrorSafety = 10;
 // One Picard step over [0, tau] from the box S: a box E ⊇ S + [0, tau]·f(E, u).
 bool PicardStep(const IntervalBounds& b, int n, const double* slo, const double* shi,
                 const double* u, double tau, double* elo, double* ehi) {
-  std::vector<double> flo(n), fhi(n), clo(n), chi(n);
+  double flo[kMaxDim], fhi[kMaxDim], clo[kMaxDim], chi[kMaxDim];
   std::copy(slo, slo + n, elo);
   std::copy(shi, shi + n, ehi);
   for (int it = 0; it < 40; ++it) {
-    b.RhsEnclosure(elo, ehi, u, flo.data(), fhi.data());
+    b.RhsEnclosure(elo, ehi, u, flo, fhi);
     bool inside = true;
     for (int d = 0; d < n; ++d) {
       if (!std::isfinite(flo[d]) || !std::isfinite(fhi[d])) return false;
@@ -34,8 +34,8 @@ bool PicardStep(const IntervalBounds& b, int n, const double* slo, const double*
       inside = inside && elo[d] <= clo[d] && chi[d] <= ehi[d];
     }
     if (inside) {  // C + [0,τ] f(E) ⊆ E: E encloses the solutions, and so does the smaller cand
-      std::copy(clo.begin(), clo.end(), elo);
-      std::copy(chi.begin(), chi.end(), ehi);
+      std::copy(clo, clo + n, elo);
+      std::copy(chi, chi + n, ehi);
       return true;
     }
     for (int d = 0; d < n; ++d) {  // inflate the candidate by a tenth of its growth
@@ -89,6 +89,42 @@ bool TubeEnclosure(const IntervalBounds& b, int n, const double* lo, const doubl
     if (ok) return true;
   }
   return false;
+}
+
+bool SteppedTubes(const IntervalBounds& b, int n, const double* lo, const double* hi,
+                  const double* u, double dt, int steps, int substeps, const double* const* anchor,
+                  double* tubes) {
+  double slo[kMaxDim], shi[kMaxDim], clo[kMaxDim], chi[kMaxDim], flo[kMaxDim], fhi[kMaxDim];
+  std::copy(lo, lo + n, slo);
+  std::copy(hi, hi + n, shi);
+  const double tau = dt / substeps;
+  for (int j = 0; j < steps; ++j) {
+    if (j > 0 && anchor[j]) {
+      const double *alo = anchor[j], *ahi = anchor[j] + n;
+      for (int d = 0; d < n; ++d) {
+        // Both enclose the set at j·dt; an empty intersection (rounding only) keeps the anchor.
+        const double a = std::max(slo[d], alo[d]), z = std::min(shi[d], ahi[d]);
+        slo[d] = a <= z ? a : alo[d];
+        shi[d] = a <= z ? z : ahi[d];
+      }
+    }
+    double* tlo = tubes + static_cast<std::size_t>(j) * 2 * n;
+    double* thi = tlo + n;
+    std::copy(slo, slo + n, tlo);
+    std::copy(shi, shi + n, thi);
+    for (int k = 0; k < substeps; ++k) {
+      if (!PicardStep(b, n, slo, shi, u, tau, clo, chi)) return false;
+      b.RhsEnclosure(clo, chi, u, flo, fhi);
+      for (int d = 0; d < n; ++d) {
+        if (!std::isfinite(flo[d]) || !std::isfinite(fhi[d])) return false;
+        tlo[d] = std::min(tlo[d], clo[d]);
+        thi[d] = std::max(thi[d], chi[d]);
+        slo[d] = std::max(slo[d] + tau * flo[d], clo[d]);
+        shi[d] = std::min(shi[d] + tau * fhi[d], chi[d]);
+      }
+    }
+  }
+  return true;
 }
 
 void GrowthRadius(int n, const double* L, double dt, const double* r0, double* r) {
@@ -186,6 +222,12 @@ CellImages::CellImages(const ContinuousModel& model, const Grid& grid,
     std::vector<double> c(n), lo(n), hi(n), elo(n), ehi(n), L(n * n), r0(n), r(n), x1(n), x2(n);
     std::vector<double> err(n, 0.0);
     std::vector<int> m(n);
+    // Per hold of the current action: whether it has an enclosure, its absolute image and
+    // E (lo, hi); the stepped tubes over the longest hold and their anchors.
+    std::vector<char> ok(H, 0);
+    std::vector<std::vector<double>> image(H, std::vector<double>(2 * n)), coarse = image;
+    std::vector<double> stepped(static_cast<std::size_t>(holds_[H - 1]) * 2 * n);
+    std::vector<const double*> anchor(holds_[H - 1], nullptr);
 #pragma omp for schedule(dynamic, 16)
     for (std::int64_t key = 0; key < keys; ++key) {
       std::int64_t rest = key;
@@ -198,44 +240,78 @@ CellImages::CellImages(const ContinuousModel& model, const Grid& grid,
         lo[d] = c[d] - r0[d];
         hi[d] = c[d] + r0[d];
       }
-      for (int a = 0; a < A; ++a) {
-        const double* u = model.actions()[a / H].data();
-        const double span = dt * holds_[a % H];
-        if (!TubeEnclosure(*bounds, n, lo.data(), hi.data(), u, span, elo.data(), ehi.data())) {
-          if (a % H != 0) {  // a long hold without an enclosure is simply not offered
-            constexpr double kInf = std::numeric_limits<double>::infinity();
-            double* out = &rel_[(static_cast<std::size_t>(key) * A + a) * 4 * n];
-            for (int d = 0; d < n; ++d) {
-              out[d] = out[2 * n + d] = -kInf;
-              out[n + d] = out[3 * n + d] = kInf;
+      for (int action = 0; action < A / H; ++action) {
+        const double* u = model.actions()[action].data();
+        for (int a = action * H; a < (action + 1) * H; ++a) {
+          const double span = dt * holds_[a % H];
+          ok[a % H] = false;
+          if (!TubeEnclosure(*bounds, n, lo.data(), hi.data(), u, span, elo.data(), ehi.data())) {
+            if (a % H != 0) {  // a long hold without an enclosure is simply not offered
+              constexpr double kInf = std::numeric_limits<double>::infinity();
+              double* out = &rel_[(static_cast<std::size_t>(key) * A + a) * 4 * n];
+              for (int d = 0; d < n; ++d) {
+                out[d] = out[2 * n + d] = -kInf;
+                out[n + d] = out[3 * n + d] = kInf;
+              }
+              continue;
             }
+            std::string where;
+            for (int d = 0; d < n; ++d) where += Str(d ? ", " : "", c[d]);
+            bounds->RhsEnclosure(lo.data(), hi.data(), u, x1.data(), x2.data());
+            bool finite = true;
+            for (int d = 0; d < n; ++d)
+              finite = finite && std::isfinite(x1[d]) && std::isfinite(x2[d]);
+#pragma omp critical
+            failure = Str("the cell of node (", where, ") under action ", a / H,
+                          finite ? ""
+                                 : " (f has no finite enclosure over the cell itself: an "
+                                   "expression undefined or unbounded on it)");
             continue;
           }
-          std::string where;
-          for (int d = 0; d < n; ++d) where += Str(d ? ", " : "", c[d]);
-          bounds->RhsEnclosure(lo.data(), hi.data(), u, x1.data(), x2.data());
-          bool finite = true;
-          for (int d = 0; d < n; ++d) finite = finite && std::isfinite(x1[d]) && std::isfinite(x2[d]);
-#pragma omp critical
-          failure = Str("the cell of node (", where, ") under action ", a / H,
-                        finite ? "" : " (f has no finite enclosure over the cell itself: an "
-                                      "expression undefined or unbounded on it)");
-          continue;
+          bounds->JacobianBound(elo.data(), ehi.data(), u, L.data());
+          GrowthRadius(n, L.data(), span, r0.data(), r.data());
+          flow.Step(c.data(), u, span, x1.data());
+          flow_tight.Step(c.data(), u, span, x2.data());
+          double* out = &rel_[(static_cast<std::size_t>(key) * A + a) * 4 * n];
+          for (int d = 0; d < n; ++d) {
+            const double eps = kErrorSafety * (std::abs(x1[d] - x2[d]) +
+                                               options.rtol * std::abs(x1[d]) + options.atol);
+            err[d] = std::max(err[d], eps);
+            const double w = r[d] + eps + margin[d];
+            out[d] = std::max(x1[d] - w, elo[d] - margin[d]) - c[d];      // image lo
+            out[n + d] = std::min(x1[d] + w, ehi[d] + margin[d]) - c[d];  // image hi
+            out[2 * n + d] = elo[d] - margin[d] - c[d];                   // tube lo
+            out[3 * n + d] = ehi[d] + margin[d] - c[d];                   // tube hi
+            // The absolute image (an anchor of the stepped tubes) and E, for step 5.
+            image[a % H][d] = out[d] + c[d];
+            image[a % H][n + d] = out[n + d] + c[d];
+            coarse[a % H][d] = elo[d];
+            coarse[a % H][n + d] = ehi[d];
+          }
+          ok[a % H] = true;
         }
-        bounds->JacobianBound(elo.data(), ehi.data(), u, L.data());
-        GrowthRadius(n, L.data(), span, r0.data(), r.data());
-        flow.Step(c.data(), u, span, x1.data());
-        flow_tight.Step(c.data(), u, span, x2.data());
-        double* out = &rel_[(static_cast<std::size_t>(key) * A + a) * 4 * n];
-        for (int d = 0; d < n; ++d) {
-          const double eps = kErrorSafety * (std::abs(x1[d] - x2[d]) +
-                                             options.rtol * std::abs(x1[d]) + options.atol);
-          err[d] = std::max(err[d], eps);
-          const double w = r[d] + eps + margin[d];
-          out[d] = std::max(x1[d] - w, elo[d] - margin[d]) - c[d];      // image lo
-          out[n + d] = std::min(x1[d] + w, ehi[d] + margin[d]) - c[d];  // image hi
-          out[2 * n + d] = elo[d] - margin[d] - c[d];                   // tube lo
-          out[3 * n + d] = ehi[d] + margin[d] - c[d];                   // tube hi
+        // Step 5, once the action's every hold is done: the stepped tubes over the longest
+        // hold, anchored at the shorter holds' images, give each hold's tube as the hull of
+        // its first steps' tubes, within E (which stays the bound where they fail).
+        const int steps = holds_[H - 1];
+        std::fill(anchor.begin(), anchor.end(), nullptr);
+        for (int q = 0; q + 1 < H; ++q)
+          if (ok[q]) anchor[holds_[q]] = image[q].data();
+        if (!SteppedTubes(*bounds, n, lo.data(), hi.data(), u, dt, steps, kTubeSubsteps,
+                          anchor.data(), stepped.data()))
+          continue;
+        for (int q = 0; q < H; ++q) {
+          if (!ok[q]) continue;
+          double* box = &rel_[(static_cast<std::size_t>(key) * A + action * H + q) * 4 * n];
+          for (int d = 0; d < n; ++d) {
+            double tlo = stepped[d], thi = stepped[n + d];
+            for (int j = 1; j < holds_[q]; ++j) {
+              tlo = std::min(tlo, stepped[static_cast<std::size_t>(j) * 2 * n + d]);
+              thi = std::max(thi, stepped[static_cast<std::size_t>(j) * 2 * n + n + d]);
+            }
+            box[2 * n + d] = std::max(tlo, coarse[q][d]) - margin[d] - c[d];
+            box[3 * n + d] = std::min(thi, coarse[q][n + d]) + margin[d] - c[d];
+          }
         }
       }
 #pragma omp atomic

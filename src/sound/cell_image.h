@@ -24,6 +24,10 @@
 //      the largest ε used).
 //   4. Image I = [Φ(c) − r − ε, Φ(c) + r + ε] ∩ E, and every box widened by a relative
 //      1e-9 (of the axis' extent) for rounding, which is far below any spacing.
+//   5. The tube stored (the inner region's safety check) is E ∩ the hull of SteppedTubes
+//      over the hold's steps, anchored at the images of the shorter holds: E alone
+//      overestimates how far the state goes within a step by a constant (0.6 u dt² of Δs on
+//      ACC, 6 mm), which on fine grids is many cells.
 // Drift-free axes (uniform ones, dynamics/table_layout.h) make all of this translation-
 // invariant along them, so it is computed once per value of the other coordinates.
 #pragma once
@@ -89,6 +93,22 @@ double CellVolume(const Grid& grid, std::int64_t index);
 /// false if no sub-step count up to 64 gives one.
 bool TubeEnclosure(const IntervalBounds& b, int n, const double* lo, const double* hi,
                    const double* u, double dt, double* elo, double* ehi);
+/// Tighter tubes, one per step [j dt, (j+1) dt] of `steps` steps of the box [lo, hi] under
+/// u: each step is cut into `substeps` sub-steps (a power of two, so that they add up to dt
+/// exactly), each enclosed by a Picard step (as in TubeEnclosure) from an enclosure S of the
+/// set at its start, and the step's tube is their hull. S starts as the box; after a
+/// sub-step with enclosure C it is (S + τ·f(C)) ∩ C (every solution stays in C, so its
+/// change over τ lies in τ·f(C)), and at the start of step j it is intersected with
+/// anchor[j] (2·n doubles: lo, hi) where anchor[j] is not null (j ≥ 1; an enclosure of the
+/// set at j·dt, such as an image). The single Picard step over [0, dt] of TubeEnclosure
+/// encloses Δs on ACC by s + dt·max v, 0.6 u dt² above the trajectory's maximum (its hull
+/// keeps the initial velocity for the whole step); these tubes by about u τ dt / 2.
+/// tubes: steps × 2·n doubles (lo, hi of each). False if a Picard step fails.
+bool SteppedTubes(const IntervalBounds& b, int n, const double* lo, const double* hi,
+                  const double* u, double dt, int steps, int substeps, const double* const* anchor,
+                  double* tubes);
+/// The sub-steps per dt of the tubes CellImages stores (SteppedTubes).
+inline constexpr int kTubeSubsteps = 32;
 /// r = e^{L dt} r0 for a Metzler L (n×n, row-major), rounded upwards by a relative 1e-12;
 /// infinite if an entry of L is (or is NaN).
 void GrowthRadius(int n, const double* L, double dt, const double* r0, double* r);
