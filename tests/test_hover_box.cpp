@@ -74,8 +74,8 @@ std::vector<std::pair<std::int64_t, double>> Named(const SuccessorTable& t, cons
 
 TEST(HoverBox, ABoxJustBeyondTheSafeSetGivesTheSameTableAndFAtTheCommonNodes) {
   const auto model = Make("quad-hover");
-  const Grid big = HoverGrid(1.0, 17, 0.5, 17);      // x, z ± 1; θ ± 0.5
-  const Grid small = HoverGrid(0.375, 7, 0.25, 9);   // x, z ± 0.375 > 0.3; θ ± 0.25 > 0.2
+  const Grid big = HoverGrid(1.0, 17, 0.5, 17);     // x, z ± 1; θ ± 0.5
+  const Grid small = HoverGrid(0.375, 7, 0.25, 9);  // x, z ± 0.375 > 0.3; θ ± 0.25 > 0.2
   const SuccessorTable tb = TableOf(*model, &big), ts = TableOf(*model, &small);
 
   // Nothing of big outside small is free: every such node violates a constraint.
