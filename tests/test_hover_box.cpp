@@ -13,6 +13,7 @@
 
 #include "dynamics/successors.h"
 #include "grid/grid.h"
+#include "model/grid_spec.h"
 #include "solve/solver.h"
 #include "solver_cases.h"
 
@@ -151,6 +152,49 @@ TEST(HoverBox, ABoxThatCutsTheSafeSetChangesF) {
   for (std::int64_t i = 0; i < cut.size(); ++i)
     worst = std::max(worst, fb.F[BigNode(cut, big, i)] - fc.F[i]);
   EXPECT_GT(worst, 0.01);
+}
+
+TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceJustContainingTheSafeSet) {
+  // grids/quad-hover-safe-N.toml: x, z on [-0.34, 0.34] (err_max = 0.3), θ on [-0.23, 0.23]
+  // (theta_max = 0.2), xdot ± 3, zdot ± 2, thetadot ± 1.5; every axis refined (or kept) from
+  // one grid to the next. Every node on an x, z or θ box face violates a constraint.
+  const auto model = Make("quad-hover");
+  const auto& c = dynamic_cast<const ContinuousModel&>(*model);
+  const double half[6] = {0.34, 0.34, 3.0, 2.0, 0.23, 1.5};
+  const int nx[5] = {9, 11, 13, 15, 17};
+  std::vector<int> prev(6, 0);
+  for (int k = 0; k < 5; ++k) {
+    const Grid g = LoadGrid("quad-hover-safe-" + std::to_string(nx[k]), *model);
+    ASSERT_EQ(g.dim(), 6);
+    EXPECT_EQ(g.interpolation(), Interpolation::kSimplex);
+    std::int64_t size = 1;
+    for (int d = 0; d < 6; ++d) {
+      EXPECT_EQ(g.axis(d).lo, -half[d]) << d;
+      EXPECT_EQ(g.axis(d).hi, half[d]) << d;
+      EXPECT_TRUE(g.axis(d).uniform());
+      EXPECT_GE(g.axis(d).n, prev[d]) << d;
+      prev[d] = g.axis(d).n;
+      size *= g.axis(d).n;
+    }
+    EXPECT_EQ(g.axis(0).n, nx[k]);
+    EXPECT_EQ(g.size(), size);
+    if (k > 1) continue;  // the face check on the two smallest
+    const std::unique_ptr<ModelWorkspace> ws = c.NewWorkspace();
+    std::int64_t face_nodes = 0, face_safe = 0;
+    int m[6];
+    double x[6];
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      g.Multi(i, m);
+      const bool on_face = m[0] == 0 || m[0] == g.axis(0).n - 1 || m[1] == 0 ||
+                           m[1] == g.axis(1).n - 1 || m[4] == 0 || m[4] == g.axis(4).n - 1;
+      if (!on_face) continue;
+      g.Point(i, x);
+      ++face_nodes;
+      face_safe += !c.Violates(x, ws.get());
+    }
+    EXPECT_GT(face_nodes, 0);
+    EXPECT_EQ(face_safe, 0);
+  }
 }
 
 }  // namespace
