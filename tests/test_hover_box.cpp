@@ -154,13 +154,16 @@ TEST(HoverBox, ABoxThatCutsTheSafeSetChangesF) {
   EXPECT_GT(worst, 0.01);
 }
 
-TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceJustContainingTheSafeSet) {
-  // grids/quad-hover-safe-N.toml: x, z on [-0.34, 0.34] (err_max = 0.3), θ on [-0.23, 0.23]
-  // (theta_max = 0.2), xdot ± 3, zdot ± 2, thetadot ± 1.5; every axis refined (or kept) from
-  // one grid to the next. Every node on an x, z or θ box face violates a constraint.
+TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceWithTheConstraintsBetweenNodes) {
+  // grids/quad-hover-safe-N.toml: x, z on ±(err_max + h/2) = ±(0.3 + h/2), θ on
+  // ±(theta_max + h/2) = ±(0.2 + h/2), so the boundaries lie midway between two nodes;
+  // xdot ± 3, zdot ± 2, thetadot ± 1.5; every axis refined (or kept) from one grid to the
+  // next. Every node on an x, z or θ box face violates a constraint, and the safe θ nodes'
+  // widths sum to 2 theta_max exactly.
   const auto model = Make("quad-hover");
   const auto& c = dynamic_cast<const ContinuousModel&>(*model);
-  const double half[6] = {0.34, 0.34, 3.0, 2.0, 0.23, 1.5};
+  const double safe[6] = {0.3, 0.3, 0, 0, 0.2, 0};
+  const double half[6] = {0, 0, 3.0, 2.0, 0, 1.5};
   const int nx[5] = {9, 11, 13, 15, 17};
   std::vector<int> prev(6, 0);
   for (int k = 0; k < 5; ++k) {
@@ -169,13 +172,19 @@ TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceJustContainingTheSafeSet)
     EXPECT_EQ(g.interpolation(), Interpolation::kSimplex);
     std::int64_t size = 1;
     for (int d = 0; d < 6; ++d) {
-      EXPECT_EQ(g.axis(d).lo, -half[d]) << d;
-      EXPECT_EQ(g.axis(d).hi, half[d]) << d;
-      EXPECT_TRUE(g.axis(d).uniform());
-      EXPECT_GE(g.axis(d).n, prev[d]) << d;
-      prev[d] = g.axis(d).n;
-      size *= g.axis(d).n;
+      const Axis& ax = g.axis(d);
+      EXPECT_TRUE(ax.uniform());
+      EXPECT_EQ(ax.lo, -ax.hi) << d;
+      const double edge = safe[d] > 0 ? safe[d] + ax.spacing() / 2 : half[d];
+      EXPECT_NEAR(ax.hi, edge, 1e-12) << d;
+      EXPECT_GE(ax.n, prev[d]) << d;
+      prev[d] = ax.n;
+      size *= ax.n;
     }
+    double safe_theta = 0;
+    for (int i = 0; i < g.axis(4).n; ++i)
+      if (std::abs(g.axis(4).node(i)) <= 0.2) safe_theta += g.axis(4).node_width(i);
+    EXPECT_NEAR(safe_theta, 0.4, 1e-12);
     EXPECT_EQ(g.axis(0).n, nx[k]);
     EXPECT_EQ(g.size(), size);
     if (k > 1) continue;  // the face check on the two smallest
