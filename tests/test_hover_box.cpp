@@ -164,9 +164,9 @@ TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceWithTheConstraintsBetween
   const auto& c = dynamic_cast<const ContinuousModel&>(*model);
   const double safe[6] = {0.3, 0.3, 0, 0, 0.2, 0};
   const double half[6] = {0, 0, 3.0, 2.0, 0, 1.5};
-  const int nx[5] = {9, 11, 13, 15, 17};
+  const int nx[6] = {9, 11, 13, 15, 17, 19};
   std::vector<int> prev(6, 0);
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 6; ++k) {
     const Grid g = LoadGrid("quad-hover-safe-" + std::to_string(nx[k]), *model);
     ASSERT_EQ(g.dim(), 6);
     EXPECT_EQ(g.interpolation(), Interpolation::kSimplex);
