@@ -33,6 +33,7 @@ using namespace solver_cases;
 
 struct Measured {
   double estimate, used;
+  double beyond = 0;  // bytes of row runs beyond the budget: the estimate's revision
 };
 
 Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
@@ -61,7 +62,7 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
     reset << "5";
   }
   const double before = ProcessStatusBytes("VmRSS");
-  double after = 0;
+  double after = 0, beyond = 0;
   {
     Progress quiet(false);
     const SuccessorTable t = BuildSuccessors(c, g, so, quiet);
@@ -72,6 +73,7 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
     const FrSolution s = SolveRiskyBellman(t, m.gamma(), o, quiet);
     EXPECT_EQ(s.summary.termination, Termination::kConverged);
     after = ProcessStatusBytes("VmHWM");
+    beyond = t.stats().runs_beyond_budget_bytes;
     if (const RowRuns* runs = t.class_runs()) {
       const TableLayout& l = t.layout();
       std::printf("sink runs %lld (budget %.0f), terminal runs %lld (budget %.0f), free %lld\n",
@@ -83,10 +85,11 @@ Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
     }
   }
   EXPECT_GT(before, 0);
-  std::printf("%lld nodes: estimate %.2f MB (%.2f B/node), peak added %.2f MB (%.2f B/node)\n",
-              static_cast<long long>(g.size()), estimate / 1e6, estimate / g.size(),
+  std::printf("%lld nodes: estimate %.2f MB (%.2f B/node) + %.2f MB of runs beyond the budget, "
+              "peak added %.2f MB (%.2f B/node)\n",
+              static_cast<long long>(g.size()), estimate / 1e6, estimate / g.size(), beyond / 1e6,
               (after - before) / 1e6, (after - before) / g.size());
-  return {estimate, after - before};
+  return {estimate + beyond, after - before, beyond};
 }
 
 TEST(MemoryEstimate, BoundsThePeakOfAnAccColumnSolve) {
@@ -109,6 +112,26 @@ TEST(MemoryEstimate, BoundsThePeakOfAQuadHoverColumnSolve) {
   const auto m = Make("quad-hover");
   const Grid g = UniformGrid(*m, {15, 15, 7, 7, 7, 7}, Interpolation::kSimplex);  // 540 k nodes
   const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto);
+  EXPECT_EQ(r.beyond, 0);  // the default box: its lines cross the sets within the budget
+  EXPECT_LE(r.used, r.estimate);
+  EXPECT_GT(r.used, 0.5 * r.estimate);
+}
+
+// The hover on a box just containing its safe set (grids/quad-hover-safe-N): nearly every
+// line along x crosses the disc ‖p‖ = 0.3, so the pair classes have more runs than the
+// budget the estimate counted before the build. The table checks the excess against the
+// memory left before keeping it and records it; the revised estimate bounds the peak.
+TEST(MemoryEstimate, TheRevisedEstimateBoundsThePeakWhereRowRunsExceedTheirBudget) {
+  const auto m = Make("quad-hover");
+  auto axis = [](const char* name, double half, int n) {
+    return Axis{name, "", -half, half, n, false};
+  };
+  const double hp = 0.6 / 9, ht = 0.4 / 5;  // x, z: ±(0.3 + h/2) on 11 nodes; θ on 7
+  const Grid g({axis("x", 0.3 + hp / 2, 11), axis("z", 0.3 + hp / 2, 11), axis("xdot", 3, 7),
+                axis("zdot", 2, 7), axis("theta", 0.2 + ht / 2, 7), axis("thetadot", 1.5, 7)},
+               Interpolation::kSimplex);  // 290 k nodes
+  const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto);
+  EXPECT_GT(r.beyond, 0);
   EXPECT_LE(r.used, r.estimate);
   EXPECT_GT(r.used, 0.5 * r.estimate);
 }

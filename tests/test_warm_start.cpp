@@ -36,9 +36,11 @@ class WarmStartRuns : public ::testing::Test {
   static analysis::SolveReport Solve(const std::string& grid, const std::string& out,
                                      std::optional<std::string> warm = std::nullopt,
                                      std::optional<std::string> kernel = std::nullopt,
-                                     const std::string& model = "acc") {
+                                     const std::string& model = "acc",
+                                     std::optional<std::string> max_memory = std::nullopt) {
     analysis::ProblemArgs a;
     a.model_or_config = model;
+    a.max_memory = max_memory;
     if (!grid.empty()) a.grid = grid;
     a.out = (dir_ / out).string();
     a.kernel = kernel;
@@ -109,6 +111,28 @@ TEST(WarmStart, AnyStartReachesTheFixedPointWithinTheBounds) {
   EXPECT_EQ(cold.policy.size(), hot.policy.size());
   start.pop_back();
   EXPECT_THROW(SolveRiskyBellman(t, model->gamma(), opt, quiet, start), UserError);
+}
+
+// A warm start holds the earlier run's F and the start on the fine nodes beside the table
+// and the solve: the estimate counts them (8 bytes each), and a limit between the cold and
+// the warm estimate lets the cold solve run and refuses the warm one before the table is built.
+TEST_F(WarmStartRuns, TheEstimateCountsTheStartArraysAndALimitBelowItRefusesTheWarmSolve) {
+  Solve("acc-medium", "cold-estimate");
+  Solve("acc-medium", "warm-estimate", Path("coarse"));
+  const double cold = Result("cold-estimate")["memory_estimate_bytes"].get<double>();
+  const double warm = Result("warm-estimate")["memory_estimate_bytes"].get<double>();
+  const double held = 8.0 * (201 * 101 + 401 * 201);  // acc-coarse's F, acc-medium's start
+  EXPECT_DOUBLE_EQ(warm, cold + held);
+  const std::string limit = std::to_string(static_cast<long long>(cold + held / 2));
+  Solve("acc-medium", "cold-limited", std::nullopt, std::nullopt, "acc", limit);
+  EXPECT_TRUE(fs::exists(dir_ / "cold-limited" / "F.npy"));
+  try {
+    Solve("acc-medium", "warm-limited", Path("coarse"), std::nullopt, "acc", limit);
+    FAIL() << "a warm solve above the limit ran";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("acc-medium"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "warm-limited"));
 }
 
 TEST_F(WarmStartRuns, RefusesARunOfAnotherModel) {

@@ -448,7 +448,7 @@ RegionReport ProblemRegions(const Problem& p, const std::vector<double>& F, doub
       F, p.grid.size(), zero_tol, [&](std::int64_t i) { return p.grid.NodeVolume(i); }, levels);
 }
 
-SuccessorTable BuildTable(const Problem& p, Progress& progress) {
+SuccessorTable BuildTable(const Problem& p, Progress& progress, double held_bytes) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
   const TableLayout layout = PlanTableLayout(*p.continuous(), p.grid, p.successors);
   if (progress.enabled() && p.notes)
@@ -456,15 +456,27 @@ SuccessorTable BuildTable(const Problem& p, Progress& progress) {
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
                  layout.invariant() ? "invariant" : "explicit",
-                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision))
+                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision) +
+                             held_bytes)
                      .c_str());
   if (progress.enabled() && p.notes) {
     const std::string note = InvarianceNote(*p.continuous(), p.grid);
     if (!note.empty()) std::fprintf(stderr, "[frdp] %s\n", note.c_str());
   }
   RequireSolveMemory(p.grid, layout, p.successors.memory_limit, p.solver.kernel,
-                     p.solver.precision);
-  return BuildSuccessors(*p.continuous(), p.grid, p.successors, progress);
+                     p.solver.precision, held_bytes);
+  SuccessorTable table = BuildSuccessors(*p.continuous(), p.grid, p.successors, progress);
+  if (const double beyond = table.stats().runs_beyond_budget_bytes;
+      beyond > 0 && progress.enabled() && p.notes)
+    std::fprintf(stderr,
+                 "[frdp] memory estimate revised to %s: the goal and constraint sets cross the "
+                 "grid's lines more often than the estimate's run budget (%s more of row runs, "
+                 "checked against the memory left)\n",
+                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision) +
+                             held_bytes + beyond)
+                     .c_str(),
+                 FormatBytes(beyond).c_str());
+  return table;
 }
 
 }  // namespace frdp::analysis

@@ -114,8 +114,9 @@ std::string InvarianceNote(const ContinuousModel& model, const Grid& grid);
 RegionReport ProblemRegions(const Problem& p, const std::vector<double>& F, double zero_tol);
 
 /// Builds the successor table (printing the memory estimate first when `progress` is on
-/// and p.notes).
-SuccessorTable BuildTable(const Problem& p, Progress& progress);
+/// and p.notes), refused first if the table and the solve, with `held_bytes` of arrays the
+/// caller holds beside them (a warm start: WarmStartBytes), do not fit.
+SuccessorTable BuildTable(const Problem& p, Progress& progress, double held_bytes = 0);
 
 /// The largest --threads accepted: 4 per core, at least 64 (more only oversubscribe, and
 /// OpenMP runtimes fail on very large teams).

@@ -58,9 +58,13 @@ SolveOutcome DescribeSolution(Problem p, const TableSummary& table, FrSolution s
   j["method"] = "risky-bellman";
   j["solver"] = DescribeSolve(p.solver, o.solution.summary);
   j["sets"] = o.regions.ToJson();
-  if (const ContinuousModel* c = p.continuous())
-    j["memory_estimate_bytes"] = EstimateSolveBytes(*c, p.grid, p.successors, p.solver.kernel,
-                                                   p.solver.precision);
+  if (const ContinuousModel* c = p.continuous()) {
+    // The estimate printed before the build, revised by the row runs found beyond its budget.
+    const double beyond = table.stats.runs_beyond_budget_bytes;
+    j["memory_estimate_bytes"] =
+        EstimateSolveBytes(*c, p.grid, p.successors, p.solver.kernel, p.solver.precision) + beyond;
+    if (beyond > 0) j["memory_estimate_runs_beyond_budget_bytes"] = beyond;
+  }
   o.nodes = p.grid.size();
   o.successors_s = table.stats.seconds;
   o.problem = std::move(p);
@@ -72,12 +76,18 @@ SolveOutcome ComputeSolve(Problem p, Progress& progress,
   std::optional<WarmStart> warm;  // checked before the table is built
   if (warm_start) warm = LoadWarmStart(p, *warm_start);
   p.successors.rewards = false;  // F* needs no rewards
-  const SuccessorTable table = BuildTable(p, progress);
+  const double warm_bytes = warm ? WarmStartBytes(*warm, p.grid) : 0.0;
+  const SuccessorTable table = BuildTable(p, progress, warm_bytes);
   const double gamma = p.model->gamma();
   FrSolution sol = SolveRiskyBellman(table, gamma, p.solver, progress,
                                      warm ? warm->OnNodes(p.grid) : std::vector<double>{});
   SolveOutcome o = DescribeSolution(std::move(p), SummarizeTable(table), std::move(sol));
-  if (warm) o.result["warm_start"] = warm->record;
+  if (warm) {
+    o.result["warm_start"] = warm->record;
+    if (o.result.contains("memory_estimate_bytes"))
+      o.result["memory_estimate_bytes"] =
+          o.result["memory_estimate_bytes"].get<double>() + warm_bytes;
+  }
   const Problem& q = o.problem;
   if (q.tabular()) {
     SolverOptions other = q.solver;

@@ -52,6 +52,10 @@ WarmStart LoadWarmStart(const Problem& p, const std::string& run) {
   return w;
 }
 
+double WarmStartBytes(const WarmStart& w, const Grid& fine) {
+  return 8.0 * (static_cast<double>(w.F.size()) + static_cast<double>(fine.size()));
+}
+
 std::vector<double> WarmStart::OnNodes(const Grid& fine) const {
   const std::int64_t n = fine.size();
   std::vector<double> v(n);

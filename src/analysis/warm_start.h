@@ -31,4 +31,8 @@ struct WarmStart {
 /// fixed point); the record lists them.
 WarmStart LoadWarmStart(const Problem& p, const std::string& run);
 
+/// Bytes a warm start holds beside the table and the solve: the earlier run's F and the
+/// start interpolated onto the `fine` grid's nodes (float64 each).
+double WarmStartBytes(const WarmStart& w, const Grid& fine);
+
 }  // namespace frdp::analysis

@@ -77,13 +77,17 @@ void SuccessorTable::EncodeRuns() {
   const double values = 16.0 * double(num_nodes());  // the solve's value arrays to come
   // Runs beyond the budget exceed the estimate printed before the table was built by 9
   // bytes each: that, and the value arrays still to come, must fit in what is left.
-  auto within = [&](const char* what, double budget) {
-    return [=](std::int64_t runs) {
+  // The excess is recorded, so that the run's memory estimate can be revised by it
+  // (analysis/problem.cpp prints the revision; result.json's memory_estimate_bytes has it).
+  auto within = [this, values](const char* what, double budget) {
+    return [this, values, what, budget](std::int64_t runs) {
       const double excess = 9.0 * (double(runs) - budget);
-      if (excess > 0)
+      if (excess > 0) {
         RequireMemory(Str("the successor table's ", what, " (", runs,
                           " runs, beyond the budget of ", budget, ") and the value arrays"),
                       excess + values, 0);
+        stats_.runs_beyond_budget_bytes += excess;
+      }
     };
   };
   class_runs_ = ScanRowRuns(

@@ -65,6 +65,10 @@ struct SuccessorStats {
                                               // successor is safe but whose step meets a
                                               // constraint before dt (counted as violations)
   std::int64_t integrations = 0;              // ODE solves performed
+  double runs_beyond_budget_bytes = 0;        // invariant, rows leading: bytes of the row runs
+                                              // beyond the budgets the memory estimate counted
+                                              // (dynamics/table_layout.h), checked against the
+                                              // memory left before they were kept
   double seconds = 0;
 };
 

@@ -33,9 +33,9 @@ double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
 }
 
 void RequireSolveMemory(const Grid& grid, const TableLayout& layout, std::uint64_t memory_limit,
-                        SweepKernel kernel, Precision precision) {
-  RequireMemory(DescribeTableRequest(grid, layout), EstimateSolveBytes(layout, kernel, precision),
-                memory_limit);
+                        SweepKernel kernel, Precision precision, double held_bytes) {
+  RequireMemory(DescribeTableRequest(grid, layout),
+                EstimateSolveBytes(layout, kernel, precision) + held_bytes, memory_limit);
 }
 
 }  // namespace frdp

@@ -24,9 +24,10 @@ double EstimateSolveBytes(const ContinuousModel& model, const Grid& grid,
                           const SuccessorOptions& options, SweepKernel kernel = SweepKernel::kAuto,
                           Precision precision = Precision::kFloat64);
 /// Throws UserError (naming the grid, the estimate and the limit) when the solve would not
-/// fit in `memory_limit` bytes (0 = MemAvailable).
+/// fit in `memory_limit` bytes (0 = MemAvailable); `held_bytes` are arrays the caller holds
+/// beside the table and the solve (a warm start's), added to the estimate.
 void RequireSolveMemory(const Grid& grid, const TableLayout& layout, std::uint64_t memory_limit,
                         SweepKernel kernel = SweepKernel::kAuto,
-                        Precision precision = Precision::kFloat64);
+                        Precision precision = Precision::kFloat64, double held_bytes = 0);
 
 }  // namespace frdp
