@@ -12,6 +12,7 @@
 #include <ostream>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/progress.h"
@@ -29,6 +30,21 @@ inline std::unique_ptr<Model> Make(const std::string& name, std::vector<std::str
   ParamSet p = FindModel(name).defaults();
   for (const auto& s : sets) p.SetAssignment(s);
   return MakeModel(name, p);
+}
+
+/// Stencil entries (node, weight) sorted by node, the weights of one node summed.
+template <class Index>
+std::vector<std::pair<Index, double>> MergedByNode(std::vector<std::pair<Index, double>> e) {
+  std::sort(e.begin(), e.end());
+  std::vector<std::pair<Index, double>> merged;
+  for (const auto& [j, wj] : e) {
+    if (!merged.empty() && merged.back().first == j) {
+      merged.back().second += wj;
+    } else {
+      merged.emplace_back(j, wj);
+    }
+  }
+  return merged;
 }
 
 inline SuccessorTable TableOf(const Model& m, const Grid* grid = nullptr) {

@@ -61,16 +61,7 @@ std::vector<std::pair<std::int64_t, double>> Named(const SuccessorTable& t, cons
                                                           : BigNode(g, big, idx[k]);
     e.emplace_back(j, w[k]);
   }
-  std::sort(e.begin(), e.end());
-  std::vector<std::pair<std::int64_t, double>> merged;
-  for (const auto& [j, wj] : e) {
-    if (!merged.empty() && merged.back().first == j) {
-      merged.back().second += wj;
-    } else {
-      merged.emplace_back(j, wj);
-    }
-  }
-  return merged;
+  return MergedByNode(std::move(e));
 }
 
 TEST(HoverBox, ABoxJustBeyondTheSafeSetGivesTheSameTableAndFAtTheCommonNodes) {

@@ -72,16 +72,7 @@ std::vector<std::pair<std::int32_t, double>> StencilOf(const SuccessorTable& t, 
   t.PairStencil(i, a, idx.data(), w.data());
   std::vector<std::pair<std::int32_t, double>> e;
   for (int k = 0; k < t.stencil_size(); ++k) e.emplace_back(idx[k], w[k]);
-  std::sort(e.begin(), e.end());
-  std::vector<std::pair<std::int32_t, double>> merged;
-  for (const auto& [j, wj] : e) {
-    if (!merged.empty() && merged.back().first == j) {
-      merged.back().second += wj;
-    } else {
-      merged.emplace_back(j, wj);
-    }
-  }
-  return merged;
+  return MergedByNode(std::move(e));
 }
 
 // The translation-invariant storage is an exact re-encoding of the explicit table: for every
