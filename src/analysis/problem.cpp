@@ -451,14 +451,14 @@ RegionReport ProblemRegions(const Problem& p, const std::vector<double>& F, doub
 SuccessorTable BuildTable(const Problem& p, Progress& progress, double held_bytes) {
   if (const TabularModel* tab = p.tabular()) return BuildSuccessors(*tab, p.successors);
   const TableLayout layout = PlanTableLayout(*p.continuous(), p.grid, p.successors);
+  const double estimate =
+      EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision) + held_bytes;
   if (progress.enabled() && p.notes)
     std::fprintf(stderr, "[frdp] %s on %s: %lld nodes x %d actions, %s table, memory estimate %s\n",
                  p.model->name().c_str(), p.grid.name().c_str(),
                  static_cast<long long>(p.grid.size()), p.model->num_actions(),
                  layout.invariant() ? "invariant" : "explicit",
-                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision) +
-                             held_bytes)
-                     .c_str());
+                 FormatBytes(estimate).c_str());
   if (progress.enabled() && p.notes) {
     const std::string note = InvarianceNote(*p.continuous(), p.grid);
     if (!note.empty()) std::fprintf(stderr, "[frdp] %s\n", note.c_str());
@@ -472,10 +472,7 @@ SuccessorTable BuildTable(const Problem& p, Progress& progress, double held_byte
                  "[frdp] memory estimate revised to %s: the goal and constraint sets cross the "
                  "grid's lines more often than the estimate's run budget (%s more of row runs, "
                  "checked against the memory left)\n",
-                 FormatBytes(EstimateSolveBytes(layout, p.solver.kernel, p.solver.precision) +
-                             held_bytes + beyond)
-                     .c_str(),
-                 FormatBytes(beyond).c_str());
+                 FormatBytes(estimate + beyond).c_str(), FormatBytes(beyond).c_str());
   return table;
 }
 

@@ -48,7 +48,8 @@ void WriteConvergence(const RunDir& dir, const SolveSummary& s, const std::strin
 
 }  // namespace
 
-SolveOutcome DescribeSolution(Problem p, const TableSummary& table, FrSolution sol) {
+SolveOutcome DescribeSolution(Problem p, const TableSummary& table, FrSolution sol,
+                              double held_bytes) {
   SolveOutcome o;
   o.solution = std::move(sol);
   o.regions = ProblemRegions(p, o.solution.F, o.solution.summary.bound);
@@ -62,7 +63,8 @@ SolveOutcome DescribeSolution(Problem p, const TableSummary& table, FrSolution s
     // The estimate printed before the build, revised by the row runs found beyond its budget.
     const double beyond = table.stats.runs_beyond_budget_bytes;
     j["memory_estimate_bytes"] =
-        EstimateSolveBytes(*c, p.grid, p.successors, p.solver.kernel, p.solver.precision) + beyond;
+        EstimateSolveBytes(*c, p.grid, p.successors, p.solver.kernel, p.solver.precision) +
+        held_bytes + beyond;
     if (beyond > 0) j["memory_estimate_runs_beyond_budget_bytes"] = beyond;
   }
   o.nodes = p.grid.size();
@@ -81,13 +83,9 @@ SolveOutcome ComputeSolve(Problem p, Progress& progress,
   const double gamma = p.model->gamma();
   FrSolution sol = SolveRiskyBellman(table, gamma, p.solver, progress,
                                      warm ? warm->OnNodes(p.grid) : std::vector<double>{});
-  SolveOutcome o = DescribeSolution(std::move(p), SummarizeTable(table), std::move(sol));
-  if (warm) {
-    o.result["warm_start"] = warm->record;
-    if (o.result.contains("memory_estimate_bytes"))
-      o.result["memory_estimate_bytes"] =
-          o.result["memory_estimate_bytes"].get<double>() + warm_bytes;
-  }
+  SolveOutcome o =
+      DescribeSolution(std::move(p), SummarizeTable(table), std::move(sol), warm_bytes);
+  if (warm) o.result["warm_start"] = warm->record;
   const Problem& q = o.problem;
   if (q.tabular()) {
     SolverOptions other = q.solver;

@@ -54,8 +54,10 @@ struct SolveOutcome {
 
 /// The outcome of a solution computed elsewhere (the distributed solve, src/distributed/:
 /// F on the whole grid, its table summed over the ranks): region labels, sets and result.json
-/// of a continuous model's solve.
-SolveOutcome DescribeSolution(Problem problem, const TableSummary& table, FrSolution sol);
+/// of a continuous model's solve. `held_bytes`: arrays held beside the table and the solve
+/// (a warm start's, WarmStartBytes), part of the memory estimate recorded.
+SolveOutcome DescribeSolution(Problem problem, const TableSummary& table, FrSolution sol,
+                              double held_bytes = 0);
 
 /// Builds the successor table of a resolved problem and solves it (eq. 9), reporting to
 /// `progress` (which may stop it by throwing Cancelled), from the F of the run `warm_start`
