@@ -17,6 +17,8 @@
 #include "model/registry.h"
 #include "solve/solver.h"
 #include "verify/acc_exact.h"
+#include "verify/check_parts.h"
+#include "verify/run_verify.h"
 #include "verify/witness.h"
 
 namespace frdp::verify {
@@ -216,6 +218,54 @@ TEST(WitnessSearch, AProposalOfTheLooseSearchCountsOnlyIfTheStrictReplayConfirms
   const WitnessSearch strict = SearchWitnesses(m, grid, F, starts, o);
   EXPECT_EQ(strict.searched_again, 0);
   EXPECT_EQ(strict.found, 0);
+}
+
+// verify's witness_fr: the FR claim is existential, so a claimed-FR sample that frdp's own
+// closed loop fails is searched from, and a replayed witness confirms it. Planted: the
+// stored policy replaced by full throttle towards the wall everywhere, followed as a table.
+// The simulation then takes almost no claimed-FR sample to the goal (simulation_fr is
+// reported, "info", not a gate); the search must confirm every sample the closed form calls
+// FR with a margin, and none it calls infeasible.
+TEST(WitnessSearch, ConfirmsClaimedFrSamplesThePolicyFailsAndOnlyExactlyFeasibleOnes) {
+  const AccCoarse& f = Fixture();
+  VerifyInputs in;
+  in.model = &f.acc;
+  in.grid = &f.grid;
+  in.F.assign(f.solution.F.begin(), f.solution.F.begin() + f.grid.size());
+  in.policy.assign(f.grid.size(), f.acc.num_actions() - 1);
+  VerifyOptions opt;
+  opt.simulation.samples = 40;
+  opt.simulation.policy = ControllerKind::kTable;
+  opt.simulation.worst = 1000;  // list every witness
+  Report rep;
+  nlohmann::json summary;
+  parts::VerifySimulation(in, opt, in.F, f.solution.summary.bound, rep, summary);
+  const Check *sim = nullptr, *wit = nullptr;
+  for (const Check& c : rep.checks) {
+    if (c.name == "simulation_fr") sim = &c;
+    if (c.name == "witness_fr") wit = &c;
+  }
+  ASSERT_TRUE(sim && wit);
+  EXPECT_EQ(sim->status, "info");
+  const nlohmann::json& d = wit->details;
+  const std::int64_t n = d["samples"], by_sim = d["by_simulation"], by_search = d["by_search"];
+  ASSERT_EQ(n, 40);
+  EXPECT_LT(by_sim, n / 4) << "full throttle should crash from most claimed-FR states";
+  EXPECT_EQ(static_cast<std::int64_t>(d["starts"]), n - by_sim);
+  AccParams p;
+  std::int64_t exact = 0;
+  for (const auto& w : d["witnesses"]) {
+    const double ds = w["x0"]["ds"], dv = w["x0"]["dv"];
+    EXPECT_TRUE(AccFeasibleDiscrete(ds, dv, p)) << "a witness from an exactly infeasible state";
+    const std::vector<double> x0 = {ds, dv};
+    EXPECT_TRUE(ReplayWitness(f.acc, f.grid, x0.data(), w["actions"].get<std::vector<int>>(), {}));
+    ++exact;
+  }
+  EXPECT_EQ(exact, by_search);
+  // acc-coarse's claimed FR is the exact region up to a band of a few cells: nearly all of
+  // it is exactly FR, and the search finds those.
+  EXPECT_GE(by_sim + by_search, n * 95 / 100) << d.dump();
+  EXPECT_EQ(wit->status, (by_sim + by_search) >= 0.99 * n ? "pass" : "fail");
 }
 
 TEST(WitnessSearch, RefusesInvalidOptionsNamingThem) {

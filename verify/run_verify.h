@@ -21,8 +21,14 @@
 //   forward_invariance  Q(x, π(x)) > ε on every node of {F^π > b_s}.
 //   region_expansion    FRPI's per-iteration FR counts never decrease (trace.json).
 //   simulation_*        continuous models: closed-loop SUNDIALS simulation (simulate.h):
-//                       claimed FR reach the goal ≥ min_success; claimed infeasible reach
-//                       it ≤ 1 - min_success; the boundary band is reported.
+//                       claimed FR reach the goal ≥ min_success (a gate only without the
+//                       witness search, else "info": the policy's own rate); claimed
+//                       infeasible reach it ≤ 1 - min_success; the boundary band is reported.
+//   witness_fr          continuous models, witness search on: claimed-FR samples with a
+//                       safe goal-reaching trajectory (the simulation's own, or one the
+//                       witness search finds from those the policy did not take to the
+//                       goal) ≥ min_success. The FR claim is existential: any replayed
+//                       trajectory proves it at that state.
 //   witness_infeasible  continuous models: claimed-infeasible samples with a witness (a
 //                       safe goal-reaching trajectory of the sampled-time system: the
 //                       simulation's own, or one found by the witness search, witness.h)
@@ -82,7 +88,8 @@ struct VerifyOptions {
   IntervalOptions intervals;
   bool simulate = true;
   SimulationOptions simulation;
-  bool witness = true;        // search witnesses from the claimed-infeasible samples
+  bool witness = true;        // search witnesses from the claimed-infeasible samples and
+                              // from the claimed-FR samples the simulation failed
   double max_witness = 0.05;  // fraction of them that may have one
   WitnessOptions witness_search;
   std::uint64_t seed = 1;

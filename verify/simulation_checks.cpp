@@ -43,6 +43,46 @@ void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::
   summary["witness"] = {{"infeasible_fraction", fraction}, {"seconds", ws.seconds}};
 }
 
+// A claimed-FR sample is confirmed by a safe goal-reaching trajectory: the closed-loop
+// simulation's own, or one the witness search finds from the samples the lookahead policy
+// did not take there (the claim is that some policy reaches the goal, not that frdp's
+// one-step lookahead does).
+void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
+                       const ClassResult& fr, const VerifyOptions& opt,
+                       const std::vector<std::string>& names, Report& rep, json& summary) {
+  std::vector<std::vector<double>> starts;
+  for (const Trajectory& t : fr.runs)
+    if (t.outcome != Outcome::kGoal) starts.push_back(t.x0);
+  WitnessOptions wo = opt.witness_search;
+  wo.seed = opt.seed;
+  wo.integrator = opt.simulation.integrator;
+  const WitnessSearch ws = SearchWitnesses(model, grid, F, starts, wo);
+  const std::int64_t n = static_cast<std::int64_t>(fr.runs.size());
+  const std::int64_t with = fr.reached + ws.found;
+  const Interval ci = WilsonInterval(with, n);
+  const double fraction = n ? double(with) / double(n) : 0;
+  json d = ws.ToJson(names, opt.simulation.worst);
+  d["samples"] = n;
+  d["by_simulation"] = fr.reached;
+  d["by_search"] = ws.found;
+  d["without_witness"] = n - with;
+  d["fraction_with_witness"] = fraction;
+  d["wilson95"] = {ci.lo, ci.hi};
+  d["tolerance"] = opt.min_success;
+  wo.Describe(d);
+  rep.Add(Make("witness_fr", n > 0 && fraction >= opt.min_success,
+               Str(with, " of ", n, " claimed-FR samples (", 100 * fraction, " %, Wilson 95 % [",
+                   100 * ci.lo, ", ", 100 * ci.hi,
+                   "]) have a safe trajectory to the goal (", fr.reached,
+                   " under the closed-loop policy, ", ws.found, " more found by the witness search"
+                   " from the ", starts.size(), " it did not take there); need >= ",
+                   100 * opt.min_success, " %"),
+               d));
+  summary["witness"]["fr_fraction"] = fraction;
+  summary["witness"]["fr_wilson95"] = {ci.lo, ci.hi};
+  summary["witness"]["fr_seconds"] = ws.seconds;
+}
+
 }  // namespace
 
 SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
@@ -69,15 +109,21 @@ SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& o
   json d1 = fr.ToJson(names, so.worst, true);
   d1.update(common);
   d1["tolerance"] = opt.min_success;
-  rep.Add(Make(
+  // With the witness search on, witness_fr decides the claim and this check reports the
+  // policy's own success ("info"); without it, this is the claim's only test.
+  Check sim_fr = Make(
       "simulation_fr", !fr.runs.empty() && fr.fraction() >= opt.min_success,
       Str(fr.reached, " of ", fr.runs.size(), " claimed-FR samples (", 100 * fr.fraction(),
           " %, Wilson 95 % [", 100 * fr.ci.lo, ", ", 100 * fr.ci.hi, "]) reach the goal ",
           "without violation within ", fr.horizon, " steps (", ToString(s.policy), " policy); ",
           fr.violated, " violate",
           fr.between ? Str(" (", fr.violated_between, " between samples)") : "", ", ", fr.left_box,
-          " leave the box, ", fr.timed_out, " time out; need >= ", 100 * opt.min_success, " %"),
-      d1));
+          " leave the box, ", fr.timed_out, " time out; ",
+          opt.witness ? std::string("reported, not a gate: witness_fr decides the claim")
+                      : Str("need >= ", 100 * opt.min_success, " %")),
+      d1);
+  if (opt.witness) sim_fr.status = "info";
+  rep.Add(std::move(sim_fr));
   json d2 = inf.ToJson(names, so.worst, false);
   d2.update(common);
   d2["tolerance"] = 1 - opt.min_success;
@@ -87,7 +133,10 @@ SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& o
                100 * inf.fraction(), " %, Wilson 95 % [", 100 * inf.ci.lo, ", ", 100 * inf.ci.hi,
                "]) nevertheless reach the goal; need <= ", 100 * (1 - opt.min_success), " %"),
            d2));
-  if (opt.witness) VerifyWitnesses(*cm, *in.grid, F, inf, opt, names, rep, summary);
+  if (opt.witness) {
+    VerifyWitnesses(*cm, *in.grid, F, inf, opt, names, rep, summary);
+    VerifyFrWitnesses(*cm, *in.grid, F, fr, opt, names, rep, summary);
+  }
   json d3 = s.boundary.ToJson(names, so.worst, true);
   std::int64_t agree = 0, pos = 0, pos_ok = 0;
   for (const Trajectory& t : s.boundary.runs) {

@@ -77,10 +77,12 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
       ->check(AtLeast(1));
   cmd->add_flag("--no-simulate", a->no_simulate, "skip the closed-loop simulation");
   cmd->add_flag("--no-witness", a->no_witness,
-                "skip the witness search from the claimed-infeasible samples (no "
-                "witness_infeasible check; the simulation checks still run)");
+                "skip the witness search from the claimed-infeasible samples and from the "
+                "claimed-FR samples the simulation did not take to the goal (no "
+                "witness_infeasible or witness_fr check; simulation_fr then decides the FR "
+                "claim)");
   cmd->add_option("--witness-budget", opt.witness_search.budget,
-                  "integrations the witness search may spend per claimed-infeasible sample")
+                  "integrations the witness search may spend per searched sample")
       ->capture_default_str()
       ->check(AtLeast(1));
   cmd->add_option("--between-samples", a->run.between_samples,
@@ -92,7 +94,8 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str()
       ->check(InRange(0.0, 1.0));
   cmd->add_option("--min-success", opt.min_success,
-                  "fraction of claimed-FR samples that must reach the goal")
+                  "fraction of claimed-FR samples that must reach the goal (with a witness: "
+                  "witness_fr; without: simulation_fr)")
       ->capture_default_str()
       ->check(InRange(0.0, 1.0));
   cmd->add_option("--band-cells", opt.band_cells,
