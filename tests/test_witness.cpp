@@ -268,6 +268,38 @@ TEST(WitnessSearch, ConfirmsClaimedFrSamplesThePolicyFailsAndOnlyExactlyFeasible
   EXPECT_EQ(wit->status, (by_sim + by_search) >= 0.99 * n ? "pass" : "fail");
 }
 
+// Where verify's counterexamples lie: 8 claimed-FR runs with x = 0..7 and F = 1 - x/10,
+// the two at x = 6, 7 violating, split into quartiles of two runs each along x (and along F,
+// where they are the first quartile).
+TEST(ClaimedFrCounterexamples, AreCountedPerQuartileOfEachAxisAndOfTheClaimedF) {
+  ClassResult c;
+  for (int i = 0; i < 8; ++i) {
+    Trajectory t;
+    t.x0 = {double(7 - i), 0.5};  // out of order: the bins sort by value
+    t.x_end = t.x0;
+    t.claimed_F = 1 - t.x0[0] / 10;
+    t.outcome = t.x0[0] >= 6 ? Outcome::kViolation : Outcome::kGoal;
+    c.runs.push_back(t);
+  }
+  const nlohmann::json j = c.ToJson({"x", "y"}, 10, true);
+  EXPECT_EQ(j["counterexamples_total"], 2);
+  const auto& x = j["counterexamples_by_quartile"]["x"];
+  ASSERT_EQ(x.size(), 4u);
+  for (int q = 0; q < 4; ++q) {
+    EXPECT_EQ(x[q]["samples"], 2);
+    EXPECT_EQ(x[q]["from"], 2.0 * q);
+    EXPECT_EQ(x[q]["to"], 2.0 * q + 1);
+    EXPECT_EQ(x[q]["counterexamples"], q == 3 ? 2 : 0);
+  }
+  EXPECT_EQ(x[3]["fraction"], 1.0);
+  const auto& F = j["counterexamples_by_quartile"]["claimed_F"];
+  EXPECT_EQ(F[0]["counterexamples"], 2);
+  EXPECT_NEAR(F[0]["to"].get<double>(), 0.4, 1e-15);
+  std::int64_t on_y = 0;  // y is constant: the ties keep every sample in some bin
+  for (const auto& b : j["counterexamples_by_quartile"]["y"]) on_y += b["counterexamples"].get<int>();
+  EXPECT_EQ(on_y, 2);
+}
+
 TEST(WitnessSearch, RefusesInvalidOptionsNamingThem) {
   WitnessOptions o;
   o.beam = 0;

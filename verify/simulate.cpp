@@ -43,6 +43,34 @@ nlohmann::json ClassResult::ToJson(const std::vector<std::string>& axis_names, i
   }
   j["counterexamples"] = ce;
   j["counterexamples_total"] = bad.size();
+  // Where the counterexamples lie: the samples split into four equal-count bins along each
+  // axis (and along the claimed F), with the counterexamples in each.
+  std::vector<std::string> keys = axis_names;
+  keys.push_back("claimed_F");
+  nlohmann::json by = nlohmann::json::object();
+  for (std::size_t d = 0; d < keys.size() && !runs.empty(); ++d) {
+    auto value = [&](const Trajectory& r) { return d < axis_names.size() ? r.x0[d] : r.claimed_F; };
+    std::vector<std::size_t> order(runs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return value(runs[a]) < value(runs[b]);
+    });
+    nlohmann::json bins = nlohmann::json::array();
+    const std::size_t n = order.size(), parts = std::min<std::size_t>(4, n);
+    for (std::size_t q = 0; q < parts; ++q) {
+      const std::size_t lo = q * n / parts, hi = (q + 1) * n / parts;
+      std::int64_t against = 0;
+      for (std::size_t i = lo; i < hi; ++i)
+        against += (runs[order[i]].outcome == Outcome::kGoal) != fr_claim;
+      bins.push_back({{"from", value(runs[order[lo]])},
+                      {"to", value(runs[order[hi - 1]])},
+                      {"samples", hi - lo},
+                      {"counterexamples", against},
+                      {"fraction", double(against) / double(hi - lo)}});
+    }
+    by[keys[d]] = bins;
+  }
+  j["counterexamples_by_quartile"] = by;
   return j;
 }
 

@@ -60,6 +60,9 @@ struct ClassResult {
   std::int64_t violated_between = 0;  // of `violated`: met a constraint before a sample time
   Interval ci{0, 1};  // Wilson 95 % for reached / runs
   double fraction() const { return runs.empty() ? 0 : double(reached) / runs.size(); }
+  /// Counts, the `worst` most confident counterexamples (claims the simulation contradicts)
+  /// and counterexamples_by_quartile: per axis and for claimed_F, the samples in four
+  /// equal-count bins by that value, with the counterexamples in each.
   nlohmann::json ToJson(const std::vector<std::string>& axis_names, int worst, bool fr_claim) const;
 };
 
