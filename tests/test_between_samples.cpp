@@ -574,12 +574,12 @@ TEST_F(BetweenSamplesCli, ModelFilesWithObstaclesCheckByDefaultAndSimulateNamesT
 TEST_F(BetweenSamplesCli, VerifyCountsViolationsBetweenSamplesOfAnInstantsOnlyRun) {
   const std::string east = kThinWall + " --set ux_min=1 --set uy_max=0 -q --no-figures";
   ASSERT_EQ(Frdp("solve " + east + " --between-samples false -o " + Out("off")).code, 0);
-  auto details = [&](const std::string& flags) {
+  auto details = [&](const std::string& flags, const std::string& name = "simulation_fr") {
     Frdp("verify " + Out("off") + " --samples 200 -q " + flags);
     const nlohmann::json v = ReadJson(Out("off") + "/verify.json");
     for (const auto& c : v["checks"])
-      if (c["name"] == "simulation_fr") return c;
-    ADD_FAILURE() << "no simulation_fr check";
+      if (c["name"] == name) return c;
+    ADD_FAILURE() << "no " << name << " check";
     return nlohmann::json();
   };
   const nlohmann::json plain = details("");
@@ -590,7 +590,13 @@ TEST_F(BetweenSamplesCli, VerifyCountsViolationsBetweenSamplesOfAnInstantsOnlyRu
   const std::int64_t between = checked["details"]["violated_between_samples"];
   const std::int64_t samples = checked["details"]["samples"];
   EXPECT_GT(between, samples / 5);
-  EXPECT_EQ(checked["status"], "fail");
+  EXPECT_EQ(checked["status"], "info");  // the policy's rate; witness_fr decides the claim
+  // No trajectory from west of the wall reaches the goal without crossing it: the search
+  // confirms none of them, and the claim fails.
+  const nlohmann::json confirmed = details("--between-samples true", "witness_fr");
+  EXPECT_EQ(confirmed["status"], "fail");
+  EXPECT_LE(confirmed["details"]["fraction_with_witness"].get<double>(),
+            1 - double(between) / double(samples));
   EXPECT_NE(checked["message"].get<std::string>().find("between samples"), std::string::npos);
 }
 
