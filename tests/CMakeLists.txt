@@ -47,6 +47,9 @@ add_dependencies(test_run_dir frdp)
 add_frdp_test(test_check SOURCES test_check.cpp LIBS frdp_check nlohmann_json::nlohmann_json)
 add_dependencies(test_check frdp)
 add_frdp_test(test_verify SOURCES test_verify.cpp LIBS frdp_verify frdp_core)
+add_frdp_test(test_verify_inputs SOURCES test_verify_inputs.cpp LIBS frdp_core
+              nlohmann_json::nlohmann_json)
+add_dependencies(test_verify_inputs frdp)
 add_frdp_test(test_control SOURCES test_control.cpp LIBS frdp_core)
 # frdp verify's checks of a --semantics sound run's bracket (verify/sound_checks.cpp).
 add_frdp_test(test_verify_sound SOURCES test_verify_sound.cpp LIBS frdp_verify frdp_core

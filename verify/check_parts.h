@@ -53,7 +53,7 @@ class Timer {
 void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::string& tag,
                  Semantics sem, const std::vector<double>& F,
                  const std::vector<std::int32_t>& policy, const json& solver,
-                 const std::vector<double>* region, bool full, Report& rep, json& summary,
+                 const std::vector<std::int8_t>* region, bool full, Report& rep, json& summary,
                  std::vector<double>* Fpi_out);
 
 /// ACC's parameters as acc_exact.h takes them, from the model's.

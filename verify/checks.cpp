@@ -107,9 +107,8 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   // the numerical test fl(D*L_0) - ε ≥ L_0 below has a margin of ε (relative 1e-12 extra
   // covers the rounding of β itself).
   iv.beta = (rr.residual_upper + 3 * eps) / (1 - gamma) * (1 + 1e-12);
-  const std::vector<double> known = t.InitialValues();
-  iv.L = known;
-  iv.U = known;
+  iv.L = t.InitialValues();
+  iv.U = iv.L;
   for (std::int64_t i : t.free_nodes()) {
     iv.L[i] = std::max(-1.0, F[i] - iv.beta);
     iv.U[i] = std::min(1.0, F[i] + iv.beta);
@@ -131,7 +130,8 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   // so we do not sweep (the check reports the failure).
   // The sweeps' fixed point has U - L = 2ε/(1-γ) (each sweep adds ε per side and contracts by γ).
   const double target = opt.target_width > 0 ? opt.target_width : 4 * eps / (1 - gamma);
-  std::vector<double> L2, U2;
+  // A Jacobi sweep's new values, one per free node (terminal values never change).
+  std::vector<double> L2(nf), U2(nf);
   auto width = [&]() {
     double w = 0;
     for (std::int64_t i : t.free_nodes()) w = std::max(w, iv.U[i] - iv.L[i]);
@@ -140,18 +140,20 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   iv.max_width = width();
   if (iv.bracket_verified) {
     for (int s = 0; s < opt.max_sweeps && iv.max_width > target; ++s) {
-      L2 = iv.L;
-      U2 = iv.U;
       double w = 0;
 #pragma omp parallel for schedule(static) reduction(max : w)
       for (std::int64_t k = 0; k < nf; ++k) {
         const std::int64_t i = t.free_nodes()[k];
-        L2[i] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps);
-        U2[i] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps);
-        w = std::max(w, U2[i] - L2[i]);
+        L2[k] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps);
+        U2[k] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps);
+        w = std::max(w, U2[k] - L2[k]);
       }
-      iv.L.swap(L2);
-      iv.U.swap(U2);
+#pragma omp parallel for schedule(static)
+      for (std::int64_t k = 0; k < nf; ++k) {
+        const std::int64_t i = t.free_nodes()[k];
+        iv.L[i] = L2[k];
+        iv.U[i] = U2[k];
+      }
       ++iv.sweeps;
       const double prev = iv.max_width;
       iv.max_width = w;

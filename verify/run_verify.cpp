@@ -101,25 +101,36 @@ void VerifyExpansion(const VerifyInputs& in, Report& rep) {
 Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* summary) {
   FRDP_ASSERT(in.model && in.grid && in.table);
   const SuccessorTable& t = *in.table;
-  FRDP_THROW_UNLESS(static_cast<std::int64_t>(in.F.size()) == t.num_nodes(),
-                    Str("F has ", in.F.size(), " values, the grid ", t.num_nodes(), " nodes"));
+  const std::int64_t nodes = t.num_nodes();
+  const bool sinks = static_cast<std::int64_t>(in.F.size()) == nodes + 2;
+  FRDP_THROW_UNLESS(static_cast<std::int64_t>(in.F.size()) == nodes ||
+                        (sinks && in.F[nodes] == 1.0 && in.F[nodes + 1] == -1.0),
+                    Str("F has ", in.F.size(), " values, the grid ", nodes,
+                        " nodes (or + 2 with the sinks +1, -1 last)"));
   FRDP_THROW_UNLESS(
       static_cast<std::int64_t>(in.policy.size()) == t.num_nodes(),
       Str("policy has ", in.policy.size(), " values, the grid ", t.num_nodes(), " nodes"));
   Report rep;
   json sum = json::object();
   auto with_sinks = [&](const std::vector<double>& f) {
-    std::vector<double> v = f;
+    std::vector<double> v;
+    v.reserve(f.size() + 2);
+    v.assign(f.begin(), f.end());
     v.push_back(1.0);
     v.push_back(-1.0);
     return v;
   };
   const json& solver = in.result.at("solver");
   const Semantics sem = ParseEnum<Semantics>(solver.at("semantics").get<std::string>());
-  const std::vector<double> F = with_sinks(in.F);
-  std::vector<double> Fpi;
+  // F with the sinks: the input itself if it has them, else a copy (one node array more).
+  std::vector<double> own;
+  if (!sinks) own = with_sinks(in.F);
+  const std::vector<double>& F = sinks ? in.F : own;
+  std::vector<double> Fpi;  // kept for the exact rational check of tabular models only
+  const bool tabular = in.model->kind() == Model::Kind::kTabular;
   parts::VerifyArray(in, opt, "", sem, F, in.policy, solver,
-                     in.region.empty() ? nullptr : &in.region, true, rep, sum, &Fpi);
+                     in.region.empty() ? nullptr : &in.region, true, rep, sum,
+                     tabular ? &Fpi : nullptr);
   const double b_s = solver.value("bound", 0.0);
   if (!in.F_secondary.empty()) {
     const Semantics other = sem == Semantics::kSure ? Semantics::kExpected : Semantics::kSure;

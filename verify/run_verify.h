@@ -96,14 +96,19 @@ struct VerifyOptions {
   bool progress = true;
 };
 
+/// VerifyInputs::region's entry for a stored label that is no small integer (it matches no
+/// RegionLabel, so the region_labels check counts it as a mismatch).
+inline constexpr std::int8_t kBadRegionLabel = -128;
+
 struct VerifyInputs {
   const Model* model = nullptr;
   const Grid* grid = nullptr;
   const SuccessorTable* table = nullptr;
   nlohmann::json result;             // the run's result.json
-  std::vector<double> F;             // grid.size() values (no sinks)
+  std::vector<double> F;             // grid.size() values, or + 2 with the sinks (+1, -1) last
   std::vector<std::int32_t> policy;  // grid.size() actions
-  std::vector<double> region;        // region.npy labels, empty if absent
+  std::vector<std::int8_t> region;   // region.npy labels (kBadRegionLabel where a value is not
+                                     // a small integer), empty if absent
   std::vector<double> F_secondary;   // tabular: F_sure.npy / F_expected.npy (may be empty)
   std::vector<std::int32_t> policy_secondary;
   nlohmann::json trace;  // trace.json, null if absent

@@ -25,7 +25,7 @@ constexpr std::int64_t kSelfConsistencyDirectMaxFreeNodes = 20000;
 void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::string& tag,
                  Semantics sem, const std::vector<double>& F,
                  const std::vector<std::int32_t>& policy, const json& solver,
-                 const std::vector<double>* region, bool full, Report& rep, json& summary,
+                 const std::vector<std::int8_t>* region, bool full, Report& rep, json& summary,
                  std::vector<double>* Fpi_out) {
   const SuccessorTable& t = *in.table;
   const Grid& grid = *in.grid;
@@ -63,7 +63,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   secs["residual"] = timer.Lap("residual");
 
   // bound and intervals
-  const IntervalResult iv = CertifyIntervals(t, gamma, F, sem, opt.intervals, op_policy);
+  IntervalResult iv = CertifyIntervals(t, gamma, F, sem, opt.intervals, op_policy);
   const double b_tol = b_s + 8 * eps / one_minus;
   rep.Add(Make(Tag("bound", tag), iv.bracket_verified && iv.max_deviation <= b_tol,
                Str(iv.bracket_verified ? "" : "initial bracket F +- beta NOT verified; ",
@@ -130,6 +130,9 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
                      "; ", contradictions, " labels contradict the certified sign"),
                  {{"label_mismatch", label_mismatch}, {"contradictions", contradictions}}));
   }
+  // The bracket's arrays are not read below: free them for the policy checks' arrays.
+  std::vector<double>().swap(iv.L);
+  std::vector<double>().swap(iv.U);
 
   // greedy_policy (a risky-Bellman run's policy is greedy for F; FRPI's need not be)
   const GreedyResult gr = CheckGreedy(t, F, policy, sem);
@@ -166,8 +169,11 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
     Fpi = F;  // a warm start: the bound below holds from any start
   }
   const bool direct = EvaluatePolicy(FrSystem(t, gamma, policy), eo, Fpi).direct;
-  std::vector<double> DFpi;
-  const double r_pi = ApplyFrOperator(t, gamma, policy, Fpi, DFpi, sem);
+  double r_pi;
+  {
+    std::vector<double> DFpi;
+    r_pi = ApplyFrOperator(t, gamma, policy, Fpi, DFpi, sem);
+  }
   double dist = 0, fpi_abs = 0;
   std::int64_t region_diff = 0;
   for (std::int64_t i = 0; i < t.num_nodes(); ++i) {
@@ -188,6 +194,24 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
        {"region_changes", region_diff}}));
   secs["self_consistency"] = timer.Lap("self-consistency (F^pi)");
 
+  // forward_invariance of {F^π > 0} under π
+  const InvarianceResult inv = CheckInvariance(t, Fpi, policy, sem, b_s);
+  rep.Add(Make(Tag("forward_invariance", tag), inv.violations == 0,
+               Str(inv.violations, " of ", inv.region_nodes,
+                   " nodes of {F^pi > bound} have Q(x, pi(x)) <= eps (min Q ", inv.min_q, "); ",
+                   inv.support_leaks, " have some successor stencil node outside the region ",
+                   "(invariance in expectation, not surely)"),
+               {{"region_nodes", inv.region_nodes},
+                {"violations", inv.violations},
+                {"support_leaks", inv.support_leaks},
+                {"min_q", inv.min_q},
+                {"worst_node", NodeJson(grid, inv.worst_node)}}));
+
+  secs["forward_invariance"] = timer.Lap("forward invariance");
+
+  // F^π is not read below unless the caller keeps it: free it for the contraction pairs.
+  if (!Fpi_out) std::vector<double>().swap(Fpi);
+
   // contraction
   const ContractionResult cr =
       CheckContraction(t, gamma, F, policy, sem, opt.contraction_pairs, opt.seed);
@@ -201,19 +225,6 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
             {"max_ratio_policy", cr.max_ratio_policy},
             {"max_excess", cr.max_excess}}));
   secs["contraction"] = timer.Lap("contraction");
-
-  // forward_invariance of {F^π > 0} under π
-  const InvarianceResult inv = CheckInvariance(t, Fpi, policy, sem, b_s);
-  rep.Add(Make(Tag("forward_invariance", tag), inv.violations == 0,
-               Str(inv.violations, " of ", inv.region_nodes,
-                   " nodes of {F^pi > bound} have Q(x, pi(x)) <= eps (min Q ", inv.min_q, "); ",
-                   inv.support_leaks, " have some successor stencil node outside the region ",
-                   "(invariance in expectation, not surely)"),
-               {{"region_nodes", inv.region_nodes},
-                {"violations", inv.violations},
-                {"support_leaks", inv.support_leaks},
-                {"min_q", inv.min_q},
-                {"worst_node", NodeJson(grid, inv.worst_node)}}));
 
   sum["semantics"] = ToString(sem);
   sum["recomputed_residual"] = rr.residual;

@@ -31,10 +31,23 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
   in.model = p.model.get();
   in.grid = &p.grid;
   in.result = result;
-  in.F = ReadNodeArray(dir, "F.npy", p.grid).data;
+  {
+    // With the sinks appended here, verify holds one copy of F, not two.
+    const std::vector<double> f = ReadNodeArray(dir, "F.npy", p.grid).data;
+    in.F.reserve(f.size() + 2);
+    in.F.assign(f.begin(), f.end());
+    in.F.push_back(1.0);
+    in.F.push_back(-1.0);
+  }
   in.policy = ReadPolicyArray(dir, "policy.npy", p.grid);
-  if (fs::is_regular_file(dir / "region.npy"))
-    in.region = ReadNodeArray(dir, "region.npy", p.grid).data;
+  if (fs::is_regular_file(dir / "region.npy")) {
+    const std::vector<double> r = ReadNodeArray(dir, "region.npy", p.grid).data;
+    in.region.resize(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i)
+      in.region[i] = r[i] == std::round(r[i]) && std::abs(r[i]) < 100
+                         ? static_cast<std::int8_t>(r[i])
+                         : verify::kBadRegionLabel;
+  }
   if (p.tabular()) {
     const bool sure = p.solver.semantics == Semantics::kSure;
     const std::string suffix = sure ? "_expected" : "_sure";

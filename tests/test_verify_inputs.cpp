@@ -1,0 +1,64 @@
+// What frdp verify reads from a run: the stored region labels are held as small integers
+// (a label that is not one can match no region and counts as a mismatch), and F is held
+// once, with the two sinks appended on reading.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_util.h"
+#include "io/npy.h"
+
+namespace fs = std::filesystem;
+using frdp::test_util::Frdp;
+
+namespace frdp {
+namespace {
+
+nlohmann::json Check(const std::string& dir, const std::string& name) {
+  std::ifstream in(dir + "/verify.json");
+  const nlohmann::json v = nlohmann::json::parse(in);
+  for (const auto& c : v["checks"])
+    if (c["name"] == name) return c;
+  ADD_FAILURE() << "no " << name << " check";
+  return {};
+}
+
+TEST(VerifyInputs, PlantedRegionLabelsAreCaughtAndANonIntegerLabelMatchesNoRegion) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("frdp-test-verify-inputs-" + std::to_string(::getpid())))
+          .string();
+  fs::remove_all(dir);
+  ASSERT_EQ(Frdp("solve acc --grid acc-coarse -q --no-figures -o " + dir).code, 0);
+  const std::string quick = " -q --no-simulate";
+  ASSERT_EQ(Frdp("verify " + dir + quick).code, 0);
+  nlohmann::json c = Check(dir, "region_labels");
+  EXPECT_EQ(c["status"], "pass");
+  EXPECT_EQ(c["details"]["label_mismatch"], 0);
+
+  NpyArray r = ReadNpy(dir + "/region.npy");
+  std::int64_t fr = -1, infeasible = -1;
+  for (std::int64_t i = 0; i < r.size() && (fr < 0 || infeasible < 0); ++i) {
+    if (r.data[i] == 1 && fr < 0) fr = i;
+    if (r.data[i] == -1 && infeasible < 0) infeasible = i;
+  }
+  ASSERT_GE(fr, 0);
+  ASSERT_GE(infeasible, 0);
+  r.data[infeasible] = 0;  // infeasible stored as unreachable: a plain wrong label
+  r.data[fr] = 1.5;        // no label at all (truncated, it would read as FR, its true label)
+  WriteNpy(dir + "/region.npy", r.shape, r.data.data());
+  EXPECT_EQ(Frdp("verify " + dir + quick).code, 1);
+  c = Check(dir, "region_labels");
+  EXPECT_EQ(c["status"], "fail");
+  EXPECT_EQ(c["details"]["label_mismatch"], 2) << c.dump();
+  // The other checks read F itself: unchanged.
+  EXPECT_EQ(Check(dir, "residual")["status"], "pass");
+  EXPECT_EQ(Check(dir, "bound")["status"], "pass");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace frdp
