@@ -148,16 +148,16 @@ TEST(HoverBox, ABoxThatCutsTheSafeSetChangesF) {
 TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceWithTheConstraintsBetweenNodes) {
   // grids/quad-hover-safe-N.toml: x, z on ±(err_max + h/2) = ±(0.3 + h/2), θ on
   // ±(theta_max + h/2) = ±(0.2 + h/2), so the boundaries lie midway between two nodes;
-  // xdot ± 3, zdot ± 2, thetadot ± 1.5; every axis refined (or kept) from one grid to the
+  // xdot ± 4.2, zdot ± 2, thetadot ± 1.5; every axis refined (or kept) from one grid to the
   // next. Every node on an x, z or θ box face violates a constraint, and the safe θ nodes'
   // widths sum to 2 theta_max exactly.
   const auto model = Make("quad-hover");
   const auto& c = dynamic_cast<const ContinuousModel&>(*model);
   const double safe[6] = {0.3, 0.3, 0, 0, 0.2, 0};
-  const double half[6] = {0, 0, 3.0, 2.0, 0, 1.5};
-  const int nx[6] = {9, 11, 13, 15, 17, 19};
+  const double half[6] = {0, 0, 4.2, 2.0, 0, 1.5};
+  const int nx[7] = {9, 11, 13, 15, 17, 19, 21};
   std::vector<int> prev(6, 0);
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 7; ++k) {
     const Grid g = LoadGrid("quad-hover-safe-" + std::to_string(nx[k]), *model);
     ASSERT_EQ(g.dim(), 6);
     EXPECT_EQ(g.interpolation(), Interpolation::kSimplex);
