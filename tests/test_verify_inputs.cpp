@@ -1,6 +1,7 @@
-// What frdp verify reads from a run: the stored region labels are held as small integers
-// (a label that is not one can match no region and counts as a mismatch), and F is held
-// once, with the two sinks appended on reading.
+// What frdp verify reads from a run and how far it sweeps: the stored region labels are held
+// as small integers (a label that is not one can match no region and counts as a mismatch),
+// F is held once, with the two sinks appended on reading, and the interval bracket stops
+// once every sign is certain.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -57,6 +58,34 @@ TEST(VerifyInputs, PlantedRegionLabelsAreCaughtAndANonIntegerLabelMatchesNoRegio
   // The other checks read F itself: unchanged.
   EXPECT_EQ(Check(dir, "residual")["status"], "pass");
   EXPECT_EQ(Check(dir, "bound")["status"], "pass");
+  fs::remove_all(dir);
+}
+
+// The interval bracket stops sweeping once every node's sign is certain (the bound it
+// certifies is then looser, and still within the stored one); --interval-tighten sweeps on.
+TEST(VerifyInputs, TheIntervalSweepsStopOnceEverySignIsCertainUnlessAskedToTighten) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("frdp-test-verify-sweeps-" + std::to_string(::getpid())))
+          .string();
+  fs::remove_all(dir);
+  ASSERT_EQ(Frdp("solve acc --grid acc-coarse -q --no-figures -o " + dir).code, 0);
+  auto run = [&](const std::string& flags) {
+    EXPECT_EQ(Frdp("verify " + dir + " -q --no-simulate " + flags).code, 0);
+    return std::pair{Check(dir, "bound"), Check(dir, "certified_fraction")};
+  };
+  const auto [quick, quick_signs] = run("");
+  const auto [tight, tight_signs] = run("--interval-tighten");
+  EXPECT_EQ(quick["status"], "pass");
+  EXPECT_EQ(tight["status"], "pass");
+  EXPECT_EQ(quick_signs["details"]["undecided"], 0);
+  EXPECT_EQ(tight_signs["details"]["undecided"], 0);
+  const int s_quick = quick["details"]["sweeps"], s_tight = tight["details"]["sweeps"];
+  EXPECT_GE(s_quick, 1);
+  EXPECT_GT(s_tight, s_quick);
+  const double e_quick = quick["details"]["certified_max_error"],
+               e_tight = tight["details"]["certified_max_error"];
+  EXPECT_LT(e_tight, e_quick);
+  EXPECT_LE(e_quick, quick["details"]["tolerance"].get<double>());
   fs::remove_all(dir);
 }
 

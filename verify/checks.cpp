@@ -63,7 +63,7 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
     if (t.kind(i) == NodeKind::kGoal && F[i] != 1.0) ++r.terminal_mismatch;
     if (t.kind(i) == NodeKind::kViolation && F[i] != -1.0) ++r.terminal_mismatch;
   }
-  const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
+  const FreeNodes& free = t.free_nodes();
   double res = 0;
   std::int64_t worst = -1;
 #pragma omp parallel
@@ -71,13 +71,14 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
     double my = 0;
     std::int64_t my_worst = -1;
 #pragma omp for schedule(static) nowait
-    for (std::int64_t k = 0; k < nf; ++k) {
-      const std::int64_t i = t.free_nodes()[k];
-      const double d = std::abs(Bellman(t, gamma, F.data(), i, sem, policy) - F[i]);
-      if (d > my || my_worst < 0) {
-        my = std::max(my, d);
-        my_worst = i;
-      }
+    for (std::int64_t w = 0; w < free.words(); ++w) {
+      free.ForEachInWord(w, [&](std::int64_t i) {
+        const double d = std::abs(Bellman(t, gamma, F.data(), i, sem, policy) - F[i]);
+        if (d > my || my_worst < 0) {
+          my = std::max(my, d);
+          my_worst = i;
+        }
+      });
     }
     // The largest residual, ties to the smallest node index: the same node for any thread
     // count and schedule.
@@ -117,11 +118,13 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   // fl(D*L_0) - ε ≥ L_0 and fl(D*U_0) + ε ≤ U_0.
   const std::int64_t nf = static_cast<std::int64_t>(t.free_nodes().size());
   std::int64_t bad = 0;
+  const FreeNodes& free = t.free_nodes();
 #pragma omp parallel for schedule(static) reduction(+ : bad)
-  for (std::int64_t k = 0; k < nf; ++k) {
-    const std::int64_t i = t.free_nodes()[k];
-    if (Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps < iv.L[i]) ++bad;
-    if (Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps > iv.U[i]) ++bad;
+  for (std::int64_t w = 0; w < free.words(); ++w) {
+    free.ForEachInWord(w, [&](std::int64_t i) {
+      if (Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps < iv.L[i]) ++bad;
+      if (Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps > iv.U[i]) ++bad;
+    });
   }
   iv.bracket_violations = bad;
   iv.bracket_verified = bad == 0;
@@ -141,23 +144,32 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   if (iv.bracket_verified) {
     for (int s = 0; s < opt.max_sweeps && iv.max_width > target; ++s) {
       double w = 0;
-#pragma omp parallel for schedule(static) reduction(max : w)
-      for (std::int64_t k = 0; k < nf; ++k) {
-        const std::int64_t i = t.free_nodes()[k];
-        L2[k] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps);
-        U2[k] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps);
-        w = std::max(w, U2[k] - L2[k]);
+      std::int64_t open = 0;  // free nodes whose sign is still undecided
+#pragma omp parallel for schedule(static) reduction(max : w) reduction(+ : open)
+      for (std::int64_t word = 0; word < free.words(); ++word) {
+        std::int64_t k = free.before(word);
+        free.ForEachInWord(word, [&](std::int64_t i) {
+          L2[k] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps);
+          U2[k] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps);
+          w = std::max(w, U2[k] - L2[k]);
+          open += L2[k] <= 0 && U2[k] > 0;
+          ++k;
+        });
       }
 #pragma omp parallel for schedule(static)
-      for (std::int64_t k = 0; k < nf; ++k) {
-        const std::int64_t i = t.free_nodes()[k];
-        iv.L[i] = L2[k];
-        iv.U[i] = U2[k];
+      for (std::int64_t word = 0; word < free.words(); ++word) {
+        std::int64_t k = free.before(word);
+        free.ForEachInWord(word, [&](std::int64_t i) {
+          iv.L[i] = L2[k];
+          iv.U[i] = U2[k];
+          ++k;
+        });
       }
       ++iv.sweeps;
       const double prev = iv.max_width;
       iv.max_width = w;
       if (w > prev * (1 - 1e-3)) break;  // at the rounding floor: no more progress
+      if (opt.until_decided && open == 0) break;
     }
   }
   for (std::int64_t i = 0; i < t.num_nodes(); ++i) {

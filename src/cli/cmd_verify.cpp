@@ -20,12 +20,14 @@ struct VerifyArgs {
   std::string sim_policy = ToString(verify::SimulationOptions{}.policy);
   bool no_simulate = false;
   bool no_witness = false;
+  bool interval_tighten = false;
 };
 
 int RunVerify(VerifyArgs& a) {
   a.run.checks.simulation.policy = ParseEnum<control::ControllerKind>(a.sim_policy);
   a.run.checks.simulate = !a.no_simulate;
   a.run.checks.witness = !a.no_witness;
+  a.run.checks.intervals.until_decided = !a.interval_tighten;
   const analysis::VerifyReport r = analysis::RunVerify(a.run);
   const std::string file = (std::filesystem::path(a.run.run) / "verify.json").string();
   WriteFileAtomic(file, r.json.dump(2) + "\n");
@@ -104,9 +106,12 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str()
       ->check(AtLeast(0.0));
   cmd->add_option("--interval-sweeps", opt.intervals.max_sweeps,
-                  "interval-iteration tightening sweeps")
+                  "interval-iteration tightening sweeps at most")
       ->capture_default_str()
       ->check(AtLeast(0));
+  cmd->add_flag("--interval-tighten", a->interval_tighten,
+                "keep sweeping the interval bracket after every node's sign is certain (a "
+                "tighter certified max |F - F*|; by default the sweeps stop there)");
   cmd->add_option("--contraction-pairs", opt.contraction_pairs,
                   "random pairs for the contraction check")
       ->capture_default_str()

@@ -59,6 +59,8 @@ class FreeNodes {
     return lo * 64 + __builtin_ctzll(b);
   }
 
+  /// The number of free nodes before word w (the rank of its first free node).
+  std::int64_t before(std::int64_t w) const { return before_[w]; }
   /// fn(i) for the free nodes of word w, ascending.
   template <typename Fn>
   void ForEachInWord(std::int64_t w, const Fn& fn) const {
