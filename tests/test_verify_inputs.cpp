@@ -28,12 +28,19 @@ nlohmann::json Check(const std::string& dir, const std::string& name) {
   return {};
 }
 
-TEST(VerifyInputs, PlantedRegionLabelsAreCaughtAndANonIntegerLabelMatchesNoRegion) {
+// A fresh run of acc on acc-coarse in a scratch directory of this process.
+std::string SolvedAccCoarse(const std::string& tag) {
   const std::string dir =
-      (fs::temp_directory_path() / ("frdp-test-verify-inputs-" + std::to_string(::getpid())))
+      (fs::temp_directory_path() / ("frdp-test-verify-" + tag + "-" + std::to_string(::getpid())))
           .string();
   fs::remove_all(dir);
-  ASSERT_EQ(Frdp("solve acc --grid acc-coarse -q --no-figures -o " + dir).code, 0);
+  const auto r = Frdp("solve acc --grid acc-coarse -q --no-figures -o " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return dir;
+}
+
+TEST(VerifyInputs, PlantedRegionLabelsAreCaughtAndANonIntegerLabelMatchesNoRegion) {
+  const std::string dir = SolvedAccCoarse("inputs");
   const std::string quick = " -q --no-simulate";
   ASSERT_EQ(Frdp("verify " + dir + quick).code, 0);
   nlohmann::json c = Check(dir, "region_labels");
@@ -64,11 +71,7 @@ TEST(VerifyInputs, PlantedRegionLabelsAreCaughtAndANonIntegerLabelMatchesNoRegio
 // The interval bracket stops sweeping once every node's sign is certain (the bound it
 // certifies is then looser, and still within the stored one); --interval-tighten sweeps on.
 TEST(VerifyInputs, TheIntervalSweepsStopOnceEverySignIsCertainUnlessAskedToTighten) {
-  const std::string dir =
-      (fs::temp_directory_path() / ("frdp-test-verify-sweeps-" + std::to_string(::getpid())))
-          .string();
-  fs::remove_all(dir);
-  ASSERT_EQ(Frdp("solve acc --grid acc-coarse -q --no-figures -o " + dir).code, 0);
+  const std::string dir = SolvedAccCoarse("sweeps");
   auto run = [&](const std::string& flags) {
     EXPECT_EQ(Frdp("verify " + dir + " -q --no-simulate " + flags).code, 0);
     return std::pair{Check(dir, "bound"), Check(dir, "certified_fraction")};

@@ -8,79 +8,78 @@ namespace frdp::verify::parts {
 
 namespace {
 
-// A claimed-infeasible sample is disproved by a safe goal-reaching trajectory: the
-// closed-loop simulation's own, or one the witness search finds from the rest.
+// The samples of a class with a safe goal-reaching trajectory: the closed-loop simulation's
+// own, or one the witness search finds from the samples the simulation did not take to the
+// goal. Such a trajectory disproves a claim "not FR" and confirms a claim "FR" (that some
+// policy reaches the goal, not that frdp's one-step lookahead does).
+struct WithWitness {
+  WitnessOptions wo;
+  WitnessSearch ws;
+  std::int64_t samples = 0, with = 0;
+  Interval ci{0, 1};
+  double fraction = 0;
+  json details;
+};
+
+WithWitness SearchFromFailures(const ContinuousModel& model, const Grid& grid,
+                               const std::vector<double>& F, const ClassResult& cls,
+                               const VerifyOptions& opt, const std::vector<std::string>& names,
+                               double tolerance) {
+  std::vector<std::vector<double>> starts;
+  for (const Trajectory& t : cls.runs)
+    if (t.outcome != Outcome::kGoal) starts.push_back(t.x0);
+  WithWitness r;
+  r.wo = opt.witness_search;
+  r.wo.seed = opt.seed;
+  r.wo.integrator = opt.simulation.integrator;
+  r.ws = SearchWitnesses(model, grid, F, starts, r.wo);
+  r.samples = static_cast<std::int64_t>(cls.runs.size());
+  r.with = cls.reached + r.ws.found;
+  r.ci = WilsonInterval(r.with, r.samples);
+  r.fraction = r.samples ? double(r.with) / double(r.samples) : 0;
+  json& d = r.details = r.ws.ToJson(names, opt.simulation.worst);
+  d["samples"] = r.samples;
+  d["by_simulation"] = cls.reached;
+  d["by_search"] = r.ws.found;
+  d["without_witness"] = r.samples - r.with;
+  d["fraction_with_witness"] = r.fraction;
+  d["wilson95"] = {r.ci.lo, r.ci.hi};
+  d["tolerance"] = tolerance;
+  r.wo.Describe(d);
+  return r;
+}
+
 void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
                      const ClassResult& inf, const VerifyOptions& opt,
                      const std::vector<std::string>& names, Report& rep, json& summary) {
-  std::vector<std::vector<double>> starts;
-  for (const Trajectory& t : inf.runs)
-    if (t.outcome != Outcome::kGoal) starts.push_back(t.x0);
-  WitnessOptions wo = opt.witness_search;
-  wo.seed = opt.seed;
-  wo.integrator = opt.simulation.integrator;
-  const WitnessSearch ws = SearchWitnesses(model, grid, F, starts, wo);
-  const std::int64_t n = static_cast<std::int64_t>(inf.runs.size());
-  const std::int64_t with = inf.reached + ws.found;
-  const Interval ci = WilsonInterval(with, n);
-  const double fraction = n ? double(with) / double(n) : 0;
-  json d = ws.ToJson(names, opt.simulation.worst);
-  d["samples"] = n;
-  d["by_simulation"] = inf.reached;
-  d["by_search"] = ws.found;
-  d["fraction_with_witness"] = fraction;
-  d["wilson95"] = {ci.lo, ci.hi};
-  d["tolerance"] = opt.max_witness;
-  wo.Describe(d);
-  rep.Add(
-      Make("witness_infeasible", n > 0 && fraction <= opt.max_witness,
-           Str(with, " of ", n, " claimed-infeasible samples (", 100 * fraction,
-               " %, Wilson 95 % [", 100 * ci.lo, ", ", 100 * ci.hi,
-               "]) have a witness: a safe trajectory to the goal (", inf.reached,
-               " from the simulation, ", ws.found, " found by the witness search, beam ", wo.beam,
-               ", ", wo.budget, " integrations per sample); need <= ", 100 * opt.max_witness, " %"),
-           d));
-  summary["witness"] = {{"infeasible_fraction", fraction}, {"seconds", ws.seconds}};
+  const WithWitness w = SearchFromFailures(model, grid, F, inf, opt, names, opt.max_witness);
+  rep.Add(Make("witness_infeasible", w.samples > 0 && w.fraction <= opt.max_witness,
+               Str(w.with, " of ", w.samples, " claimed-infeasible samples (", 100 * w.fraction,
+                   " %, Wilson 95 % [", 100 * w.ci.lo, ", ", 100 * w.ci.hi,
+                   "]) have a witness: a safe trajectory to the goal (", inf.reached,
+                   " from the simulation, ", w.ws.found, " found by the witness search, beam ",
+                   w.wo.beam, ", ", w.wo.budget, " integrations per sample); need <= ",
+                   100 * opt.max_witness, " %"),
+               w.details));
+  summary["witness"]["infeasible_fraction"] = w.fraction;
+  summary["witness"]["seconds"] = w.ws.seconds;
 }
 
-// A claimed-FR sample is confirmed by a safe goal-reaching trajectory: the closed-loop
-// simulation's own, or one the witness search finds from the samples the lookahead policy
-// did not take there (the claim is that some policy reaches the goal, not that frdp's
-// one-step lookahead does).
 void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
                        const ClassResult& fr, const VerifyOptions& opt,
                        const std::vector<std::string>& names, Report& rep, json& summary) {
-  std::vector<std::vector<double>> starts;
-  for (const Trajectory& t : fr.runs)
-    if (t.outcome != Outcome::kGoal) starts.push_back(t.x0);
-  WitnessOptions wo = opt.witness_search;
-  wo.seed = opt.seed;
-  wo.integrator = opt.simulation.integrator;
-  const WitnessSearch ws = SearchWitnesses(model, grid, F, starts, wo);
-  const std::int64_t n = static_cast<std::int64_t>(fr.runs.size());
-  const std::int64_t with = fr.reached + ws.found;
-  const Interval ci = WilsonInterval(with, n);
-  const double fraction = n ? double(with) / double(n) : 0;
-  json d = ws.ToJson(names, opt.simulation.worst);
-  d["samples"] = n;
-  d["by_simulation"] = fr.reached;
-  d["by_search"] = ws.found;
-  d["without_witness"] = n - with;
-  d["fraction_with_witness"] = fraction;
-  d["wilson95"] = {ci.lo, ci.hi};
-  d["tolerance"] = opt.min_success;
-  wo.Describe(d);
-  rep.Add(Make("witness_fr", n > 0 && fraction >= opt.min_success,
-               Str(with, " of ", n, " claimed-FR samples (", 100 * fraction, " %, Wilson 95 % [",
-                   100 * ci.lo, ", ", 100 * ci.hi,
+  const WithWitness w = SearchFromFailures(model, grid, F, fr, opt, names, opt.min_success);
+  rep.Add(Make("witness_fr", w.samples > 0 && w.fraction >= opt.min_success,
+               Str(w.with, " of ", w.samples, " claimed-FR samples (", 100 * w.fraction,
+                   " %, Wilson 95 % [", 100 * w.ci.lo, ", ", 100 * w.ci.hi,
                    "]) have a safe trajectory to the goal (", fr.reached,
-                   " under the closed-loop policy, ", ws.found, " more found by the witness search"
-                   " from the ", starts.size(), " it did not take there); need >= ",
-                   100 * opt.min_success, " %"),
-               d));
-  summary["witness"]["fr_fraction"] = fraction;
-  summary["witness"]["fr_wilson95"] = {ci.lo, ci.hi};
-  summary["witness"]["fr_seconds"] = ws.seconds;
+                   " under the closed-loop policy, ", w.ws.found,
+                   " more found by the witness search from the ", w.ws.witnesses.size(),
+                   " it did not take there); need >= ", 100 * opt.min_success, " %"),
+               w.details));
+  summary["witness"]["fr_fraction"] = w.fraction;
+  summary["witness"]["fr_wilson95"] = {w.ci.lo, w.ci.hi};
+  summary["witness"]["fr_seconds"] = w.ws.seconds;
 }
 
 }  // namespace
