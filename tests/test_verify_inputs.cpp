@@ -92,5 +92,30 @@ TEST(VerifyInputs, TheIntervalSweepsStopOnceEverySignIsCertainUnlessAskedToTight
   fs::remove_all(dir);
 }
 
+// A node with F* = 0 (safe forever, the goal out of reach) stays undecided under any number of
+// sweeps: the top-left cell below, walled in by two holes, on a non-slippery lake. The sweeps
+// stop once one of them decides nothing more, instead of running to the limit.
+TEST(VerifyInputs, AnUndecidableNodeDoesNotKeepTheIntervalSweepsGoing) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("frdp-test-verify-zero-" + std::to_string(::getpid())))
+          .string();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/map.txt") << "FHFG\nHFFF\nSFFF\n";
+  ASSERT_EQ(Frdp("solve frozen-lake --set map=" + dir + "/map.txt --set slippery=false -q "
+                 "--no-figures -o " + dir + "/run")
+                .code,
+            0);
+  auto sweeps = [&](const std::string& flags) {
+    Frdp("verify " + dir + "/run -q " + flags);  // certified_fraction fails: 1 of 12 undecided
+    EXPECT_EQ(Check(dir + "/run", "certified_fraction")["details"]["undecided"], 1);
+    EXPECT_EQ(Check(dir + "/run", "bound")["status"], "pass");
+    return Check(dir + "/run", "bound")["details"]["sweeps"].get<int>();
+  };
+  EXPECT_LE(sweeps(""), 3);
+  EXPECT_EQ(sweeps("--interval-tighten --interval-sweeps 20"), 20);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace frdp

@@ -142,6 +142,7 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   };
   iv.max_width = width();
   if (iv.bracket_verified) {
+    std::int64_t last_open = -1;  // undecided free nodes after the previous sweep
     for (int s = 0; s < opt.max_sweeps && iv.max_width > target; ++s) {
       double w = 0;
       std::int64_t open = 0;  // free nodes whose sign is still undecided
@@ -169,7 +170,10 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
       const double prev = iv.max_width;
       iv.max_width = w;
       if (w > prev * (1 - 1e-3)) break;  // at the rounding floor: no more progress
-      if (opt.until_decided && open == 0) break;
+      // Once a sweep decides no further sign (none left, or only nodes such as unreachable
+      // ones, F* = 0, that no sweep decides), later sweeps only tighten the error.
+      if (opt.until_decided && (open == 0 || open == last_open)) break;
+      last_open = open;
     }
   }
   for (std::int64_t i = 0; i < t.num_nodes(); ++i) {

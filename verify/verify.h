@@ -76,7 +76,7 @@ ResidualResult RecomputeResidual(const SuccessorTable& t, double gamma,
 struct IntervalOptions {
   int max_sweeps = 50;      // tightening sweeps after the initial bracket
   double target_width = 0;  // stop early once max(U - L) ≤ this (0: 4ε/(1-γ))
-  bool until_decided = true;  // stop early once every node's sign is certain (L > 0 or
+  bool until_decided = true;  // stop early once a sweep decides no further sign (L > 0 or
                               // U ≤ 0): later sweeps only tighten the certified error
 };
 

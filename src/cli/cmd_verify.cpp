@@ -110,8 +110,8 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str()
       ->check(AtLeast(0));
   cmd->add_flag("--interval-tighten", a->interval_tighten,
-                "keep sweeping the interval bracket after every node's sign is certain (a "
-                "tighter certified max |F - F*|; by default the sweeps stop there)");
+                "keep sweeping the interval bracket after a sweep decides no further node's "
+                "sign (a tighter certified max |F - F*|; by default the sweeps stop there)");
   cmd->add_option("--contraction-pairs", opt.contraction_pairs,
                   "random pairs for the contraction check")
       ->capture_default_str()
