@@ -117,5 +117,25 @@ TEST(VerifyInputs, AnUndecidableNodeDoesNotKeepTheIntervalSweepsGoing) {
   fs::remove_all(dir);
 }
 
+// A run with --goal-nodes continue records it, and verify rebuilds its table the same way
+// (no goal nodes, the residual and bound hold); a tabular model refuses the option.
+TEST(VerifyInputs, ARunWithContinuingGoalNodesIsVerifiedOnTheSameTable) {
+  const std::string dir = SolvedAccCoarse("goal-nodes");
+  ASSERT_EQ(Frdp("solve acc --grid acc-coarse --goal-nodes continue -q --no-figures -o " + dir)
+                .code,
+            0);
+  std::ifstream in(dir + "/result.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["successors"]["goal_nodes"], "continue");
+  EXPECT_EQ(r["nodes"]["goal"], 0);
+  EXPECT_EQ(Frdp("verify " + dir + " -q --no-simulate").code, 0);
+  EXPECT_EQ(Check(dir, "residual")["status"], "pass");
+  const auto bad = Frdp("solve frozen-lake --goal-nodes continue -q -o " + dir + "-fl");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("drop --goal-nodes continue"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir + "-fl"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace frdp

@@ -181,7 +181,7 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
   if (const toml::table* t = config["solver"].as_table()) solver_t = *t;
   if (const toml::table* t = config["integrator"].as_table()) integ_t = *t;
   CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics", "kernel", "blocks",
-                       "precision"});
+                       "precision", "goal_nodes"});
   CheckKeys(integ_t, iw, {"rtol", "atol", "between_samples", "between_substeps"});
   // Absent values keep the options structs' defaults.
   SolverOptions& so = p.solver;
@@ -207,6 +207,14 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
   FRDP_THROW_UNLESS(io.IsValid(&why), "integrator options: " + why);
   if (args.max_memory) p.successors.memory_limit = ParseBytes(*args.max_memory);
   if (args.table) p.successors.storage = ParseEnum<TableStorage>(*args.table);
+  const std::string goal_nodes = Pick(args.goal_nodes, solver_t, "goal_nodes",
+                                      std::string("terminal"), sw);
+  FRDP_THROW_UNLESS(goal_nodes == "terminal" || goal_nodes == "continue",
+                    Str("goal nodes must be terminal or continue, got '", goal_nodes, "'"));
+  FRDP_THROW_UNLESS(goal_nodes == "terminal" || !p.tabular(),
+                    Str("model '", model_name, "' is tabular: its goal states are absorbing; "
+                                               "drop --goal-nodes continue"));
+  p.successors.goal_nodes_continue = goal_nodes == "continue";
   SetThreads(args.threads);
   // The memory estimate comes before any per-node work, such as the check that a file
   // model's expressions are finite at every node (named if not).
@@ -401,6 +409,9 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
     }
     if (model_file && model_file->inflates_by_cell())
       p.model = model_file->MakeOnGrid(params, p.grid);
+    // Written only when "continue" (older runs have terminal goal nodes).
+    if (r.contains("successors") && r.at("successors").contains("goal_nodes"))
+      p.successors.goal_nodes_continue = r.at("successors").at("goal_nodes").string() == "continue";
   }
   p.grid_source = grid.at("source").string();
   if (r.contains("solver")) {

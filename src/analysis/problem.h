@@ -66,6 +66,7 @@ struct ProblemArgs {
   std::optional<int> threads;                // OpenMP threads (>= 1); else all cores
   std::optional<bool> between_samples;       // else config's, else the model file's default
   std::optional<int> between_substeps;       // else config's, else the file's, else 8
+  std::optional<std::string> goal_nodes;     // "terminal" or "continue"; else config's [solver]
   bool quiet = false;
   /// False: ResolveProblem does not refuse a grid whose whole solve would not fit here (the
   /// distributed solve checks each rank's slab instead).

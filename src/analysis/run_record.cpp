@@ -110,6 +110,7 @@ nlohmann::json DescribeRun(const Problem& p, const TableSummary& t) {
                      {"to_violation", t.stats.pairs_to_violation},
                      {"stencil_size", t.stencil_size},
                      {"seconds", t.stats.seconds}};
+  if (p.successors.goal_nodes_continue) j["successors"]["goal_nodes"] = "continue";
   j["out_of_box"] = {{"total", t.stats.out_of_box},
                      {"faces", faces},
                      {"note",

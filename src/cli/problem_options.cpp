@@ -60,6 +60,13 @@ void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* a) {
                   "auto (translation-invariant where the model's drift-free axes allow it), "
                   "explicit, invariant" +
                       dflt(ToString(SuccessorOptions{}.storage)));
+  cmd->add_option("--goal-nodes", a->goal_nodes,
+                  "terminal (F = 1 at nodes in the goal) or continue (continuous models: such "
+                  "nodes hold the value of continuing, gamma max_a E[F(x')]; arrival is decided "
+                  "at the exact successors either way, and a goal smaller than a cell is not "
+                  "widened by interpolation); default terminal, or the config's [solver] "
+                  "goal_nodes")
+      ->check(CLI::IsMember({"terminal", "continue"}));
   cmd->add_option("--interpolation", a->interpolation,
                   "off-node values: multilinear (2^n corners) or simplex (Kuhn, n+1 corners); "
                   "default: the grid's (a grid file's `interpolation`, else multilinear)");

@@ -71,8 +71,9 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
       std::array<double, kMaxDim> x;
       grid.Point(layout.GridNode(i), x.data());
       t.kind_[i] = model.Violates(x.data(), ws.get()) ? NodeKind::kViolation
-                   : model.InGoal(x.data(), ws.get()) ? NodeKind::kGoal
-                                                      : NodeKind::kFree;
+                   : !options.goal_nodes_continue && model.InGoal(x.data(), ws.get())
+                       ? NodeKind::kGoal
+                       : NodeKind::kFree;
     }
   }
   t.ListFreeNodes();

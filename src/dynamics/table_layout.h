@@ -67,6 +67,13 @@ struct SuccessorOptions {
   // the constraints proves safe (dynamics/shifted_paths.h; the same table). False checks
   // every shift, for comparison.
   bool prune_shifts = true;
+  // Continuous models: nodes in the goal (and safe) are free nodes holding the value of
+  // continuing, γ max_a E[F(x')], instead of the terminal +1. Arrival is still decided at each
+  // exact successor (one in the goal goes to the +1 sink); a node's value is read only by
+  // interpolation at points outside the goal, whose F is that of continuing, so a goal smaller
+  // than a cell is not widened to the cells around its nodes. F at such a node then holds the
+  // continuation value, not 1. False: SPEC §2's terminal goal nodes.
+  bool goal_nodes_continue = false;
 };
 
 struct TableLayout {
