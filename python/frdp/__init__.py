@@ -216,14 +216,16 @@ def _call(fn, progress, *args):
 
 def solve(model, grid=None, out=None, progress=True, method=None, semantics=None, tol=None,
           max_sweeps=None, kernel=None, rtol=None, atol=None, max_memory=None, table=None,
-          interpolation=None, threads=None, precision=None, layout=None, **params):
+          interpolation=None, threads=None, precision=None, layout=None, goal_nodes=None,
+          **params):
     """F* by risky-Bellman iteration (eq. 9), as ``frdp solve``; returns a Run.
 
     model: a name ("acc"), a model or config .toml path, or a Model / TabularModel.
     grid: a grid name or grid .toml (default: the model's). Model parameters by keyword
     (gamma=0.99, ...). out: also write the run directory there (as the CLI does).
     layout: a Safety-Gymnasium layout .toml setting the hazard and goal parameters, as
-    ``--layout`` (keyword parameters win over it).
+    ``--layout`` (keyword parameters win over it). goal_nodes: "terminal" (default) or
+    "continue", as ``--goal-nodes``.
     """
     if isinstance(model, Model):
         if params:
@@ -239,7 +241,7 @@ def solve(model, grid=None, out=None, progress=True, method=None, semantics=None
                    semantics=semantics, tol=tol, max_sweeps=max_sweeps, kernel=kernel,
                    rtol=rtol, atol=atol, max_memory=max_memory, table=table,
                    interpolation=interpolation, threads=threads, precision=precision,
-                   layout=None if layout is None else os.fspath(layout))
+                   layout=None if layout is None else os.fspath(layout), goal_nodes=goal_nodes)
     run = Run(_call(_core._solve, progress, core_model, options))
     if out is not None:
         run.save(out)

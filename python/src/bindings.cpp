@@ -83,7 +83,7 @@ analysis::ProblemArgs Args(const py::dict& o) {
   str("grid", a.grid), str("method", a.method), str("semantics", a.semantics);
   str("kernel", a.kernel), str("max_memory", a.max_memory), str("table", a.table);
   str("interpolation", a.interpolation), str("precision", a.precision);
-  str("layout", a.layout);
+  str("layout", a.layout), str("goal_nodes", a.goal_nodes);
   if (o.contains("tol") && !o["tol"].is_none()) a.tol = o["tol"].cast<double>();
   if (o.contains("max_sweeps") && !o["max_sweeps"].is_none())
     a.max_sweeps = o["max_sweeps"].cast<std::int64_t>();

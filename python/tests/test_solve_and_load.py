@@ -168,3 +168,14 @@ def test_an_installed_package_reads_its_own_data_not_the_source_tree(tmp_path):
     assert names == ["pkg-acc"]                      # only the package's grids
     assert F[1][1] == 1.0 and F[1][0] == -1.0       # the map's G and H: terminal values
     assert "cannot read map 'gym-4x4'" in tree and str(pkg / "data") in tree
+
+
+def test_goal_nodes_continue_equals_the_cli_bitwise(tmp_path):
+    out = tmp_path / "cli"
+    cli("solve", "acc", "--grid", "acc-coarse", "--goal-nodes", "continue", "-q",
+        "--no-figures", "-o", str(out))
+    run = frdp.solve("acc", grid="acc-coarse", goal_nodes="continue", progress=False)
+    assert run.F.tobytes() == np.load(out / "F.npy").tobytes()
+    assert load_result(out)["successors"]["goal_nodes"] == "continue"
+    with pytest.raises(Exception, match="terminal or continue"):
+        frdp.solve("acc", grid="acc-coarse", goal_nodes="sometimes", progress=False)
