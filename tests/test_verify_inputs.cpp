@@ -137,5 +137,17 @@ TEST(VerifyInputs, ARunWithContinuingGoalNodesIsVerifiedOnTheSameTable) {
   fs::remove_all(dir);
 }
 
+// verify checks its memory estimate (the rebuilt table and its own arrays) before the build:
+// a budget below it is refused with the estimate named, exit 2, and no verify.json.
+TEST(VerifyInputs, AMemoryBudgetBelowTheEstimateIsRefusedBeforeTheBuild) {
+  const std::string dir = SolvedAccCoarse("memory");
+  const auto r = Frdp("verify " + dir + " -q --max-memory 1k");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("needs an estimated"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/verify.json"));
+  EXPECT_EQ(Frdp("verify " + dir + " -q --no-simulate --max-memory 1G").code, 0);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace frdp

@@ -37,27 +37,6 @@ namespace {
 
 constexpr double kMaxMemoryBudget = 1125899906842624.0;  // 2^50 bytes
 
-// A --max-memory budget: whole bytes, optionally with a k/M/G (10^3, 10^6, 10^9) suffix.
-std::uint64_t ParseBytes(const std::string& s) {
-  FRDP_THROW_UNLESS(!s.empty(), "--max-memory is empty");
-  double mult = 1;
-  std::string num = s;
-  const char last = s.back();
-  if (last == 'k' || last == 'K') mult = 1e3;
-  if (last == 'M') mult = 1e6;
-  if (last == 'G') mult = 1e9;
-  if (mult != 1) num.pop_back();
-  char* end = nullptr;
-  const double v = std::strtod(num.c_str(), &end);
-  FRDP_THROW_UNLESS(end == num.c_str() + num.size() && !num.empty() && v > 0,
-                    Str("--max-memory expects bytes like 8G or 500M, got '", s, "'"));
-  const double bytes = v * mult;
-  FRDP_THROW_UNLESS(std::isfinite(bytes) && bytes <= kMaxMemoryBudget,
-                    Str("--max-memory must be at most 2^50 bytes (1.1e15), got '", s, "'"));
-  FRDP_THROW_UNLESS(bytes >= 1 && bytes == std::floor(bytes),
-                    Str("--max-memory must be a whole number of bytes >= 1, got '", s, "'"));
-  return static_cast<std::uint64_t>(bytes);
-}
 
 void CheckKeys(const toml::table& t, const std::string& where,
                const std::vector<std::string>& allowed) {
@@ -142,6 +121,28 @@ void ResolveBetweenSamples(const ProblemArgs& args, const toml::table& integ_t,
 }
 
 }  // namespace
+
+// A --max-memory budget: whole bytes, optionally with a k/M/G (10^3, 10^6, 10^9) suffix.
+std::uint64_t ParseBytes(const std::string& s) {
+  FRDP_THROW_UNLESS(!s.empty(), "--max-memory is empty");
+  double mult = 1;
+  std::string num = s;
+  const char last = s.back();
+  if (last == 'k' || last == 'K') mult = 1e3;
+  if (last == 'M') mult = 1e6;
+  if (last == 'G') mult = 1e9;
+  if (mult != 1) num.pop_back();
+  char* end = nullptr;
+  const double v = std::strtod(num.c_str(), &end);
+  FRDP_THROW_UNLESS(end == num.c_str() + num.size() && !num.empty() && v > 0,
+                    Str("--max-memory expects bytes like 8G or 500M, got '", s, "'"));
+  const double bytes = v * mult;
+  FRDP_THROW_UNLESS(std::isfinite(bytes) && bytes <= kMaxMemoryBudget,
+                    Str("--max-memory must be at most 2^50 bytes (1.1e15), got '", s, "'"));
+  FRDP_THROW_UNLESS(bytes >= 1 && bytes == std::floor(bytes),
+                    Str("--max-memory must be a whole number of bytes >= 1, got '", s, "'"));
+  return static_cast<std::uint64_t>(bytes);
+}
 
 namespace {
 

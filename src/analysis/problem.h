@@ -87,6 +87,10 @@ struct Problem {
   const TabularModel* tabular() const;
 };
 
+/// A --max-memory budget: whole bytes, or with a k/M/G (10^3, 10^6, 10^9) suffix, in
+/// [1, 2^50]; throws UserError naming the flag otherwise.
+std::uint64_t ParseBytes(const std::string& s);
+
 /// Resolves and validates everything; throws UserError on bad input. Nothing is written.
 Problem ResolveProblem(const ProblemArgs& args);
 

@@ -79,8 +79,14 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
 
   Progress own_progress(!o.quiet);
   Progress& progress = o.progress ? *o.progress : own_progress;
-  p.successors.rewards = false;                          // the checks need no rewards
-  const SuccessorTable table = BuildTable(p, progress);  // rebuilt from the model
+  p.successors.rewards = false;  // the checks need no rewards
+  if (o.max_memory) p.successors.memory_limit = ParseBytes(*o.max_memory);
+  // Beside the table (and, as in a solve, value arrays), the checks hold F, the policy and
+  // the labels (13 B per node) and at most four more value arrays at once (the contraction
+  // pairs; the bracket holds two, and two per free node): refused before the build if that
+  // does not fit (measured: 33-40 B per node above the solve's estimate, bench/README.md).
+  const double held = 45.0 * static_cast<double>(p.grid.size());
+  const SuccessorTable table = BuildTable(p, progress, held);  // rebuilt from the model
   in.table = &table;
   VerifyReport r;
   nlohmann::json summary;

@@ -17,6 +17,7 @@ struct VerifyRunOptions {
   std::optional<int> threads;    // OpenMP threads (>= 1); else all cores
   bool quiet = false;            // no progress on stderr
   std::optional<bool> between_samples;  // the simulation's check between samples; else the run's
+  std::optional<std::string> max_memory;  // as solve's --max-memory; else MemAvailable
   Progress* progress = nullptr;  // reports here instead of stderr when set (may cancel)
 };
 

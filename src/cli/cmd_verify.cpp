@@ -105,6 +105,10 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
                   "exact boundary")
       ->capture_default_str()
       ->check(AtLeast(0.0));
+  cmd->add_option("--max-memory", a->run.max_memory,
+                  "refuse to verify when the estimate (the rebuilt table and the checks' "
+                  "arrays) exceeds this: whole bytes, or with a k/M/G suffix; default: "
+                  "MemAvailable");
   cmd->add_option("--interval-sweeps", opt.intervals.max_sweeps,
                   "interval-iteration tightening sweeps at most")
       ->capture_default_str()
