@@ -28,13 +28,13 @@ nlohmann::json Check(const std::string& dir, const std::string& name) {
   return {};
 }
 
-// A fresh run of acc on acc-coarse in a scratch directory of this process.
-std::string SolvedAccCoarse(const std::string& tag) {
+// A fresh run of acc on acc-coarse (with `flags`) in a scratch directory of this process.
+std::string SolvedAccCoarse(const std::string& tag, const std::string& flags = "") {
   const std::string dir =
       (fs::temp_directory_path() / ("frdp-test-verify-" + tag + "-" + std::to_string(::getpid())))
           .string();
   fs::remove_all(dir);
-  const auto r = Frdp("solve acc --grid acc-coarse -q --no-figures -o " + dir);
+  const auto r = Frdp("solve acc --grid acc-coarse -q --no-figures " + flags + " -o " + dir);
   EXPECT_EQ(r.code, 0) << r.output;
   return dir;
 }
@@ -120,10 +120,7 @@ TEST(VerifyInputs, AnUndecidableNodeDoesNotKeepTheIntervalSweepsGoing) {
 // A run with --goal-nodes continue records it, and verify rebuilds its table the same way
 // (no goal nodes, the residual and bound hold); a tabular model refuses the option.
 TEST(VerifyInputs, ARunWithContinuingGoalNodesIsVerifiedOnTheSameTable) {
-  const std::string dir = SolvedAccCoarse("goal-nodes");
-  ASSERT_EQ(Frdp("solve acc --grid acc-coarse --goal-nodes continue -q --no-figures -o " + dir)
-                .code,
-            0);
+  const std::string dir = SolvedAccCoarse("goal-nodes", "--goal-nodes continue");
   std::ifstream in(dir + "/result.json");
   const nlohmann::json r = nlohmann::json::parse(in);
   EXPECT_EQ(r["successors"]["goal_nodes"], "continue");

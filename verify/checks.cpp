@@ -148,22 +148,18 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
       std::int64_t open = 0;  // free nodes whose sign is still undecided
 #pragma omp parallel for schedule(static) reduction(max : w) reduction(+ : open)
       for (std::int64_t word = 0; word < free.words(); ++word) {
-        std::int64_t k = free.before(word);
-        free.ForEachInWord(word, [&](std::int64_t i) {
+        free.ForEachInWordRanked(word, [&](std::int64_t k, std::int64_t i) {
           L2[k] = std::max(iv.L[i], Bellman(t, gamma, iv.L.data(), i, sem, policy) - eps);
           U2[k] = std::min(iv.U[i], Bellman(t, gamma, iv.U.data(), i, sem, policy) + eps);
           w = std::max(w, U2[k] - L2[k]);
           open += L2[k] <= 0 && U2[k] > 0;
-          ++k;
         });
       }
 #pragma omp parallel for schedule(static)
       for (std::int64_t word = 0; word < free.words(); ++word) {
-        std::int64_t k = free.before(word);
-        free.ForEachInWord(word, [&](std::int64_t i) {
+        free.ForEachInWordRanked(word, [&](std::int64_t k, std::int64_t i) {
           iv.L[i] = L2[k];
           iv.U[i] = U2[k];
-          ++k;
         });
       }
       ++iv.sweeps;

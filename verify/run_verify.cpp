@@ -98,6 +98,15 @@ void VerifyExpansion(const VerifyInputs& in, Report& rep) {
 
 }  // namespace
 
+std::vector<double> WithSinks(const std::vector<double>& f) {
+  std::vector<double> v;
+  v.reserve(f.size() + 2);
+  v.assign(f.begin(), f.end());
+  v.push_back(1.0);
+  v.push_back(-1.0);
+  return v;
+}
+
 Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* summary) {
   FRDP_ASSERT(in.model && in.grid && in.table);
   const SuccessorTable& t = *in.table;
@@ -112,19 +121,11 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
       Str("policy has ", in.policy.size(), " values, the grid ", t.num_nodes(), " nodes"));
   Report rep;
   json sum = json::object();
-  auto with_sinks = [&](const std::vector<double>& f) {
-    std::vector<double> v;
-    v.reserve(f.size() + 2);
-    v.assign(f.begin(), f.end());
-    v.push_back(1.0);
-    v.push_back(-1.0);
-    return v;
-  };
   const json& solver = in.result.at("solver");
   const Semantics sem = ParseEnum<Semantics>(solver.at("semantics").get<std::string>());
   // F with the sinks: the input itself if it has them, else a copy (one node array more).
   std::vector<double> own;
-  if (!sinks) own = with_sinks(in.F);
+  if (!sinks) own = WithSinks(in.F);
   const std::vector<double>& F = sinks ? in.F : own;
   std::vector<double> Fpi;  // kept for the exact rational check of tabular models only
   const bool tabular = in.model->kind() == Model::Kind::kTabular;
@@ -136,7 +137,7 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
     const Semantics other = sem == Semantics::kSure ? Semantics::kExpected : Semantics::kSure;
     const std::string key = "semantics_" + ToString(other);
     FRDP_THROW_UNLESS(in.result.contains(key), "result.json has no '" + key + "' section");
-    parts::VerifyArray(in, opt, ToString(other), other, with_sinks(in.F_secondary),
+    parts::VerifyArray(in, opt, ToString(other), other, WithSinks(in.F_secondary),
                        in.policy_secondary, in.result.at(key).at("solver"), nullptr, false, rep,
                        sum, nullptr);
   }

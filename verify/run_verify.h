@@ -117,6 +117,10 @@ struct VerifyInputs {
   std::vector<std::int32_t> inner, outer, inner_policy, inner_hold;
 };
 
+/// `f` (grid.size() node values) with the two sinks appended (+1, then -1), as the
+/// successor table indexes them.
+std::vector<double> WithSinks(const std::vector<double>& f);
+
 /// Runs every applicable check; `summary` receives extra measured numbers for the report.
 Report VerifySolution(const VerifyInputs& in, const VerifyOptions& options,
                       nlohmann::json* summary);

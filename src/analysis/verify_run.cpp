@@ -31,14 +31,8 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
   in.model = p.model.get();
   in.grid = &p.grid;
   in.result = result;
-  {
-    // With the sinks appended here, verify holds one copy of F, not two.
-    const std::vector<double> f = ReadNodeArray(dir, "F.npy", p.grid).data;
-    in.F.reserve(f.size() + 2);
-    in.F.assign(f.begin(), f.end());
-    in.F.push_back(1.0);
-    in.F.push_back(-1.0);
-  }
+  // With the sinks appended here, verify holds one copy of F, not two.
+  in.F = verify::WithSinks(ReadNodeArray(dir, "F.npy", p.grid).data);
   in.policy = ReadPolicyArray(dir, "policy.npy", p.grid);
   if (fs::is_regular_file(dir / "region.npy")) {
     const std::vector<double> r = ReadNodeArray(dir, "region.npy", p.grid).data;

@@ -59,12 +59,17 @@ class FreeNodes {
     return lo * 64 + __builtin_ctzll(b);
   }
 
-  /// The number of free nodes before word w (the rank of its first free node).
-  std::int64_t before(std::int64_t w) const { return before_[w]; }
   /// fn(i) for the free nodes of word w, ascending.
   template <typename Fn>
   void ForEachInWord(std::int64_t w, const Fn& fn) const {
     for (std::uint64_t b = bits_[w]; b; b &= b - 1) fn(w * 64 + __builtin_ctzll(b));
+  }
+  /// fn(k, i) for the free nodes i of word w, ascending, k the rank of i among all free
+  /// nodes (for arrays indexed by free node).
+  template <typename Fn>
+  void ForEachInWordRanked(std::int64_t w, const Fn& fn) const {
+    std::int64_t k = before_[w];
+    for (std::uint64_t b = bits_[w]; b; b &= b - 1) fn(k++, w * 64 + __builtin_ctzll(b));
   }
 
   class iterator {
