@@ -131,6 +131,16 @@ TEST(VerifyInputs, ARunWithContinuingGoalNodesIsVerifiedOnTheSameTable) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("drop --goal-nodes continue"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir + "-fl"));
+  // A config file's value is checked too, naming the file and its table.
+  const std::string config = dir + "-bad.toml";
+  std::ofstream(config) << "model = \"acc\"\ngrid = \"acc-coarse\"\n[solver]\ngoal_nodes = \"maybe\"\n";
+  const auto cfg = Frdp("solve " + config + " -q -o " + dir + "-cfg");
+  EXPECT_EQ(cfg.code, 2);
+  EXPECT_NE(cfg.output.find("[solver]: goal_nodes must be terminal or continue, got 'maybe'"),
+            std::string::npos)
+      << cfg.output;
+  EXPECT_FALSE(fs::exists(dir + "-cfg"));
+  fs::remove(config);
   fs::remove_all(dir);
 }
 

@@ -211,7 +211,7 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
   const std::string goal_nodes = Pick(args.goal_nodes, solver_t, "goal_nodes",
                                       std::string("terminal"), sw);
   FRDP_THROW_UNLESS(goal_nodes == "terminal" || goal_nodes == "continue",
-                    Str("goal nodes must be terminal or continue, got '", goal_nodes, "'"));
+                    Str(sw, ": goal_nodes must be terminal or continue, got '", goal_nodes, "'"));
   FRDP_THROW_UNLESS(goal_nodes == "terminal" || !p.tabular(),
                     Str("model '", model_name, "' is tabular: its goal states are absorbing; "
                                                "drop --goal-nodes continue"));
