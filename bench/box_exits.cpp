@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
     args.quiet = true;
     analysis::Problem p = analysis::ResolveProblem(args);
     p.notes = false;
+    p.successors.rewards = false;  // F* needs no rewards (8 B per pair otherwise)
     FRDP_THROW_UNLESS(p.continuous(), "frdp_box_exits: a tabular model has no box to leave");
     const Grid& g = p.grid;
     const Solved base = Solve(p);
