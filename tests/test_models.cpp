@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <random>
+#include <regex>
 
 #include "common/error.h"
 #include "dynamics/integrator.h"
+#include "model/data_dirs.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
 #include "models/file_model.h"
@@ -112,6 +114,44 @@ INSTANTIATE_TEST_SUITE_P(Models, ContinuousModelContract,
 INSTANTIATE_TEST_SUITE_P(ModelFiles, ContinuousModelContract,
                          ::testing::Values("models/examples/acc.toml",
                                            "models/examples/unicycle.toml"));
+
+// Every grid shipped in grids/ states its size in its description ("9 x 7 x 5 = 315 nodes",
+// "21^6 = 85,766,121 nodes", "201 x 101 nodes"), which `frdp grids` prints and the README
+// quotes: the factors and the total must be the grid's own, and a grid of a built-in model
+// must load for it.
+TEST(NamedGrids, EveryShippedGridsDescriptionStatesItsOwnNodeCountAndItLoads) {
+  const std::regex size(R"((\d+(?:\^\d+|(?: ?x ?\d+)+))(?: = ([\d,]+))? nodes)");
+  int checked = 0;
+  for (const GridSpecInfo& g : ListGridSpecs()) {
+    if (g.path.rfind(GridDataDir(), 0) != 0) continue;  // only the shipped ones
+    ++checked;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(g.description, m, size)) << g.name << ": " << g.description;
+    std::int64_t product = 1;
+    const std::string dims = m[1];
+    if (const auto caret = dims.find('^'); caret != std::string::npos) {
+      for (int k = std::stoi(dims.substr(caret + 1)); k > 0; --k)
+        product *= std::stoll(dims.substr(0, caret));
+    } else {
+      const std::regex factor(R"(\d+)");
+      for (auto it = std::sregex_iterator(dims.begin(), dims.end(), factor);
+           it != std::sregex_iterator(); ++it)
+        product *= std::stoll(it->str());
+    }
+    EXPECT_EQ(product, g.nodes) << g.name << ": " << g.description;
+    if (m[2].matched) {
+      std::string total = m[2];
+      std::erase(total, ',');
+      EXPECT_EQ(std::stoll(total), g.nodes) << g.name << ": " << g.description;
+    }
+    bool built_in = false;
+    for (const ModelEntry& e : Models()) built_in = built_in || e.name == g.model;
+    if (!built_in) continue;  // model files (point-goal, unicycle): their own suites load them
+    const auto model = MakeModel(g.model, FindModel(g.model).defaults());
+    EXPECT_EQ(LoadGrid(g.name, *model).size(), g.nodes) << g.name;
+  }
+  EXPECT_GE(checked, 20);
+}
 
 TEST(Params, UnknownParameterIsNamedWithTheKnownOnes) {
   ParamSet p = FindModel("acc").defaults();
