@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <iterator>
 #include <nlohmann/json.hpp>
 
@@ -334,6 +335,39 @@ TEST_F(Mpi, EveryRanksMemoryEstimateBoundsItsPeak) {
     const double used = peak[q] - before[q];
     EXPECT_LE(used, estimate[q]) << "rank " << q;
     EXPECT_GT(used, 0.5 * estimate[q]) << "rank " << q;
+  }
+}
+
+// On a box just containing the hover's safe set nearly every x line crosses the disc
+// ‖p‖ = 0.3, so the row runs exceed the estimate's budget (tests/test_memory.cpp's
+// TheRevisedEstimateBoundsThePeakWhereRowRunsExceedTheirBudget, on one process). With 23
+// ẋ nodes each rank's slab exceeds its own budget too (its halo columns, which hold no pair
+// runs, do not make up for it); each rank revises its estimate by that excess, which then
+// still bounds its peak.
+TEST_F(Mpi, EveryRanksEstimateIsRevisedByItsRowRunsBeyondTheBudget) {
+  const double hp = 0.6 / 9, ht = 0.4 / 5;  // x, z: ±(0.3 + h/2) on 11 nodes; θ on 7
+  std::ofstream(Out("safe.toml"))
+      << std::setprecision(17) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
+      << "[[axis]]\nname = \"x\"\nlo = " << -(0.3 + hp / 2) << "\nhi = " << 0.3 + hp / 2
+      << "\nn = 11\n[[axis]]\nname = \"z\"\nlo = " << -(0.3 + hp / 2) << "\nhi = " << 0.3 + hp / 2
+      << "\nn = 11\n[[axis]]\nname = \"xdot\"\nlo = -3\nhi = 3\nn = 23\n"
+      << "[[axis]]\nname = \"zdot\"\nlo = -2\nhi = 2\nn = 7\n"
+      << "[[axis]]\nname = \"theta\"\nlo = " << -(0.2 + ht / 2) << "\nhi = " << 0.2 + ht / 2
+      << "\nn = 7\n[[axis]]\nname = \"thetadot\"\nlo = -1.5\nhi = 1.5\nn = 7\n";
+  const CliResult r = Mpirun(2, "quad-hover --grid " + Out("safe.toml") + " --no-figures --out " +
+                                    Out("run"),
+                             "-x MALLOC_MMAP_THRESHOLD_=1048576");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json d = Json(Out("run/result.json"))["distributed"];
+  const auto estimate = d["memory_estimate_bytes_per_rank"].get<std::vector<double>>();
+  const auto beyond = d["memory_estimate_runs_beyond_budget_bytes_per_rank"].get<std::vector<double>>();
+  const auto before = d["rss_before_table_bytes_per_rank"].get<std::vector<double>>();
+  const auto peak = d["peak_rss_bytes_per_rank"].get<std::vector<double>>();
+  ASSERT_EQ(estimate.size(), 2u);
+  ASSERT_EQ(beyond.size(), 2u);
+  for (int q = 0; q < 2; ++q) {
+    EXPECT_GT(beyond[q], 0) << "rank " << q;
+    EXPECT_LE(peak[q] - before[q], estimate[q]) << "rank " << q;
   }
 }
 

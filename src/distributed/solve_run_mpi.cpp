@@ -162,8 +162,15 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
   SuccessorOptions so = p.successors;
   so.columns = plan.range;
   const TableLayout local = PlanTableLayout(model, p.grid, so);
-  // Rank 0 also holds the whole F, policy and region labels it writes.
-  const double estimate = EstimateSolveBytes(local) + (rank == 0 ? 13.0 * p.grid.size() : 0.0);
+  // Rank 0 also holds the whole F, policy and region labels it writes. MPI packs the halo's
+  // strided columns into buffers of its own: a receive of this slab's halo and sends of about
+  // the same size (measured: without them a slab of a 955 k-node safe-box hover peaked 0.8 MB
+  // above its estimate; tests/test_distributed.cpp).
+  const double halo_columns = double(plan.range.hi - plan.range.lo) -
+                              double(plan.range.own_hi - plan.range.own_lo);
+  const double halo_buffers = 2.0 * 8.0 * halo_columns * double(plan.rows);
+  const double estimate = EstimateSolveBytes(local) + halo_buffers +
+                          (rank == 0 ? 13.0 * p.grid.size() : 0.0);
   RequireRankMemory(p, local, estimate, comm);
 
   // What the rank holds before anything the estimate counts: code, libraries, MPI's
@@ -171,6 +178,9 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
   const double rss_before = ProcessStatusBytes("VmRSS");
   SuccessorTable table;
   Collectively(comm, [&] { table = BuildSuccessors(model, p.grid, so, progress); });
+  // The estimate revised, as on one process, by the row runs this slab holds beyond its budget.
+  const double beyond = table.stats().runs_beyond_budget_bytes;
+  const double revised = estimate + beyond;
   SlabSolution s = SolveSlab(table, plan, ranges, model.gamma(), p.solver, progress, comm);
   const analysis::TableSummary summary = SumOverRanks(table, p.grid.size(), comm);
   table = {};
@@ -194,7 +204,9 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
   const std::int64_t halo_bytes = s.halo_values * 8;
   MPI_Allreduce(&halo_bytes, &r.halo_bytes_per_exchange, 1, MPI_INT64_T, MPI_SUM, comm);
   r.estimate_bytes.resize(ranks);
-  MPI_Gather(&estimate, 1, MPI_DOUBLE, r.estimate_bytes.data(), 1, MPI_DOUBLE, 0, comm);
+  MPI_Gather(&revised, 1, MPI_DOUBLE, r.estimate_bytes.data(), 1, MPI_DOUBLE, 0, comm);
+  r.beyond_budget_bytes.resize(ranks);
+  MPI_Gather(&beyond, 1, MPI_DOUBLE, r.beyond_budget_bytes.data(), 1, MPI_DOUBLE, 0, comm);
   double wait_max = 0;
   MPI_Reduce(&s.halo_wait_seconds, &wait_max, 1, MPI_DOUBLE, MPI_MAX, 0, comm);
 
@@ -244,6 +256,7 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
           {"exchanges", r.exchanges},
           {"halo_wait_s_max", wait_max},
           {"memory_estimate_bytes_per_rank", r.estimate_bytes},
+          {"memory_estimate_runs_beyond_budget_bytes_per_rank", r.beyond_budget_bytes},
           {"rss_before_table_bytes_per_rank", r.rss_before_bytes},
           {"peak_rss_bytes_per_rank", r.peak_rss_bytes},
           {"note", "F bitwise equal to frdp solve --blocks <blocks> on one process"}}}};

@@ -34,10 +34,11 @@ struct DistributedSolveReport {
   std::int64_t least_halo_bytes = 0, slab_axis_halo_bytes = 0;
   std::int64_t halo_bytes_per_exchange = 0;  // all ranks' receives
   std::int64_t exchanges = 0;
-  // Per rank, on rank 0 only: the memory estimate, the resident size before the table
-  // build (the process's fixed size) and the peak resident size (VmHWM; rank 0's before
-  // the write). The estimate bounds peak - before.
-  std::vector<double> estimate_bytes, rss_before_bytes, peak_rss_bytes;
+  // Per rank, on rank 0 only: the memory estimate (revised, as on one process, by the row
+  // runs its slab holds beyond the estimate's budget, `beyond_budget_bytes`), the resident
+  // size before the table build (the process's fixed size) and the peak resident size
+  // (VmHWM; rank 0's before the write). The estimate bounds peak - before.
+  std::vector<double> estimate_bytes, beyond_budget_bytes, rss_before_bytes, peak_rss_bytes;
 };
 
 /// Collective over `comm`; throws UserError on every rank alike.
