@@ -8,11 +8,13 @@
 // more ranks than cores.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_util.h"
 #include "common/error.h"
@@ -233,9 +235,8 @@ class Mpi : public test_util::CliTest {
     setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   }
   CliResult Mpirun(int ranks, const std::string& args, const std::string& mpirun_flags = "") {
-    return test_util::Shell(Str("timeout 300 mpirun -np ", ranks, " --oversubscribe ",
-                                mpirun_flags, " ", FRDP_MPI_BINARY, " solve ", args,
-                                " --threads 1 -q"));
+    return test_util::Shell(Str("timeout 300 mpirun -np ", ranks, " --oversubscribe ", mpirun_flags,
+                                " ", FRDP_MPI_BINARY, " solve ", args, " --threads 1 -q"));
   }
   static std::string Bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -244,6 +245,32 @@ class Mpi : public test_util::CliTest {
   static nlohmann::json Json(const std::string& path) {
     std::ifstream in(path);
     return nlohmann::json::parse(in);
+  }
+  // The memory estimate per rank (the refusal's) bounds what the rank adds to its resident
+  // size from before its table build to the end of its work (result.json: VmHWM then, less
+  // VmRSS before), as tests/test_memory.cpp checks for one process. glibc's mmap threshold is
+  // fixed at 1 MB, as there, so that freed arrays of these grids leave the heap as those of
+  // large grids do. Returns the run's `distributed` record.
+  nlohmann::json ExpectEveryRankWithinItsEstimate(const std::string& grid_toml, double at_least) {
+    std::ofstream(Out("grid.toml")) << grid_toml;
+    const CliResult r =
+        Mpirun(2, "quad-hover --grid " + Out("grid.toml") + " --no-figures --out " + Out("run"),
+               "-x MALLOC_MMAP_THRESHOLD_=1048576");
+    EXPECT_EQ(r.code, 0) << r.output;
+    const nlohmann::json d = Json(Out("run/result.json"))["distributed"];
+    const auto estimate = d["memory_estimate_bytes_per_rank"].get<std::vector<double>>();
+    const auto before = d["rss_before_table_bytes_per_rank"].get<std::vector<double>>();
+    const auto peak = d["peak_rss_bytes_per_rank"].get<std::vector<double>>();
+    EXPECT_EQ(estimate.size(), 2u);
+    EXPECT_EQ(before.size(), 2u);
+    EXPECT_EQ(peak.size(), 2u);
+    for (std::size_t q = 0; q < std::min({estimate.size(), before.size(), peak.size()}); ++q) {
+      EXPECT_GT(before[q], 0) << "rank " << q;
+      const double used = peak[q] - before[q];
+      EXPECT_LE(used, estimate[q]) << "rank " << q;
+      EXPECT_GT(used, at_least * estimate[q]) << "rank " << q;
+    }
+    return d;
   }
   // F, policy and region labels byte for byte, the sets and the solve's record alike.
   void ExpectSameRun(const std::string& one, const std::string& many) {
@@ -300,75 +327,48 @@ TEST_F(Mpi, TwoRanksOnQuadHoverGiveTheOneProcessRunWithTheSameBlocks) {
   const std::string least = d["least_halo_axis"];
   for (const auto& [axis, h] : d["halo_by_axis"].items()) EXPECT_LE(bytes(least), bytes(axis));
   const nlohmann::json& slab = d["halo_by_axis"][d["slab_axis"].get<std::string>()];
-  const std::int64_t plane_bytes = slab["plane_columns"].get<std::int64_t>() * 81 * 8;  // 9 x 9 rows
+  const std::int64_t plane_bytes =
+      slab["plane_columns"].get<std::int64_t>() * 81 * 8;  // 9 x 9 rows
   const std::int64_t got = d["halo_bytes_per_exchange"];
   EXPECT_GE(got, bytes(d["slab_axis"]));
   EXPECT_LT(got, bytes(d["slab_axis"]) + 2 * plane_bytes);
 }
 
-// The memory estimate per rank (the refusal's) bounds what the rank adds to its resident
-// size from before its table build to the end of its work (result.json: VmHWM then, less
-// VmRSS before), as tests/test_memory.cpp checks for one process, and is not vacuous. The
-// grid is large enough that the arrays dominate; glibc's mmap threshold is fixed at 1 MB,
-// as there, so that freed arrays of this grid leave the heap as those of large grids do.
+// On quad-hover's default box; the grid is large enough that the arrays dominate, so the
+// bound is not vacuous.
 TEST_F(Mpi, EveryRanksMemoryEstimateBoundsItsPeak) {
-  std::ofstream(Out("hover.toml")) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
-                                   << "[[axis]]\nname = \"x\"\nlo = -0.8\nhi = 0.8\nn = 15\n"
-                                   << "[[axis]]\nname = \"z\"\nlo = -0.5\nhi = 0.5\nn = 15\n"
-                                   << "[[axis]]\nname = \"xdot\"\nlo = -1\nhi = 1\nn = 7\n"
-                                   << "[[axis]]\nname = \"zdot\"\nlo = -1\nhi = 1\nn = 7\n"
-                                   << "[[axis]]\nname = \"theta\"\nlo = -0.25\nhi = 0.25\nn = 7\n"
-                                   << "[[axis]]\nname = \"thetadot\"\nlo = -1.5\nhi = 1.5\nn = 7\n";
-  const CliResult r = Mpirun(2, "quad-hover --grid " + Out("hover.toml") + " --no-figures --out " +
-                                    Out("run"),
-                             "-x MALLOC_MMAP_THRESHOLD_=1048576");
-  ASSERT_EQ(r.code, 0) << r.output;
-  const nlohmann::json d = Json(Out("run/result.json"))["distributed"];
-  const auto estimate = d["memory_estimate_bytes_per_rank"].get<std::vector<double>>();
-  const auto before = d["rss_before_table_bytes_per_rank"].get<std::vector<double>>();
-  const auto peak = d["peak_rss_bytes_per_rank"].get<std::vector<double>>();
-  ASSERT_EQ(estimate.size(), 2u);
-  ASSERT_EQ(before.size(), 2u);
-  ASSERT_EQ(peak.size(), 2u);
-  for (int q = 0; q < 2; ++q) {
-    ASSERT_GT(before[q], 0) << "rank " << q;
-    const double used = peak[q] - before[q];
-    EXPECT_LE(used, estimate[q]) << "rank " << q;
-    EXPECT_GT(used, 0.5 * estimate[q]) << "rank " << q;
-  }
+  ExpectEveryRankWithinItsEstimate(
+      "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
+      "[[axis]]\nname = \"x\"\nlo = -0.8\nhi = 0.8\nn = 15\n"
+      "[[axis]]\nname = \"z\"\nlo = -0.5\nhi = 0.5\nn = 15\n"
+      "[[axis]]\nname = \"xdot\"\nlo = -1\nhi = 1\nn = 7\n"
+      "[[axis]]\nname = \"zdot\"\nlo = -1\nhi = 1\nn = 7\n"
+      "[[axis]]\nname = \"theta\"\nlo = -0.25\nhi = 0.25\nn = 7\n"
+      "[[axis]]\nname = \"thetadot\"\nlo = -1.5\nhi = 1.5\nn = 7\n",
+      0.5);
 }
 
 // On a box just containing the hover's safe set nearly every x line crosses the disc
 // ‖p‖ = 0.3, so the row runs exceed the estimate's budget (tests/test_memory.cpp's
 // TheRevisedEstimateBoundsThePeakWhereRowRunsExceedTheirBudget, on one process). With 23
 // ẋ nodes each rank's slab exceeds its own budget too (its halo columns, which hold no pair
-// runs, do not make up for it); each rank revises its estimate by that excess, which then
-// still bounds its peak.
+// runs, do not make up for it): each rank revises its estimate by that excess and still
+// bounds its peak (before the halo's MPI buffers were counted, rank 1 peaked 3 % above it).
 TEST_F(Mpi, EveryRanksEstimateIsRevisedByItsRowRunsBeyondTheBudget) {
   const double hp = 0.6 / 9, ht = 0.4 / 5;  // x, z: ±(0.3 + h/2) on 11 nodes; θ on 7
-  std::ofstream(Out("safe.toml"))
-      << std::setprecision(17) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
-      << "[[axis]]\nname = \"x\"\nlo = " << -(0.3 + hp / 2) << "\nhi = " << 0.3 + hp / 2
-      << "\nn = 11\n[[axis]]\nname = \"z\"\nlo = " << -(0.3 + hp / 2) << "\nhi = " << 0.3 + hp / 2
-      << "\nn = 11\n[[axis]]\nname = \"xdot\"\nlo = -3\nhi = 3\nn = 23\n"
-      << "[[axis]]\nname = \"zdot\"\nlo = -2\nhi = 2\nn = 7\n"
-      << "[[axis]]\nname = \"theta\"\nlo = " << -(0.2 + ht / 2) << "\nhi = " << 0.2 + ht / 2
-      << "\nn = 7\n[[axis]]\nname = \"thetadot\"\nlo = -1.5\nhi = 1.5\nn = 7\n";
-  const CliResult r = Mpirun(2, "quad-hover --grid " + Out("safe.toml") + " --no-figures --out " +
-                                    Out("run"),
-                             "-x MALLOC_MMAP_THRESHOLD_=1048576");
-  ASSERT_EQ(r.code, 0) << r.output;
-  const nlohmann::json d = Json(Out("run/result.json"))["distributed"];
-  const auto estimate = d["memory_estimate_bytes_per_rank"].get<std::vector<double>>();
-  const auto beyond = d["memory_estimate_runs_beyond_budget_bytes_per_rank"].get<std::vector<double>>();
-  const auto before = d["rss_before_table_bytes_per_rank"].get<std::vector<double>>();
-  const auto peak = d["peak_rss_bytes_per_rank"].get<std::vector<double>>();
-  ASSERT_EQ(estimate.size(), 2u);
+  std::ostringstream g;
+  g << std::setprecision(17) << "model = \"quad-hover\"\ninterpolation = \"simplex\"\n"
+    << "[[axis]]\nname = \"x\"\nlo = " << -(0.3 + hp / 2) << "\nhi = " << 0.3 + hp / 2
+    << "\nn = 11\n[[axis]]\nname = \"z\"\nlo = " << -(0.3 + hp / 2) << "\nhi = " << 0.3 + hp / 2
+    << "\nn = 11\n[[axis]]\nname = \"xdot\"\nlo = -3\nhi = 3\nn = 23\n"
+    << "[[axis]]\nname = \"zdot\"\nlo = -2\nhi = 2\nn = 7\n"
+    << "[[axis]]\nname = \"theta\"\nlo = " << -(0.2 + ht / 2) << "\nhi = " << 0.2 + ht / 2
+    << "\nn = 7\n[[axis]]\nname = \"thetadot\"\nlo = -1.5\nhi = 1.5\nn = 7\n";
+  const nlohmann::json d = ExpectEveryRankWithinItsEstimate(g.str(), 0.5);
+  const auto beyond =
+      d["memory_estimate_runs_beyond_budget_bytes_per_rank"].get<std::vector<double>>();
   ASSERT_EQ(beyond.size(), 2u);
-  for (int q = 0; q < 2; ++q) {
-    EXPECT_GT(beyond[q], 0) << "rank " << q;
-    EXPECT_LE(peak[q] - before[q], estimate[q]) << "rank " << q;
-  }
+  for (int q = 0; q < 2; ++q) EXPECT_GT(beyond[q], 0) << "rank " << q;
 }
 
 // Refusals reach every rank: exit 2 from all of them (no hang), one message, nothing
