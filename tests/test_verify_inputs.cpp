@@ -117,6 +117,29 @@ TEST(VerifyInputs, AnUndecidableNodeDoesNotKeepTheIntervalSweepsGoing) {
   fs::remove_all(dir);
 }
 
+// Beyond 20,000 free nodes self_consistency iterates D^π from F, and stops at a tenth of the
+// recomputed residual r instead of at 1e-13: r_π then widens its tolerance
+// (r + 3ε + r_π)/(1-γ) by at most a tenth over the a-posteriori bound (r + ε)/(1-γ).
+TEST(VerifyInputs, SelfConsistencyIteratesToATenthOfTheResidual) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("frdp-test-verify-fpi-" + std::to_string(::getpid()))).string();
+  fs::remove_all(dir);
+  ASSERT_EQ(Frdp("solve acc --grid acc-medium -q --no-figures -o " + dir).code, 0);
+  ASSERT_EQ(Frdp("verify " + dir + " -q --no-simulate").code, 0);
+  const nlohmann::json sc = Check(dir, "self_consistency"), res = Check(dir, "residual");
+  EXPECT_EQ(sc["status"], "pass");
+  EXPECT_NE(sc["message"].get<std::string>().find("FR-operator iteration"), std::string::npos)
+      << sc["message"];
+  const double r = res["details"]["recomputed"], r_pi = sc["details"]["fpi_residual"];
+  EXPECT_GT(r, 1e-12);
+  EXPECT_LE(r_pi, 0.1 * r);
+  EXPECT_GT(r_pi, 1e-3 * r);  // it stops there, not at the rounding floor (4x the sweeps)
+  EXPECT_LE(sc["details"]["tolerance"].get<double>(),
+            1.1 * res["details"]["a_posteriori_bound"].get<double>());
+  EXPECT_LE(sc["details"]["distance"].get<double>(), sc["details"]["tolerance"].get<double>());
+  fs::remove_all(dir);
+}
+
 // A run with --goal-nodes continue records it, and verify rebuilds its table the same way
 // (no goal nodes, the residual and bound hold); a tabular model refuses the option.
 TEST(VerifyInputs, ARunWithContinuingGoalNodesIsVerifiedOnTheSameTable) {

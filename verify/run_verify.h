@@ -15,7 +15,7 @@
 //                       (infeasible) is certainly not FR (certainly FR).
 //   greedy_policy       Q(x, π(x)) ≥ max_a Q(x, a) - 2ε on every free node.
 //   self_consistency    F^π of the stored policy (direct sparse LU up to 20,000 free nodes,
-//                       else D^π iterated from F to 1e-13): ‖D^π F^π - F^π‖ small
+//                       else D^π iterated from F to max(1e-13, r/10)): ‖D^π F^π - F^π‖ small
 //                       and ‖F^π - F‖ ≤ (r + 2ε + r_π)/(1-γ) (greedy π: D^π F = D*F).
 //   contraction         ‖D F1 - D F2‖ ≤ γ‖F1 - F2‖ + 2ε on seeded random pairs, D* and D^π.
 //   forward_invariance  Q(x, π(x)) > ε on every node of {F^π > b_s}.

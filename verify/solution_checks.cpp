@@ -153,7 +153,10 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   // expected-semantics runs: block Gauss–Seidel on D^π from F to 1e-13 (the LU's fill-in
   // on 3-D stencils made it 10x slower there than this, and beyond 200,000 free nodes on
   // 6-D ones it exhausts memory); the tolerance below uses the measured residual r_pi of
-  // the result either way, so the start changes the time, not what is certified.
+  // the result either way, so the start changes the time, not what is certified. The
+  // iteration stops at a tenth of the stored F's residual r (or 1e-13): r_pi then adds at
+  // most a tenth to the tolerance (r + 2eps + r_pi + eps)/(1 - gamma), where iterating on to
+  // 1e-13 from F's r ~ 1e-9 took 4x the sweeps (732 s of a 208 M-node verify's 1413 s).
   EvaluationOptions eo;
   eo.solver.semantics = sem;
   eo.solver.tol = sem == Semantics::kSure ? 1e-13 : 1e-10;
@@ -164,7 +167,7 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   if (sem == Semantics::kExpected &&
       static_cast<std::int64_t>(t.free_nodes().size()) > kSelfConsistencyDirectMaxFreeNodes) {
     eo.evaluation = Evaluation::kIterative;
-    eo.solver.tol = 1e-13;
+    eo.solver.tol = std::max(1e-13, 0.1 * rr.residual_upper);
     eo.solver.max_sweeps = 100000;
     Fpi = F;  // a warm start: the bound below holds from any start
   }
