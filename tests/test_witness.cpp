@@ -240,12 +240,14 @@ TEST(WitnessSearch, ConfirmsClaimedFrSamplesThePolicyFailsAndOnlyExactlyFeasible
   Report rep;
   nlohmann::json summary;
   parts::VerifySimulation(in, opt, in.F, f.solution.summary.bound, rep, summary);
-  const Check *sim = nullptr, *wit = nullptr;
+  const Check *sim = nullptr, *wit = nullptr, *by_level = nullptr;
   for (const Check& c : rep.checks) {
     if (c.name == "simulation_fr") sim = &c;
     if (c.name == "witness_fr") wit = &c;
+    if (c.name == "witness_fr_by_level") by_level = &c;
   }
-  ASSERT_TRUE(sim && wit);
+  ASSERT_TRUE(sim && wit && by_level);
+  EXPECT_EQ(by_level->status, "info");
   EXPECT_EQ(sim->status, "info");
   const nlohmann::json& d = wit->details;
   const std::int64_t n = d["samples"], by_sim = d["by_simulation"], by_search = d["by_search"];
@@ -266,6 +268,16 @@ TEST(WitnessSearch, ConfirmsClaimedFrSamplesThePolicyFailsAndOnlyExactlyFeasible
   // it is exactly FR, and the search finds those.
   EXPECT_GE(by_sim + by_search, n * 95 / 100) << d.dump();
   EXPECT_EQ(wit->status, (by_sim + by_search) >= 0.99 * n ? "pass" : "fail");
+  // By level: within the samples and the confirmations, fewer samples at higher levels.
+  std::int64_t previous = n;
+  for (const auto& l : by_level->details["levels"]) {
+    const std::int64_t at = l["samples"], ok = l["confirmed"], in_time = l["confirmed_within_steps"];
+    EXPECT_LE(at, previous);
+    EXPECT_LE(ok, at);
+    EXPECT_LE(in_time, ok);
+    EXPECT_GE(ok, at - (n - by_sim - by_search));  // the unconfirmed are the witness_fr's
+    previous = at;
+  }
 }
 
 // Where verify's counterexamples lie: 8 claimed-FR runs with x = 0..7 and F = 1 - x/10,
@@ -298,6 +310,51 @@ TEST(ClaimedFrCounterexamples, AreCountedPerQuartileOfEachAxisAndOfTheClaimedF) 
   std::int64_t on_y = 0;  // y is constant: the ties keep every sample in some bin
   for (const auto& b : j["counterexamples_by_quartile"]["y"]) on_y += b["counterexamples"].get<int>();
   EXPECT_EQ(on_y, 2);
+}
+
+// The FR claims by level, counted by hand: six claimed-FR runs (claimed F, outcome, steps),
+// the witness search's results for the two the policy failed, in their order, and ACC's
+// levels 0.1, 0.2, 0.3 (γ = 0.99) with 0.25, 0.5, 0.75.
+TEST(ClaimedFrByLevel, CountsTheConfirmedClaimsAndThoseWithinTheLevelsSteps) {
+  const AccCoarse& f = Fixture();
+  ClassResult c;
+  const struct {
+    double F;
+    Outcome outcome;
+    int steps;
+  } runs[] = {{0.9, Outcome::kGoal, 5},       {0.8, Outcome::kGoal, 40},
+              {0.6, Outcome::kViolation, 12}, {0.4, Outcome::kGoal, 50},
+              {0.15, Outcome::kViolation, 9}, {0.05, Outcome::kGoal, 300}};
+  for (const auto& r : runs) {
+    Trajectory t;
+    t.x0 = t.x_end = {0.0, 0.0};
+    t.claimed_F = r.F;
+    t.outcome = r.outcome;
+    t.steps = r.steps;
+    c.runs.push_back(t);
+  }
+  WitnessSearch ws;
+  ws.witnesses.resize(2);
+  ws.witnesses[0].found = true;  // from the F = 0.6 run: 30 steps to the goal
+  ws.witnesses[0].actions.assign(30, 0);
+  ws.witnesses[1].found = false;  // from the F = 0.15 run
+  const nlohmann::json levels = parts::FrClaimsByLevel(f.acc, c, ws);
+  const double level[] = {0.1, 0.2, 0.25, 0.3, 0.5, 0.75};
+  const int samples[] = {5, 4, 4, 4, 3, 2}, confirmed[] = {4, 4, 4, 4, 3, 2},
+            within[] = {4, 4, 4, 4, 3, 1};  // F >= 0.75: 28 steps, the 40-step run is not
+  ASSERT_EQ(levels.size(), 6u) << levels.dump();
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(levels[k]["level"].get<double>(), level[k]);
+    EXPECT_EQ(levels[k]["steps"].get<int>(),
+              static_cast<int>(std::floor(std::log(level[k]) / std::log(0.99))));
+    EXPECT_EQ(levels[k]["samples"], samples[k]) << k;
+    EXPECT_EQ(levels[k]["confirmed"], confirmed[k]) << k;
+    EXPECT_EQ(levels[k]["confirmed_within_steps"], within[k]) << k;
+  }
+  EXPECT_EQ(levels[5]["steps"], 28);
+  const Interval w = WilsonInterval(1, 2);
+  EXPECT_EQ(levels[5]["within_steps_wilson95"][0].get<double>(), w.lo);
+  EXPECT_EQ(levels[5]["within_steps_wilson95"][1].get<double>(), w.hi);
 }
 
 TEST(WitnessSearch, RefusesInvalidOptionsNamingThem) {

@@ -63,7 +63,16 @@ AccParams AccParamsOf(const ParamSet& params);
 void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vector<double>& F,
                double b_s, const SimulationResult* sim, Report& rep, json& summary);
 
-/// simulation_fr, simulation_infeasible, witness_infeasible, simulation_boundary.
+/// The claimed-FR samples by claimed level (witness_fr_by_level's details["levels"]): per
+/// level ℓ of the model's γ^N levels and 0.25, 0.5, 0.75, ascending, the samples with claimed
+/// F ≥ ℓ, those confirmed (the policy's trajectory reached the goal, or the witness the search
+/// made from it, `ws` holding one per sample the policy did not take there, in order), and
+/// those confirmed within N = floor(ln ℓ / ln γ) steps (a claim F ≥ γ^N is one of reaching
+/// the goal within N steps), with Wilson 95 % intervals.
+json FrClaimsByLevel(const ContinuousModel& model, const ClassResult& fr, const WitnessSearch& ws);
+
+/// simulation_fr, simulation_infeasible, witness_infeasible, witness_fr,
+/// witness_fr_by_level, simulation_boundary.
 SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
                                   const std::vector<double>& F, double b_s, Report& rep,
                                   json& summary);

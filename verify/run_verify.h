@@ -29,6 +29,8 @@
 //                       witness search finds from those the policy did not take to the
 //                       goal) ≥ min_success. The FR claim is existential: any replayed
 //                       trajectory proves it at that state.
+//   witness_fr_by_level info: the same per level ℓ = γ^N (the model's, 0.25, 0.5, 0.75):
+//                       samples claimed at F ≥ ℓ, confirmed, and confirmed within N steps.
 //   witness_infeasible  continuous models: claimed-infeasible samples with a witness (a
 //                       safe goal-reaching trajectory of the sampled-time system: the
 //                       simulation's own, or one found by the witness search, witness.h)

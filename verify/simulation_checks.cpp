@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "common/error.h"
 #include "verify/check_parts.h"
@@ -65,10 +66,28 @@ void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::
   summary["witness"]["seconds"] = w.ws.seconds;
 }
 
+
 void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
                        const ClassResult& fr, const VerifyOptions& opt,
                        const std::vector<std::string>& names, Report& rep, json& summary) {
   const WithWitness w = SearchFromFailures(model, grid, F, fr, opt, names, opt.min_success);
+  const json levels = FrClaimsByLevel(model, fr, w.ws);
+  std::string by;
+  for (const json& l : levels) {
+    if (l["samples"].get<std::int64_t>() == 0) continue;
+    const double n = l["samples"].get<double>();
+    char line[160];
+    std::snprintf(line, sizeof line, "F >= %g (%lld samples): %.1f %% confirmed, %.1f %% within %d steps",
+                  l["level"].get<double>(), static_cast<long long>(n),
+                  100 * l["confirmed"].get<double>() / n,
+                  100 * l["confirmed_within_steps"].get<double>() / n, l["steps"].get<int>());
+    by += Str(by.empty() ? "" : "; ", line);
+  }
+  Check by_level{"witness_fr_by_level", "info",
+           Str("claimed-FR samples by claimed level (a claim F >= gamma^N is one of reaching the "
+               "goal within N steps): ",
+               by.empty() ? std::string("none") : by),
+           {{"levels", levels}}};
   rep.Add(Make("witness_fr", w.samples > 0 && w.fraction >= opt.min_success,
                Str(w.with, " of ", w.samples, " claimed-FR samples (", 100 * w.fraction,
                    " %, Wilson 95 % [", 100 * w.ci.lo, ", ", 100 * w.ci.hi,
@@ -77,12 +96,59 @@ void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std
                    " more found by the witness search from the ", w.ws.witnesses.size(),
                    " it did not take there); need >= ", 100 * opt.min_success, " %"),
                w.details));
+  rep.Add(std::move(by_level));
   summary["witness"]["fr_fraction"] = w.fraction;
   summary["witness"]["fr_wilson95"] = {w.ci.lo, w.ci.hi};
   summary["witness"]["fr_seconds"] = w.ws.seconds;
 }
 
 }  // namespace
+
+// A claim F(x) ≥ γ^N says that some policy reaches the goal safely within N steps (the true
+// F of a deterministic system is γ^{N*}): the N-step FR region of SPEC §1. The steps
+// counted are the policy's or the witness's, so "within N" is a lower bound of the claim's
+// truth where neither is the fastest.
+json FrClaimsByLevel(const ContinuousModel& model, const ClassResult& fr, const WitnessSearch& ws) {
+  std::vector<double> levels = model.default_levels();
+  for (double l : {0.25, 0.5, 0.75}) levels.push_back(l);
+  std::sort(levels.begin(), levels.end());
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  // Steps to the goal per sample, -1 where neither the policy nor the search got there. The
+  // search ran from the samples the policy did not take to the goal, in their order.
+  std::vector<int> steps(fr.runs.size(), -1);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < fr.runs.size(); ++i) {
+    const Trajectory& t = fr.runs[i];
+    if (t.outcome == Outcome::kGoal) {
+      steps[i] = t.steps;
+    } else if (k < ws.witnesses.size()) {
+      const Witness& w = ws.witnesses[k++];
+      if (w.found) steps[i] = static_cast<int>(w.actions.size());
+    }
+  }
+  json out = json::array();
+  const double gamma = model.gamma();
+  for (double l : levels) {
+    if (!(l > 0 && l < 1)) continue;
+    const int N = static_cast<int>(std::floor(std::log(l) / std::log(gamma)));
+    std::int64_t n = 0, confirmed = 0, within = 0;
+    for (std::size_t i = 0; i < fr.runs.size(); ++i) {
+      if (fr.runs[i].claimed_F < l) continue;
+      ++n;
+      confirmed += steps[i] >= 0;
+      within += steps[i] >= 0 && steps[i] <= N;
+    }
+    const Interval c = WilsonInterval(confirmed, n), cw = WilsonInterval(within, n);
+    out.push_back({{"level", l},
+                   {"steps", N},
+                   {"samples", n},
+                   {"confirmed", confirmed},
+                   {"confirmed_wilson95", {c.lo, c.hi}},
+                   {"confirmed_within_steps", within},
+                   {"within_steps_wilson95", {cw.lo, cw.hi}}});
+  }
+  return out;
+}
 
 SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
                                   const std::vector<double>& F, double b_s, Report& rep,
