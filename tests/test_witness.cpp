@@ -271,7 +271,8 @@ TEST(WitnessSearch, ConfirmsClaimedFrSamplesThePolicyFailsAndOnlyExactlyFeasible
   // By level: within the samples and the confirmations, fewer samples at higher levels.
   std::int64_t previous = n;
   for (const auto& l : by_level->details["levels"]) {
-    const std::int64_t at = l["samples"], ok = l["confirmed"], in_time = l["confirmed_within_steps"];
+    const std::int64_t at = l["samples"], ok = l["confirmed"],
+                       in_time = l["confirmed_within_steps"];
     EXPECT_LE(at, previous);
     EXPECT_LE(ok, at);
     EXPECT_LE(in_time, ok);

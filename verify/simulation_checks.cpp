@@ -66,7 +66,6 @@ void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::
   summary["witness"]["seconds"] = w.ws.seconds;
 }
 
-
 void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
                        const ClassResult& fr, const VerifyOptions& opt,
                        const std::vector<std::string>& names, Report& rep, json& summary) {
@@ -77,17 +76,19 @@ void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std
     if (l["samples"].get<std::int64_t>() == 0) continue;
     const double n = l["samples"].get<double>();
     char line[160];
-    std::snprintf(line, sizeof line, "F >= %g (%lld samples): %.1f %% confirmed, %.1f %% within %d steps",
-                  l["level"].get<double>(), static_cast<long long>(n),
-                  100 * l["confirmed"].get<double>() / n,
-                  100 * l["confirmed_within_steps"].get<double>() / n, l["steps"].get<int>());
+    std::snprintf(
+        line, sizeof line, "F >= %g (%lld samples): %.1f %% confirmed, %.1f %% within %d steps",
+        l["level"].get<double>(), static_cast<long long>(n), 100 * l["confirmed"].get<double>() / n,
+        100 * l["confirmed_within_steps"].get<double>() / n, l["steps"].get<int>());
     by += Str(by.empty() ? "" : "; ", line);
   }
-  Check by_level{"witness_fr_by_level", "info",
-           Str("claimed-FR samples by claimed level (a claim F >= gamma^N is one of reaching the "
-               "goal within N steps): ",
-               by.empty() ? std::string("none") : by),
-           {{"levels", levels}}};
+  Check by_level{
+      "witness_fr_by_level",
+      "info",
+      Str("claimed-FR samples by claimed level (a claim F >= gamma^N is one of reaching the "
+          "goal within N steps): ",
+          by.empty() ? std::string("none") : by),
+      {{"levels", levels}}};
   rep.Add(Make("witness_fr", w.samples > 0 && w.fraction >= opt.min_success,
                Str(w.with, " of ", w.samples, " claimed-FR samples (", 100 * w.fraction,
                    " %, Wilson 95 % [", 100 * w.ci.lo, ", ", 100 * w.ci.hi,
@@ -130,7 +131,8 @@ json FrClaimsByLevel(const ContinuousModel& model, const ClassResult& fr, const 
   const double gamma = model.gamma();
   for (double l : levels) {
     if (!(l > 0 && l < 1)) continue;
-    const int N = static_cast<int>(std::floor(std::log(l) / std::log(gamma)));
+    const double steps_at = std::log(l) / std::log(gamma);  // γ < 1 (the operators contract)
+    const int N = steps_at < 1e9 ? static_cast<int>(std::floor(steps_at)) : 1000000000;
     std::int64_t n = 0, confirmed = 0, within = 0;
     for (std::size_t i = 0; i < fr.runs.size(); ++i) {
       if (fr.runs[i].claimed_F < l) continue;

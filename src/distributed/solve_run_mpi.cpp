@@ -166,11 +166,11 @@ DistributedSolveReport RunSolveDistributed(const analysis::ProblemArgs& args,
   // strided columns into buffers of its own: a receive of this slab's halo and sends of about
   // the same size (measured: without them a slab of a 955 k-node safe-box hover peaked 0.8 MB
   // above its estimate; tests/test_distributed.cpp).
-  const double halo_columns = double(plan.range.hi - plan.range.lo) -
-                              double(plan.range.own_hi - plan.range.own_lo);
+  const double halo_columns =
+      double(plan.range.hi - plan.range.lo) - double(plan.range.own_hi - plan.range.own_lo);
   const double halo_buffers = 2.0 * 8.0 * halo_columns * double(plan.rows);
-  const double estimate = EstimateSolveBytes(local) + halo_buffers +
-                          (rank == 0 ? 13.0 * p.grid.size() : 0.0);
+  const double estimate =
+      EstimateSolveBytes(local) + halo_buffers + (rank == 0 ? 13.0 * p.grid.size() : 0.0);
   RequireRankMemory(p, local, estimate, comm);
 
   // What the rank holds before anything the estimate counts: code, libraries, MPI's
