@@ -140,6 +140,29 @@ TEST(VerifyInputs, SelfConsistencyIteratesToATenthOfTheResidual) {
   fs::remove_all(dir);
 }
 
+// The contraction pairs apply D* by the column sweep where the solve's default kernel is it
+// (ACC's invariant table), the scalar operator elsewhere (a tabular model): the same ratios
+// up to rounding, each at most γ.
+TEST(VerifyInputs, TheContractionPairsUseTheSolvesKernelForDStar) {
+  const std::string dir = SolvedAccCoarse("contraction");
+  ASSERT_EQ(Frdp("verify " + dir + " -q --no-simulate").code, 0);
+  const nlohmann::json c = Check(dir, "contraction");
+  EXPECT_EQ(c["status"], "pass");
+  EXPECT_EQ(c["details"]["bellman_kernel"], "columns");
+  EXPECT_EQ(c["details"]["pairs"], 8);
+  EXPECT_GT(c["details"]["max_ratio_bellman"].get<double>(), 0.5);
+  EXPECT_LE(c["details"]["max_ratio_bellman"].get<double>(), 0.99 + 1e-12);
+  fs::remove_all(dir);
+  const std::string lake =
+      (fs::temp_directory_path() / ("frdp-test-verify-lake-" + std::to_string(::getpid())))
+          .string();
+  fs::remove_all(lake);
+  ASSERT_EQ(Frdp("solve frozen-lake -q --no-figures -o " + lake).code, 0);
+  Frdp("verify " + lake + " -q");
+  EXPECT_EQ(Check(lake, "contraction")["details"]["bellman_kernel"], "scalar");
+  fs::remove_all(lake);
+}
+
 // A run with --goal-nodes continue records it, and verify rebuilds its table the same way
 // (no goal nodes, the residual and bound hold); a tabular model refuses the option.
 TEST(VerifyInputs, ARunWithContinuingGoalNodesIsVerifiedOnTheSameTable) {

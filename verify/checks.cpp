@@ -1,9 +1,11 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "common/error.h"
+#include "solve/column_sweep.h"
 #include "solve/fr_operator.h"
 #include "solve/risky_bellman.h"
 #include "verify/verify.h"
@@ -201,6 +203,21 @@ ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double eps = RoundingEpsilon(t.stencil_size());
   std::vector<double> F1, F2, D1, D2;
+  // D* by the column sweep where the solve's default kernel is it (the operator that made F;
+  // on quad-hover-safe-21 the scalar D* took most of this check's 295 s), D^π by the scalar
+  // operator. Four node arrays either way: D^π first, then D* with D1, D2 holding the
+  // columns of F1 (then F2) and their image, which is written back into F1 (then F2).
+  std::optional<ColumnSweep> cs;
+  if (ColumnSweep::PreferredByDefault(t)) cs.emplace(t, sem);
+  c.kernel = cs ? "columns" : "scalar";
+  // ‖D1 - D2‖∞ over the nodes; ratio and excess of one operator.
+  auto record = [&](const std::vector<double>& a, const std::vector<double>& b, double dist,
+                    double* max_ratio) {
+    double dd = 0;
+    for (std::int64_t i = 0; i < t.num_nodes(); ++i) dd = std::max(dd, std::abs(a[i] - b[i]));
+    *max_ratio = std::max(*max_ratio, dd / dist);
+    c.max_excess = std::max(c.max_excess, dd - gamma * dist - 2 * eps);
+  };
   for (int p = 0; p < pairs; ++p) {
     F1 = t.InitialValues();
     F2 = F1;
@@ -218,20 +235,22 @@ ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
     double dist = 0;
     for (std::int64_t i : t.free_nodes()) dist = std::max(dist, std::abs(F1[i] - F2[i]));
     if (dist == 0) continue;
-    for (int op = 0; op < 2; ++op) {
-      if (op == 0) {
-        ApplyRiskyBellman(t, gamma, F1, D1, sem);
-        ApplyRiskyBellman(t, gamma, F2, D2, sem);
-      } else {
-        ApplyFrOperator(t, gamma, policy, F1, D1, sem);
-        ApplyFrOperator(t, gamma, policy, F2, D2, sem);
+    ApplyFrOperator(t, gamma, policy, F1, D1, sem);
+    ApplyFrOperator(t, gamma, policy, F2, D2, sem);
+    record(D1, D2, dist, &c.max_ratio_policy);
+    if (!cs) {
+      ApplyRiskyBellman(t, gamma, F1, D1, sem);
+      ApplyRiskyBellman(t, gamma, F2, D2, sem);
+      record(D1, D2, dist, &c.max_ratio_bellman);
+    } else {
+      D1.resize(std::max<std::size_t>(D1.size(), cs->column_values()));
+      D2.resize(std::max<std::size_t>(D2.size(), cs->column_values()));
+      for (std::vector<double>* Fk : {&F1, &F2}) {  // F1, then F2 replaced by its image
+        cs->ToColumns(Fk->data(), D1.data());
+        cs->Jacobi(gamma, D1.data(), D2.data());
+        cs->FromColumns(D2.data(), Fk->data());
       }
-      double dd = 0;
-      for (std::int64_t i = 0; i < t.num_nodes(); ++i) dd = std::max(dd, std::abs(D1[i] - D2[i]));
-      const double ratio = dd / dist;
-      (op == 0 ? c.max_ratio_bellman : c.max_ratio_policy) =
-          std::max(op == 0 ? c.max_ratio_bellman : c.max_ratio_policy, ratio);
-      c.max_excess = std::max(c.max_excess, dd - gamma * dist - 2 * eps);
+      record(F1, F2, dist, &c.max_ratio_bellman);
     }
     ++c.pairs;
   }

@@ -226,7 +226,8 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
            {{"pairs", cr.pairs},
             {"max_ratio_bellman", cr.max_ratio_bellman},
             {"max_ratio_policy", cr.max_ratio_policy},
-            {"max_excess", cr.max_excess}}));
+            {"max_excess", cr.max_excess},
+            {"bellman_kernel", cr.kernel}}));
   secs["contraction"] = timer.Lap("contraction");
 
   sum["semantics"] = ToString(sem);

@@ -106,6 +106,7 @@ struct ContractionResult {
   double max_ratio_bellman = 0, max_ratio_policy = 0;
   double max_excess = 0;  // max(‖DF1 - DF2‖ - γ‖F1 - F2‖) over all pairs and both operators
   int pairs = 0;
+  std::string kernel;  // D*'s: "columns" where the solve's default kernel is the column sweep
 };
 ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
                                    const std::vector<double>& F,
