@@ -193,6 +193,53 @@ IntervalResult CertifyIntervals(const SuccessorTable& t, double gamma, const std
   return iv;
 }
 
+StencilCheck CheckStencils(const SuccessorTable& t) {
+  const int K = t.stencil_size(), A = t.num_actions();
+  const std::int64_t values = t.num_nodes() + 2;
+  const double tol = 4.0 * K * DBL_EPSILON;
+  const FreeNodes& free = t.free_nodes();
+  StencilCheck c;
+  std::int64_t pairs = 0, bad_index = 0, bad_weight = 0, bad_sum = 0, worst = -1;
+  double max_err = 0;
+#pragma omp parallel reduction(+ : pairs, bad_index, bad_weight, bad_sum) reduction(max : max_err)
+  {
+    std::vector<std::int32_t> idx(K);
+    std::vector<double> w(K);
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t word = 0; word < free.words(); ++word)
+      free.ForEachInWord(word, [&](std::int64_t i) {
+        for (int a = 0; a < A; ++a) {
+          t.PairStencil(i, a, idx.data(), w.data());
+          ++pairs;
+          bool index_ok = true, weight_ok = true;
+          double sum = 0;
+          for (int k = 0; k < K; ++k) {
+            index_ok = index_ok && idx[k] >= 0 && idx[k] < values;
+            weight_ok = weight_ok && std::isfinite(w[k]) && w[k] >= 0;
+            sum += w[k];
+          }
+          const double err = std::abs(sum - 1);
+          max_err = std::max(max_err, std::isfinite(err) ? err : 1.0);
+          const bool sum_ok = err <= tol;
+          bad_index += !index_ok;
+          bad_weight += !weight_ok;
+          bad_sum += !sum_ok;
+          if (!(index_ok && weight_ok && sum_ok)) {
+#pragma omp critical(frdp_stencil_worst)
+            if (worst < 0 || i < worst) worst = i;
+          }
+        }
+      });
+  }
+  c.pairs = pairs;
+  c.bad_index = bad_index;
+  c.bad_weight = bad_weight;
+  c.bad_sum = bad_sum;
+  c.max_sum_error = max_err;
+  c.worst_node = worst;
+  return c;
+}
+
 ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
                                    const std::vector<double>& F,
                                    const std::vector<std::int32_t>& policy, Semantics sem,

@@ -17,6 +17,9 @@
 //   self_consistency    F^π of the stored policy (direct sparse LU up to 20,000 free nodes,
 //                       else D^π iterated from F to max(1e-13, r/10)): ‖D^π F^π - F^π‖ small
 //                       and ‖F^π - F‖ ≤ (r + 2ε + r_π)/(1-γ) (greedy π: D^π F = D*F).
+//   stencils            every stored successor of a free node is a distribution (indices
+//                       in the value array, weights finite and ≥ 0 summing to 1 within
+//                       4Kε): D* and D^π are then γ-contractions, for every pair at once.
 //   contraction         ‖D F1 - D F2‖ ≤ γ‖F1 - F2‖ + 2ε on seeded random pairs, D* and D^π
 //                       (D* by the column sweep where the solve's default kernel is it).
 //   forward_invariance  Q(x, π(x)) > ε on every node of {F^π > b_s}.

@@ -215,6 +215,24 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   // F^π is not read below unless the caller keeps it: free it for the contraction pairs.
   if (!Fpi_out) std::vector<double>().swap(Fpi);
 
+  // stencils: every successor a distribution, so that both operators contract
+  const StencilCheck sc = CheckStencils(t);
+  rep.Add(
+      Make(Tag("stencils", tag), sc.bad_index == 0 && sc.bad_weight == 0 && sc.bad_sum == 0,
+           Str(sc.pairs, " (free node, action) pairs: ", sc.bad_index,
+               " name an index outside the values, ", sc.bad_weight,
+               " have a negative or non-finite weight, ", sc.bad_sum,
+               " have weights not summing to 1 within 4K eps (max |sum - 1| = ", sc.max_sum_error,
+               "); need 0, 0, 0: a distribution per successor makes D* ",
+               "and D^pi gamma-contractions in the sup norm"),
+           {{"pairs", sc.pairs},
+            {"bad_index", sc.bad_index},
+            {"bad_weight", sc.bad_weight},
+            {"bad_sum", sc.bad_sum},
+            {"max_sum_error", sc.max_sum_error},
+            {"worst_node", sc.worst_node < 0 ? json(nullptr) : NodeJson(grid, sc.worst_node)}}));
+  secs["stencils"] = timer.Lap("stencils");
+
   // contraction
   const ContractionResult cr =
       CheckContraction(t, gamma, F, policy, sem, opt.contraction_pairs, opt.seed);

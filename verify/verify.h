@@ -113,6 +113,21 @@ ContractionResult CheckContraction(const SuccessorTable& t, double gamma,
                                    const std::vector<std::int32_t>& policy, Semantics sem,
                                    int pairs, std::uint64_t seed);
 
+/// Every stored successor of a free node is a probability distribution over nodes and sinks:
+/// its K indices in [0, num_nodes + 2), its weights finite and ≥ 0, summing to 1 within
+/// 4Kε. That makes D* and D^π γ-contractions in the sup norm (each is γ times an average
+/// plus a constant), the premise of the certified bound, for every pair at once; the
+/// contraction pairs test it only on samples.
+struct StencilCheck {
+  std::int64_t pairs = 0;        // (free node, action) pairs read
+  std::int64_t bad_index = 0;    // pairs naming an index outside the value array
+  std::int64_t bad_weight = 0;   // pairs with a weight < 0 or not finite
+  std::int64_t bad_sum = 0;      // pairs whose weights' sum is off 1 by more than 4Kε
+  double max_sum_error = 0;      // max |Σ w - 1| over the pairs
+  std::int64_t worst_node = -1;  // a node of the first bad pair found, else -1
+};
+StencilCheck CheckStencils(const SuccessorTable& t);
+
 /// Forward invariance of {F^π > 0}: for every node with F^π > 0, Q(x, π(x)) > 0 (the
 /// policy's successor expectation stays in the region), and how many also keep every
 /// stencil corner of positive weight inside the region or the goal (support invariance).
