@@ -48,6 +48,7 @@ add_dependencies(test_run_dir frdp)
 add_frdp_test(test_check SOURCES test_check.cpp LIBS frdp_check nlohmann_json::nlohmann_json)
 add_dependencies(test_check frdp)
 add_frdp_test(test_verify SOURCES test_verify.cpp LIBS frdp_verify frdp_core)
+add_frdp_test(test_verify_exact SOURCES test_verify_exact.cpp LIBS frdp_verify frdp_core)
 add_frdp_test(test_verify_inputs SOURCES test_verify_inputs.cpp LIBS frdp_core
               nlohmann_json::nlohmann_json)
 add_dependencies(test_verify_inputs frdp)
