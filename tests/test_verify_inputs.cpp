@@ -28,12 +28,18 @@ nlohmann::json Check(const std::string& dir, const std::string& name) {
   return {};
 }
 
-// A fresh run of acc on acc-coarse (with `flags`) in a scratch directory of this process.
-std::string SolvedAccCoarse(const std::string& tag, const std::string& flags = "") {
+// An empty scratch directory of this process, named by `tag`.
+std::string ScratchDir(const std::string& tag) {
   const std::string dir =
       (fs::temp_directory_path() / ("frdp-test-verify-" + tag + "-" + std::to_string(::getpid())))
           .string();
   fs::remove_all(dir);
+  return dir;
+}
+
+// A fresh run of acc on acc-coarse (with `flags`) in a scratch directory of this process.
+std::string SolvedAccCoarse(const std::string& tag, const std::string& flags = "") {
+  const std::string dir = ScratchDir(tag);
   const auto r = Frdp("solve acc --grid acc-coarse -q --no-figures " + flags + " -o " + dir);
   EXPECT_EQ(r.code, 0) << r.output;
   return dir;
@@ -96,10 +102,7 @@ TEST(VerifyInputs, TheIntervalSweepsStopOnceEverySignIsCertainUnlessAskedToTight
 // sweeps: the top-left cell below, walled in by two holes, on a non-slippery lake. The sweeps
 // stop once one of them decides nothing more, instead of running to the limit.
 TEST(VerifyInputs, AnUndecidableNodeDoesNotKeepTheIntervalSweepsGoing) {
-  const std::string dir =
-      (fs::temp_directory_path() / ("frdp-test-verify-zero-" + std::to_string(::getpid())))
-          .string();
-  fs::remove_all(dir);
+  const std::string dir = ScratchDir("zero");
   fs::create_directories(dir);
   std::ofstream(dir + "/map.txt") << "FHFG\nHFFF\nSFFF\n";
   ASSERT_EQ(Frdp("solve frozen-lake --set map=" + dir + "/map.txt --set slippery=false -q "
@@ -121,9 +124,7 @@ TEST(VerifyInputs, AnUndecidableNodeDoesNotKeepTheIntervalSweepsGoing) {
 // recomputed residual r instead of at 1e-13: r_π then widens its tolerance
 // (r + 3ε + r_π)/(1-γ) by at most a tenth over the a-posteriori bound (r + ε)/(1-γ).
 TEST(VerifyInputs, SelfConsistencyIteratesToATenthOfTheResidual) {
-  const std::string dir =
-      (fs::temp_directory_path() / ("frdp-test-verify-fpi-" + std::to_string(::getpid()))).string();
-  fs::remove_all(dir);
+  const std::string dir = ScratchDir("fpi");
   ASSERT_EQ(Frdp("solve acc --grid acc-medium -q --no-figures -o " + dir).code, 0);
   ASSERT_EQ(Frdp("verify " + dir + " -q --no-simulate").code, 0);
   const nlohmann::json sc = Check(dir, "self_consistency"), res = Check(dir, "residual");
@@ -153,10 +154,7 @@ TEST(VerifyInputs, TheContractionPairsUseTheSolvesKernelForDStar) {
   EXPECT_GT(c["details"]["max_ratio_bellman"].get<double>(), 0.5);
   EXPECT_LE(c["details"]["max_ratio_bellman"].get<double>(), 0.99 + 1e-12);
   fs::remove_all(dir);
-  const std::string lake =
-      (fs::temp_directory_path() / ("frdp-test-verify-lake-" + std::to_string(::getpid())))
-          .string();
-  fs::remove_all(lake);
+  const std::string lake = ScratchDir("lake");
   ASSERT_EQ(Frdp("solve frozen-lake -q --no-figures -o " + lake).code, 0);
   Frdp("verify " + lake + " -q");
   EXPECT_EQ(Check(lake, "contraction")["details"]["bellman_kernel"], "scalar");

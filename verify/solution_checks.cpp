@@ -150,11 +150,11 @@ void VerifyArray(const VerifyInputs& in, const VerifyOptions& opt, const std::st
   // the direct sparse LU for the expected semantics on up to
   // kSelfConsistencyDirectMaxFreeNodes free nodes; otherwise the FR operator D^π iterated
   // in parallel blocks). Sure semantics (small tabular models): Jacobi to 1e-13. Larger
-  // expected-semantics runs: block Gauss–Seidel on D^π from F to 1e-13 (the LU's fill-in
+  // expected-semantics runs: block Gauss–Seidel on D^π from F (the LU's fill-in
   // on 3-D stencils made it 10x slower there than this, and beyond 200,000 free nodes on
   // 6-D ones it exhausts memory); the tolerance below uses the measured residual r_pi of
   // the result either way, so the start changes the time, not what is certified. The
-  // iteration stops at a tenth of the stored F's residual r (or 1e-13): r_pi then adds at
+  // iteration stops at a tenth of F's recomputed residual r (or 1e-13): r_pi then adds at
   // most a tenth to the tolerance (r + 2eps + r_pi + eps)/(1 - gamma), where iterating on to
   // 1e-13 from F's r ~ 1e-9 took 4x the sweeps (732 s of a 208 M-node verify's 1413 s).
   EvaluationOptions eo;

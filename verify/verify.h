@@ -124,7 +124,7 @@ struct StencilCheck {
   std::int64_t bad_weight = 0;   // pairs with a weight < 0 or not finite
   std::int64_t bad_sum = 0;      // pairs whose weights' sum is off 1 by more than 4Kε
   double max_sum_error = 0;      // max |Σ w - 1| over the pairs
-  std::int64_t worst_node = -1;  // a node of the first bad pair found, else -1
+  std::int64_t worst_node = -1;  // the lowest node with a bad pair, else -1
 };
 StencilCheck CheckStencils(const SuccessorTable& t);
 
