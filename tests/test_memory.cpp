@@ -37,10 +37,12 @@ struct Measured {
 };
 
 Measured SolveAndMeasure(const Model& m, const Grid& g, SweepKernel kernel,
-                         Precision precision = Precision::kFloat64, double tol = 1e-9) {
+                         Precision precision = Precision::kFloat64, double tol = 1e-9,
+                         int samples = 1) {
   const auto& c = dynamic_cast<const ContinuousModel&>(m);
   SuccessorOptions so;
   so.rewards = false;  // as frdp solve builds it
+  so.integrator.samples = samples;  // held actions: the build keeps every sample's offsets
   const double estimate = EstimateSolveBytes(c, g, so, kernel, precision);
   mallopt(M_MMAP_THRESHOLD, 1 << 16);
   {
@@ -113,6 +115,17 @@ TEST(MemoryEstimate, BoundsThePeakOfAQuadHoverColumnSolve) {
   const Grid g = UniformGrid(*m, {15, 15, 7, 7, 7, 7}, Interpolation::kSimplex);  // 540 k nodes
   const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto);
   EXPECT_EQ(r.beyond, 0);  // the default box: its lines cross the sets within the budget
+  EXPECT_LE(r.used, r.estimate);
+  EXPECT_GT(r.used, 0.5 * r.estimate);
+}
+
+// Held actions (--hold 4): the build keeps the offsets of the three samples before each
+// step's end for every (sub-node, action), on a grid with many sub-nodes (14,641 × 15
+// flows: 32 MB of them).
+TEST(MemoryEstimate, BoundsThePeakOfAHeldQuadHoverBuildAndSolve) {
+  const auto m = Make("quad-hover");
+  const Grid g = UniformGrid(*m, {5, 5, 11, 11, 11, 11}, Interpolation::kSimplex);  // 366 k
+  const Measured r = SolveAndMeasure(*m, g, SweepKernel::kAuto, Precision::kFloat64, 1e-9, 4);
   EXPECT_LE(r.used, r.estimate);
   EXPECT_GT(r.used, 0.5 * r.estimate);
 }

@@ -156,8 +156,15 @@ Report VerifySolution(const VerifyInputs& in, const VerifyOptions& opt, json* su
   }
   // Closed-form checks belong to the model's type: a model file named "acc" declares none.
   const auto* cont = dynamic_cast<const ContinuousModel*>(in.model);
-  if (cont && cont->exact_reference() == ExactReference::kAccBraking)
-    parts::VerifyAcc(in, opt, F, b_s, sim.get(), rep, sum);
+  if (cont && cont->exact_reference() == ExactReference::kAccBraking) {
+    if (opt.simulation.integrator.samples == 1) {
+      parts::VerifyAcc(in, opt, F, b_s, sim.get(), rep, sum);
+    } else {  // the closed form is that of single steps
+      rep.Add({"acc_exact", "not_applicable",
+               "held actions (--hold): the braking closed form is that of single steps",
+               json::object()});
+    }
+  }
   if (!in.inner.empty()) parts::VerifySound(in, opt, rep, sum);
   if (in.model->kind() == Model::Kind::kTabular) {
     if (sem == Semantics::kExpected && !Fpi.empty()) {

@@ -58,6 +58,8 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
                       FlowIntegrator& flow, ModelWorkspace* ws) {
   const int n = grid.dim(), A = model.num_actions();
   const double dt = model.dt();
+  const int K = o.integrator.samples;  // held actions: samples per step
+  std::vector<double> held(K > 1 ? K * n : 0);
   Witness w;
   w.x0.assign(x0, x0 + n);
   std::mt19937_64 rng(seed);
@@ -95,13 +97,20 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
     for (std::size_t b = 0; b < beam_id.size(); ++b) {
       for (int a = 0; a < A; ++a) {
         if (w.integrations >= o.budget) break;
-        double t_hit = dt;  // with the between-sample check, a step meeting h > 0 is cut
-        const bool met =
-            flow.StepChecked(&beam[b * n], model.actions()[a].data(), dt, x1.data(), &t_hit);
+        control::Outcome fate = control::kNotTerminal;
+        if (K > 1) {  // held actions: a terminal sample before the end decides
+          fate = control::HeldSamples(model, ws, grid, flow, &beam[b * n],
+                                      model.actions()[a].data(), K, held.data(), x1.data());
+        } else {
+          double t_hit = dt;  // with the between-sample check, a step meeting h > 0 is cut
+          if (flow.StepChecked(&beam[b * n], model.actions()[a].data(), dt, x1.data(), &t_hit))
+            fate = control::Outcome::kViolationBetween;
+        }
         ++w.integrations;
-        if (met) continue;
-        control::Outcome fate;
-        const double score = control::SuccessorValue(model, ws, grid, F, x1.data(), &fate);
+        if (fate == control::Outcome::kViolationBetween) continue;
+        double score = fate == control::Outcome::kGoal ? 1.0 : -1.0;
+        if (fate == control::kNotTerminal)
+          score = control::SuccessorValue(model, ws, grid, F, x1.data(), &fate);
         if (fate == control::Outcome::kViolation || fate == control::Outcome::kLeftBox) continue;
         if (fate == control::Outcome::kGoal) {
           w.actions = {a};
@@ -166,14 +175,22 @@ bool ReplayWitness(const ContinuousModel& model, const Grid& grid, const double*
   FlowIntegrator flow(model, integrator);
   const std::unique_ptr<ModelWorkspace> ws = model.NewWorkspace();
   std::vector<double> x(x0, x0 + n), x1(n);
+  const int K = integrator.samples;  // held actions: samples per step
+  std::vector<double> held(K > 1 ? K * n : 0);
   if (grid.OutsideFace(x.data()) >= 0 || model.Violates(x.data(), ws.get())) return false;
   for (std::size_t k = 0; k < actions.size(); ++k) {
     if (actions[k] < 0 || actions[k] >= model.num_actions()) return false;
-    double t_hit = model.dt();
-    if (flow.StepChecked(x.data(), model.actions()[actions[k]].data(), model.dt(), x1.data(),
-                         &t_hit))
-      return false;
-    const control::Outcome fate = control::SuccessorOutcome(model, ws.get(), grid, x1.data());
+    const double* u = model.actions()[actions[k]].data();
+    control::Outcome fate = control::kNotTerminal;
+    if (K > 1) {
+      fate =
+          control::HeldSamples(model, ws.get(), grid, flow, x.data(), u, K, held.data(), x1.data());
+    } else {
+      double t_hit = model.dt();
+      if (flow.StepChecked(x.data(), u, model.dt(), x1.data(), &t_hit)) return false;
+    }
+    if (fate == control::kNotTerminal)
+      fate = control::SuccessorOutcome(model, ws.get(), grid, x1.data());
     x.swap(x1);
     if (fate == control::Outcome::kViolation || fate == control::Outcome::kLeftBox) return false;
     if (fate == control::Outcome::kGoal) {

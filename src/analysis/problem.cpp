@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 
 #include "analysis/run_json.h"
@@ -120,6 +121,27 @@ void ResolveBetweenSamples(const ProblemArgs& args, const toml::table& integ_t,
   if (p.tabular()) b.on = false;
 }
 
+// Held actions (ProblemArgs::hold): the flag, else the config's [integrator] hold, else 1.
+// A hold K > 1 makes the model's step K of its dt: dt := K·dt, gamma := gamma^K (so that F
+// keeps its meaning, γ^N for arrival N of the original steps, up to the rounding to whole
+// held steps); the K samples are checked by IntegratorOptions::samples.
+int ResolveHold(const ProblemArgs& args, const toml::table& config, const std::string& where,
+                const std::string& model_name, ParamSet* params) {
+  std::int64_t hold = 1;
+  if (const toml::table* it = config["integrator"].as_table())
+    hold = Get<std::int64_t>(*it, "hold", hold, where + " [integrator]");
+  if (args.hold) hold = *args.hold;
+  FRDP_THROW_UNLESS(hold >= 1 && hold <= 1000,
+                    Str("--hold must be a whole number of steps in [1, 1000], got ", hold));
+  if (hold == 1) return 1;
+  FRDP_THROW_UNLESS(params->Has("dt"), Str("model '", model_name,
+                                           "' has no time step (parameter dt); --hold needs "
+                                           "a continuous model"));
+  params->Set("dt", Str(std::setprecision(17), params->Double("dt") * double(hold)));
+  params->Set("gamma", Str(std::setprecision(17), std::pow(params->Double("gamma"), double(hold))));
+  return static_cast<int>(hold);
+}
+
 }  // namespace
 
 // A --max-memory budget: whole bytes, optionally with a k/M/G (10^3, 10^6, 10^9) suffix.
@@ -183,7 +205,7 @@ void ResolveOptions(const ProblemArgs& args, const toml::table& config,
   if (const toml::table* t = config["integrator"].as_table()) integ_t = *t;
   CheckKeys(solver_t, sw, {"method", "tol", "max_sweeps", "semantics", "kernel", "blocks",
                        "precision", "goal_nodes"});
-  CheckKeys(integ_t, iw, {"rtol", "atol", "between_samples", "between_substeps"});
+  CheckKeys(integ_t, iw, {"rtol", "atol", "between_samples", "between_substeps", "hold"});
   // Absent values keep the options structs' defaults.
   SolverOptions& so = p.solver;
   so.method = ParseEnum<Method>(Pick(args.method, solver_t, "method", ToString(so.method), sw));
@@ -261,6 +283,9 @@ Problem ProblemForModel(std::unique_ptr<Model> model, const ProblemArgs& args) {
   Problem p;
   p.model = std::move(model);
   FRDP_THROW_UNLESS(args.sets.empty(), "parameters of a model object are set when it is made");
+  FRDP_THROW_UNLESS(args.hold.value_or(1) == 1,
+                    "a model object's dt and gamma are set when it is made; hold is not "
+                    "available for it");
   if (const TabularModel* tab = p.tabular()) {
     FRDP_THROW_UNLESS(!args.grid, Str("model '", p.model->name(),
                                       "' is tabular and has its own grid; drop --grid"));
@@ -322,7 +347,9 @@ Problem ResolveProblem(const ProblemArgs& args) {
   }
   if (args.layout) ApplyLayout(*args.layout, entry.name, &params);
   for (const auto& s : args.sets) params.SetAssignment(s);
+  const int hold = ResolveHold(args, config, p.config_path, entry.name, &params);
   p.model = entry.make(params);
+  p.successors.integrator.samples = hold;
 
   // Grid.
   if (const TabularModel* tab = p.tabular()) {
@@ -408,6 +435,10 @@ Problem LoadRunProblem(const std::string& run_dir, nlohmann::json* result) {
       p.successors.integrator.between.substeps =
           static_cast<int>(b.at("substeps").integer(1, 1000000));
     }
+    // Written only for held actions (the recorded dt and gamma are the held step's already).
+    if (r.at("integrator").contains("hold"))
+      p.successors.integrator.samples =
+          static_cast<int>(r.at("integrator").at("hold").at("steps").integer(1, 1000));
     if (model_file && model_file->inflates_by_cell())
       p.model = model_file->MakeOnGrid(params, p.grid);
     // Written only when "continue" (older runs have terminal goal nodes).

@@ -20,6 +20,7 @@
 //   atol = 1e-12
 //   between_samples = true         # a step meeting a constraint in (0, dt] is a violation
 //   between_substeps = 8           # internal steps of at most dt / 8 while checking
+//   hold = 4                       # held actions: a step is 4 of the model's dt (--hold)
 //
 // Command-line values override the config's, which override the options structs' defaults;
 // solver and integrator values, whichever their source, are checked by SolverOptions::IsValid
@@ -67,6 +68,10 @@ struct ProblemArgs {
   std::optional<bool> between_samples;       // else config's, else the model file's default
   std::optional<int> between_substeps;       // else config's, else the file's, else 8
   std::optional<std::string> goal_nodes;     // "terminal" or "continue"; else config's [solver]
+  // Held actions: each step holds its action over `hold` steps of the model's dt (dt and
+  // gamma become hold·dt and gamma^hold; goal, constraints and box are checked at each of the
+  // hold samples: IntegratorOptions::samples). Else config's [integrator] hold, else 1.
+  std::optional<int> hold;
   bool quiet = false;
   /// False: ResolveProblem does not refuse a grid whose whole solve would not fit here (the
   /// distributed solve checks each rank's slab instead).

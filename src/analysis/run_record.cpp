@@ -89,6 +89,15 @@ nlohmann::json DescribeRun(const Problem& p, const TableSummary& t) {
            "on h with internal steps <= dt/substeps (h checked at every internal step end; "
            "paths of drift-free sub-nodes shifted to each node); a stay in {h_i > 0} longer "
            "than dt/substeps is always caught"}};
+    if (const int k = p.successors.integrator.samples; k > 1)
+      j["integrator"]["hold"] = {
+          {"steps", k},
+          {"sample_dt", c->dt() / k},
+          {"rule",
+           "each step holds its action over `steps` samples of sample_dt; dt and gamma above are "
+           "the held step's (--hold multiplied dt by steps and raised gamma to that power); the "
+           "box, the constraints and the goal are checked at every sample in order, the first "
+           "terminal one deciding"}};
     if (const std::string why = InvarianceNote(*c, p.grid); !why.empty())
       j["successors_note"] = why;
   } else {

@@ -90,6 +90,8 @@ SoundSolveReport RunSoundSolve(const ProblemArgs& args, const SolveRunOptions& o
   FRDP_THROW_UNLESS(model != nullptr,
                     Str("--semantics sound needs a continuous model; '", p.model->name(),
                         "' is tabular (use --semantics sure for its guaranteed region)"));
+  FRDP_THROW_UNLESS(p.successors.integrator.samples == 1,
+                    "--semantics sound holds actions itself (--sound-hold); drop --hold");
   FRDP_THROW_UNLESS(model->interval_bounds() != nullptr,
                     Str("--semantics sound: model '", model->name(),
                         "' gives no interval bounds of f, its Jacobian, h and g over a box "

@@ -80,6 +80,14 @@ void AddProblemOptions(CLI::App* cmd, analysis::ProblemArgs* a) {
                       "[1, 1000000]") +
                       dflt(integrator.between.substeps))
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--hold", a->hold,
+                  "held actions (continuous models): each step holds its action over K of the "
+                  "model's steps, so dt and gamma become K dt and gamma^K, and the goal, the "
+                  "constraints and the box are checked at each of the K samples (the first "
+                  "terminal one decides); a policy held over K steps is one of the model's, so "
+                  "its FR region is one of the model's with K times fewer interpolations per "
+                  "trajectory; default 1, or the config's [integrator] hold")
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
 }
 

@@ -29,6 +29,20 @@ double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Gr
   }
 }
 
+Outcome HeldSamples(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                    FlowIntegrator& flow, const double* x, const double* u, int samples,
+                    double* scratch, double* out) {
+  const int n = grid.dim();
+  flow.StepSampled(x, u, model.dt(), samples, scratch);
+  for (int j = 0; j < samples - 1; ++j) {
+    std::copy(scratch + j * n, scratch + (j + 1) * n, out);
+    const Outcome t = SuccessorOutcome(model, ws, grid, out);
+    if (t != kNotTerminal) return t;
+  }
+  std::copy(scratch + (samples - 1) * n, scratch + samples * n, out);
+  return kNotTerminal;
+}
+
 std::int64_t NearestNode(const Grid& grid, const double* x) {
   std::array<int, kMaxDim> m;
   for (int d = 0; d < grid.dim(); ++d) m[d] = grid.axis(d).Nearest(x[d]);
@@ -46,7 +60,9 @@ Controller::Controller(const ContinuousModel& model, const Grid& grid, const dou
       flow_(model, options),
       ws_(model.NewWorkspace()),
       trial_(grid.dim()),
-      between_(options.between.on && model.num_constraints() > 0) {
+      between_(options.between.on && model.num_constraints() > 0),
+      samples_(options.samples),
+      held_(options.samples > 1 ? options.samples * grid.dim() : 0) {
   FRDP_THROW_UNLESS(kind != ControllerKind::kTable || policy,
                     "the table controller needs the run's policy.npy");
 }
@@ -55,6 +71,11 @@ double Controller::StepValue(const double* x, int a, double* out, Outcome* termi
   const double dt = model_.dt();
   const double* u = model_.actions()[a].data();
   ++integrations_;
+  if (samples_ > 1) {  // held actions: the samples before the end decide first
+    *terminal = HeldSamples(model_, ws_.get(), grid_, flow_, x, u, samples_, held_.data(), out);
+    if (*terminal != kNotTerminal) return *terminal == Outcome::kGoal ? 1 : -1;
+    return SuccessorValue(model_, ws_.get(), grid_, F_, out, terminal);
+  }
   if (!between_) {
     flow_.Step(x, u, dt, out);
     return SuccessorValue(model_, ws_.get(), grid_, F_, out, terminal);

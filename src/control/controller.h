@@ -14,7 +14,9 @@
 //              integration per call). Terminal nodes carry -1 and play action 0.
 // With the integrator options' between-sample check on, a step that meets a constraint
 // before dt has V = -1 and ends there (Outcome::kViolationBetween, `next` the state where
-// it was found), for both kinds.
+// it was found), for both kinds. With held actions (IntegratorOptions::samples = K > 1) the
+// step's K samples are classified in order and the first terminal one ends it (`next` that
+// sample), as in the successor table.
 //
 // One Controller per thread: it owns its integrator and model workspace.
 #pragma once
@@ -70,6 +72,15 @@ Outcome SuccessorOutcome(const ContinuousModel& model, ModelWorkspace* ws, const
 double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
                       const double* F, double* x, Outcome* terminal);
 
+/// Held actions (IntegratorOptions::samples = K > 1): the step from x under u as its K
+/// samples (FlowIntegrator::StepSampled into `scratch`, K · state_dim() values), the ones
+/// before the end classified in order by SuccessorOutcome. Returns the first terminal one's
+/// outcome with `out` that sample (wrapped), else kNotTerminal with `out` the step's end,
+/// not yet classified.
+Outcome HeldSamples(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                    FlowIntegrator& flow, const double* x, const double* u, int samples,
+                    double* scratch, double* out);
+
 /// The node nearest x (clamped into the box; periodic axes wrap).
 std::int64_t NearestNode(const Grid& grid, const double* x);
 
@@ -106,6 +117,8 @@ class Controller {
   std::vector<double> trial_;
   std::int64_t integrations_ = 0;
   bool between_;
+  int samples_;               // held actions: samples checked per step (integrator.h)
+  std::vector<double> held_;  // their states
 
   // V(Φ(x, u_a)) into *terminal and `out`, with the between-sample check.
   double StepValue(const double* x, int a, double* out, Outcome* terminal);

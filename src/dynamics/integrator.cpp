@@ -24,6 +24,16 @@ bool IntegratorOptions::IsValid(std::string* why) const {
     *why = Str("between-sample substeps must be in [1, 1000000], got ", between.substeps);
     return false;
   }
+  if (samples < 1 || samples > 1000) {
+    *why = Str("samples per step (--hold) must be in [1, 1000], got ", samples);
+    return false;
+  }
+  if (samples > 1 && between.on) {
+    *why =
+        "held actions (--hold) do not yet combine with the check between samples; give "
+        "--between-samples false";
+    return false;
+  }
   if (max_steps < 1) {
     *why = Str("max_steps must be >= 1, got ", max_steps);
     return false;
@@ -123,6 +133,13 @@ void FlowIntegrator::Step(const double* x0, const double* u, double dt, double* 
   ERKStepGetNumSteps(s.mem, &nst);
   steps_ += nst;
   std::memcpy(x1, y, sizeof(double) * s.n);
+}
+
+void FlowIntegrator::StepSampled(const double* x0, const double* u, double dt, int samples,
+                                 double* xs) {
+  const int n = impl_->n;
+  const double h = dt / samples;
+  for (int j = 0; j < samples; ++j) Step(j == 0 ? x0 : xs + (j - 1) * n, u, h, xs + j * n);
 }
 
 bool FlowIntegrator::StepChecked(const double* x0, const double* u, double dt, double* x1,

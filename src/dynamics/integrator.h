@@ -18,6 +18,12 @@
 // w_k / V_k, so every such crossing of an obstacle wider than V_k dt / substeps is caught;
 // a corner cut shallower than that may be missed.
 //
+// Held actions (`IntegratorOptions::samples` = K > 1, `frdp solve --hold K`): a step of the
+// model is K steps of a finer sampled-time system with the action held over all K, and the
+// goal, the constraints and the box are checked at each of its K samples t_j = j dt / K in
+// order, the first terminal one deciding (StepSampled gives the K states). K = 1 checks the
+// step's end only (SPEC §2).
+//
 // One FlowIntegrator per thread: it owns SUNDIALS memory and is not thread safe.
 #pragma once
 
@@ -41,6 +47,7 @@ struct IntegratorOptions {
   double atol = 1e-12;  // absolute tolerance, in state units
   long max_steps = 100000;
   BetweenSamples between{};  // StepChecked's watch; Step and StepRecorded ignore `on`
+  int samples = 1;           // held actions: the samples per step checked (see above)
   /// False (with the reason in *why) if an option is out of range.
   bool IsValid(std::string* why) const;
 };
@@ -65,6 +72,10 @@ class FlowIntegrator {
   /// each): a path that can be shifted along drift-free axes and checked at every node.
   void StepRecorded(const double* x0, const double* u, double dt, double* x1,
                     std::vector<double>* path);
+  /// The K states x(j dt / K), j = 1..K, of a step held from x0 (K = `samples`), into
+  /// xs[(j - 1) · state_dim() + d]: K Steps of dt / K, each from the previous end, so the
+  /// last is the step's successor.
+  void StepSampled(const double* x0, const double* u, double dt, int samples, double* xs);
   /// Internal RK steps taken so far.
   long steps() const { return steps_; }
 

@@ -104,6 +104,12 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
   }
   const std::int64_t num_flows = sub_size * A;
   std::vector<double> offset(num_flows * n);
+  // Held actions (integrator.h): the offsets of the step's samples before its end, per flow
+  // K - 1 of them, checked in order at every node before the end point.
+  const int K_s = options.integrator.samples;
+  FRDP_ASSERT(K_s >= 1 &&
+              (K_s == 1 || !(options.integrator.between.on && model.num_constraints() > 0)));
+  std::vector<double> sample_offset(num_flows * (K_s - 1) * n);
   // Safety between samples (integrator.h): without drift-free axes every node is its own
   // sub-node and SUNDIALS root finding on h during its integration decides (`flow_met`);
   // with them the flow of a sub-node stands for nodes at other positions, where h differs,
@@ -154,6 +160,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
     FlowIntegrator flow(model, options.integrator);
     std::array<double, kMaxDim> x, x1;
     std::array<int, kMaxDim> multi;
+    std::vector<double> xs(K_s > 1 ? K_s * n : 0);
 #pragma omp for schedule(dynamic, 64)
     for (std::int64_t f = flow_lo; f < flow_hi; ++f) {
       bool stop;
@@ -167,7 +174,13 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
         ++integrated;
         sub_multi(s, multi.data());
         for (int d = 0; d < n; ++d) x[d] = grid.axis(d).node(multi[d]);
-        if (!watch) {
+        if (K_s > 1) {
+          flow.StepSampled(x.data(), actions[a].data(), dt, K_s, xs.data());
+          for (int j = 0; j < K_s - 1; ++j)
+            for (int d = 0; d < n; ++d)
+              sample_offset[(f * (K_s - 1) + j) * n + d] = xs[j * n + d] - x[d];
+          for (int d = 0; d < n; ++d) x1[d] = xs[(K_s - 1) * n + d];
+        } else if (!watch) {
           flow.Step(x.data(), actions[a].data(), dt, x1.data());
         } else if (shifted) {
           flow.StepRecorded(x.data(), actions[a].data(), dt, x1.data(), paths.path(f));
@@ -199,8 +212,10 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
 #pragma omp parallel for schedule(static)
     for (std::int64_t f = flow_lo; f < flow_hi; ++f) {
       const std::int64_t c = canonical(f / A) * A + f % A;
-      if (c != f)
-        for (int d = 0; d < n; ++d) offset[f * n + d] = offset[c * n + d];
+      if (c == f) continue;
+      for (int d = 0; d < n; ++d) offset[f * n + d] = offset[c * n + d];
+      for (int e = 0; e < (K_s - 1) * n; ++e)
+        sample_offset[f * (K_s - 1) * n + e] = sample_offset[c * (K_s - 1) * n + e];
     }
   }
   t.stats_.integrations = integrated;
@@ -336,27 +351,35 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
         s += sub_stride[d] * multi[d];
       }
       if (options.rewards) model.Rewards(x.data(), &t.reward_[i * A], ws.get());
-      for (int a = 0; a < A; ++a) {
-        const double* off = &offset[(s * A + a) * n];
-        for (int d = 0; d < n; ++d) xn[d] = x[d] + off[d];
-        PairClass cls = PairClass::kStencil;
-        const int face = grid.OutsideFace(xn.data());
+      // The class of a sample point xn of a step (wrapped in place): left the box, violating,
+      // in the goal, or kStencil (none of these).
+      auto classify = [&](double* xp) {
+        const int face = grid.OutsideFace(xp);
         if (face >= 0) {
           ++my_faces[face];
           ++my_oob;
-          cls = PairClass::kViolation;
           if ((options.exit_goal_faces >> face) & 1) {  // the diagnostic: a safe exit is won
-            grid.Wrap(xn.data());
-            if (!model.Violates(xn.data(), ws.get())) cls = PairClass::kGoal;
+            grid.Wrap(xp);
+            if (!model.Violates(xp, ws.get())) return PairClass::kGoal;
           }
-        } else {
-          grid.Wrap(xn.data());
-          if (model.Violates(xn.data(), ws.get())) {
-            cls = PairClass::kViolation;
-          } else if (model.InGoal(xn.data(), ws.get())) {
-            cls = PairClass::kGoal;
-          }
+          return PairClass::kViolation;
         }
+        grid.Wrap(xp);
+        if (model.Violates(xp, ws.get())) return PairClass::kViolation;
+        if (model.InGoal(xp, ws.get())) return PairClass::kGoal;
+        return PairClass::kStencil;
+      };
+      for (int a = 0; a < A; ++a) {
+        PairClass cls = PairClass::kStencil;
+        // Held actions: the samples before the end, in order; the first terminal one decides.
+        const double* so = K_s > 1 ? &sample_offset[(s * A + a) * (K_s - 1) * n] : nullptr;
+        for (int j = 0; j < K_s - 1 && cls == PairClass::kStencil; ++j) {
+          for (int d = 0; d < n; ++d) xn[d] = x[d] + so[j * n + d];
+          cls = classify(xn.data());
+        }
+        const double* off = &offset[(s * A + a) * n];
+        for (int d = 0; d < n; ++d) xn[d] = x[d] + off[d];
+        if (cls == PairClass::kStencil) cls = classify(xn.data());
         if (watch && cls != PairClass::kViolation && meets_between(s * A + a)) {
           cls = PairClass::kViolation;
           ++my_met;
@@ -420,6 +443,7 @@ SuccessorTable SuccessorBuilder::Continuous(const ContinuousModel& model, const 
   progress.End();
   if (layout.RowsLead()) {
     std::vector<double>().swap(offset);  // the build's transients, before the runs are made
+    std::vector<double>().swap(sample_offset);
     std::vector<int>().swap(rel_lo_drift);
     std::vector<double>().swap(rel_frac_drift);
     paths.Release();

@@ -45,6 +45,7 @@ TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
   l.num_actions = model.num_actions();
   l.K = grid.stencil_size();
   l.rewards = options.rewards;
+  l.samples = options.integrator.samples;
   l.drift_free_axes = UniformDriftFreeAxes(model, grid);
   FRDP_THROW_UNLESS(options.storage != TableStorage::kInvariant || !l.drift_free_axes.empty(),
                     Str("model '", model.name(), "' on grid '", grid.name(),
@@ -153,8 +154,8 @@ double EstimateTableBytes(const TableLayout& l) {
   // The successor offsets (a double per axis) and, invariant, the drift-free cells (an int
   // and a double per drift-free axis) of every flow.
   const double dim = double(l.drift_free_axes.size() + l.sub_node_axes.size());
-  const double offsets =
-      flows * (8.0 * dim + (l.invariant() ? 12.0 * double(l.drift_free_axes.size()) : 0.0));
+  const double offsets = flows * (8.0 * dim * double(l.samples) +
+                                  (l.invariant() ? 12.0 * double(l.drift_free_axes.size()) : 0.0));
   return EstimateHeldTableBytes(l) + between + per_node + offsets;
 }
 

@@ -111,6 +111,10 @@ struct TableLayout {
   std::int64_t between_path_doubles = 0;
   std::int64_t between_shifts = 0;
 
+  // Held actions (IntegratorOptions::samples): the build keeps samples - 1 offsets per flow
+  // besides the successor's, while the table is built.
+  int samples = 1;
+
   bool invariant() const { return storage == TableStorage::kInvariant; }
   /// Invariant storage: bytes of 2-bit pair classes per node (four actions per byte).
   std::int64_t ClassBytesPerNode() const { return (num_actions + 3) / 4; }
@@ -175,8 +179,9 @@ TableLayout PlanTableLayout(const ContinuousModel& model, const Grid& grid,
 /// lead), rewards, node kinds (runs where the rows lead) and the free nodes (a bit per node).
 double EstimateHeldTableBytes(const TableLayout& layout);
 /// Bytes the build holds at its peak: the above, plus what is freed when it is done — the
-/// successor offsets of every flow, where the rows lead the per-node classes and kinds the
-/// runs are made from, and what the between-sample check keeps (recorded paths or flags).
+/// successor offsets of every flow (and of its held samples), where the rows lead the per-node
+/// classes and kinds the runs are made from, and what the between-sample check keeps (recorded
+/// paths or flags).
 double EstimateTableBytes(const TableLayout& layout);
 
 /// "grid 'NAME' (N nodes x A actions, invariant table)": what a memory refusal names.
