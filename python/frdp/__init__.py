@@ -217,7 +217,7 @@ def _call(fn, progress, *args):
 def solve(model, grid=None, out=None, progress=True, method=None, semantics=None, tol=None,
           max_sweeps=None, kernel=None, rtol=None, atol=None, max_memory=None, table=None,
           interpolation=None, threads=None, precision=None, layout=None, goal_nodes=None,
-          **params):
+          hold=None, **params):
     """F* by risky-Bellman iteration (eq. 9), as ``frdp solve``; returns a Run.
 
     model: a name ("acc"), a model or config .toml path, or a Model / TabularModel.
@@ -225,7 +225,8 @@ def solve(model, grid=None, out=None, progress=True, method=None, semantics=None
     (gamma=0.99, ...). out: also write the run directory there (as the CLI does).
     layout: a Safety-Gymnasium layout .toml setting the hazard and goal parameters, as
     ``--layout`` (keyword parameters win over it). goal_nodes: "terminal" (default) or
-    "continue", as ``--goal-nodes``.
+    "continue", as ``--goal-nodes``. hold: K >= 1, each step holds its action over K of the
+    model's dt (dt and gamma become K dt and gamma^K, every sample checked), as ``--hold``.
     """
     if isinstance(model, Model):
         if params:
@@ -241,7 +242,8 @@ def solve(model, grid=None, out=None, progress=True, method=None, semantics=None
                    semantics=semantics, tol=tol, max_sweeps=max_sweeps, kernel=kernel,
                    rtol=rtol, atol=atol, max_memory=max_memory, table=table,
                    interpolation=interpolation, threads=threads, precision=precision,
-                   layout=None if layout is None else os.fspath(layout), goal_nodes=goal_nodes)
+                   layout=None if layout is None else os.fspath(layout), goal_nodes=goal_nodes,
+                   hold=hold)
     run = Run(_call(_core._solve, progress, core_model, options))
     if out is not None:
         run.save(out)

@@ -90,6 +90,7 @@ analysis::ProblemArgs Args(const py::dict& o) {
   if (o.contains("rtol") && !o["rtol"].is_none()) a.rtol = o["rtol"].cast<double>();
   if (o.contains("atol") && !o["atol"].is_none()) a.atol = o["atol"].cast<double>();
   if (o.contains("threads") && !o["threads"].is_none()) a.threads = o["threads"].cast<int>();
+  if (o.contains("hold") && !o["hold"].is_none()) a.hold = o["hold"].cast<int>();
   return a;
 }
 

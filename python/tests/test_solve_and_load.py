@@ -179,3 +179,14 @@ def test_goal_nodes_continue_equals_the_cli_bitwise(tmp_path):
     assert load_result(out)["successors"]["goal_nodes"] == "continue"
     with pytest.raises(Exception, match="terminal or continue"):
         frdp.solve("acc", grid="acc-coarse", goal_nodes="sometimes", progress=False)
+
+
+def test_hold_equals_the_cli_bitwise(tmp_path):
+    out = tmp_path / "cli"
+    cli("solve", "acc", "--grid", "acc-coarse", "--hold", "3", "-q", "--no-figures", "-o", str(out))
+    run = frdp.solve("acc", grid="acc-coarse", hold=3, progress=False)
+    assert run.F.tobytes() == np.load(out / "F.npy").tobytes()
+    assert load_result(out)["integrator"]["hold"]["steps"] == 3
+    assert run.result["dt"] == pytest.approx(0.3, abs=1e-15)
+    with pytest.raises(Exception, match="--hold"):
+        frdp.solve("acc", grid="acc-coarse", hold=0, progress=False)
