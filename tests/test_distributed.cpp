@@ -309,6 +309,17 @@ TEST_F(Mpi, TwoAndThreeRanksOnAccGiveTheOneProcessRunWithTheSameBlocks) {
   EXPECT_EQ(v.code, 0) << v.output;
 }
 
+// Held actions (--hold): the slabs' tables check every sample as the whole table does.
+TEST_F(Mpi, TwoRanksOfAHeldQuadHoverSolveGiveTheOneProcessRun) {
+  const std::string grid = " --grid quad-hover-coarse --hold 4 --blocks 8 --no-figures --out ";
+  const CliResult one = test_util::Frdp("solve quad-hover" + grid + Out("one") + " -q");
+  ASSERT_EQ(one.code, 0) << one.output;
+  const CliResult r = Mpirun(2, "quad-hover" + grid + Out("mpi"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  ExpectSameRun("one", "mpi");
+  EXPECT_EQ(Json(Out("mpi/result.json"))["integrator"]["hold"]["steps"], 4);
+}
+
 TEST_F(Mpi, TwoRanksOnQuadHoverGiveTheOneProcessRunWithTheSameBlocks) {
   const std::string grid = " --grid quad-hover-coarse --blocks 8 --no-figures --out ";
   const CliResult one = test_util::Frdp("solve quad-hover" + grid + Out("one") + " -q");
