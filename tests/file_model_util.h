@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iomanip>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,17 @@ inline std::unique_ptr<Model> MakeModelOrFile(const std::string& model,
 }
 
 // A small model; the bad-input tests edit one line of it.
+/// A point drifting right at 5 m/s (0.1 m per step of 0.02 s, one action) on [lo, hi] towards
+/// the goal [goal_lo, goal_hi]: a model file whose answer is a closed form.
+inline std::string DriftText(double lo, double hi, double goal_lo, double goal_hi) {
+  std::ostringstream s;
+  s << std::setprecision(17) << "name = \"drift\"\ndt = 0.02\ngamma = 0.99\n[[state]]\nname = "
+    << "\"x\"\nlo = " << lo << "\nhi = " << hi << "\n[[action]]\nname = \"u\"\nvalues = [0]\n"
+    << "[dynamics]\nx = \"5\"\n[[goal]]\ninside_box = { x = [" << goal_lo << ", " << goal_hi
+    << "] }\n";
+  return s.str();
+}
+
 inline const std::string kToy = R"(name = "toy"
 dt = 0.1
 gamma = 0.9

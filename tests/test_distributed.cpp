@@ -272,6 +272,15 @@ class Mpi : public test_util::CliTest {
     }
     return d;
   }
+  // `frdp solve ARGS` into one/ and two ranks of it into mpi/ give the same run.
+  void ExpectTwoRanksGiveTheOneProcessRun(const std::string& args) {
+    const std::string flags = " --no-figures --out ";
+    const CliResult one = test_util::Frdp("solve " + args + flags + Out("one") + " -q");
+    ASSERT_EQ(one.code, 0) << one.output;
+    const CliResult r = Mpirun(2, args + flags + Out("mpi"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    ExpectSameRun("one", "mpi");
+  }
   // F, policy and region labels byte for byte, the sets and the solve's record alike.
   void ExpectSameRun(const std::string& one, const std::string& many) {
     for (const char* f : {"F.npy", "policy.npy", "region.npy", "convergence.csv"})
@@ -311,22 +320,12 @@ TEST_F(Mpi, TwoAndThreeRanksOnAccGiveTheOneProcessRunWithTheSameBlocks) {
 
 // Held actions (--hold): the slabs' tables check every sample as the whole table does.
 TEST_F(Mpi, TwoRanksOfAHeldQuadHoverSolveGiveTheOneProcessRun) {
-  const std::string grid = " --grid quad-hover-coarse --hold 4 --blocks 8 --no-figures --out ";
-  const CliResult one = test_util::Frdp("solve quad-hover" + grid + Out("one") + " -q");
-  ASSERT_EQ(one.code, 0) << one.output;
-  const CliResult r = Mpirun(2, "quad-hover" + grid + Out("mpi"));
-  ASSERT_EQ(r.code, 0) << r.output;
-  ExpectSameRun("one", "mpi");
+  ExpectTwoRanksGiveTheOneProcessRun("quad-hover --grid quad-hover-coarse --hold 4 --blocks 8");
   EXPECT_EQ(Json(Out("mpi/result.json"))["integrator"]["hold"]["steps"], 4);
 }
 
 TEST_F(Mpi, TwoRanksOnQuadHoverGiveTheOneProcessRunWithTheSameBlocks) {
-  const std::string grid = " --grid quad-hover-coarse --blocks 8 --no-figures --out ";
-  const CliResult one = test_util::Frdp("solve quad-hover" + grid + Out("one") + " -q");
-  ASSERT_EQ(one.code, 0) << one.output;
-  const CliResult r = Mpirun(2, "quad-hover" + grid + Out("mpi"));
-  ASSERT_EQ(r.code, 0) << r.output;
-  ExpectSameRun("one", "mpi");
+  ExpectTwoRanksGiveTheOneProcessRun("quad-hover --grid quad-hover-coarse --blocks 8");
   // The halo per axis: the least one named is the least, and the slab axis's is what the
   // two ranks received, each (H + f) planes on its one inner side, f in [0, 1) the part
   // plane the block bounds leave.

@@ -14,6 +14,7 @@
 
 #include "acc_coarse_run.h"
 #include "common/progress.h"
+#include "file_model_util.h"
 #include "dynamics/successors.h"
 #include "models/file_model.h"
 #include "regions/regions.h"
@@ -23,21 +24,7 @@
 namespace frdp {
 namespace {
 
-const char* kDrift = R"(name = "drift"
-dt = 0.02
-gamma = 0.99
-[[state]]
-name = "x"
-lo = -1.0
-hi = 1.0
-[[action]]
-name = "u"
-values = [0]
-[dynamics]
-x = "5"
-[[goal]]
-inside_box = { x = [-0.01, 0.01] }
-)";
+const std::string kDrift = DriftText(-1, 1, -0.01, 0.01);
 
 struct Drift {
   std::shared_ptr<const models::ModelFile> file = models::ParseModelFile(kDrift, "drift.toml");

@@ -26,6 +26,7 @@
 
 #include "cli_util.h"
 #include "common/progress.h"
+#include "file_model_util.h"
 #include "control/controller.h"
 #include "dynamics/successors.h"
 #include "model/grid_spec.h"
@@ -42,21 +43,7 @@ namespace fs = std::filesystem;
 using test_util::CliTest;
 using test_util::Frdp;
 
-const char* kDrift = R"(name = "drift"
-dt = 0.02
-gamma = 0.99
-[[state]]
-name = "x"
-lo = -1.025
-hi = 1.025
-[[action]]
-name = "u"
-values = [0]
-[dynamics]
-x = "5"
-[[goal]]
-inside_box = { x = [0.015, 0.035] }
-)";
+const std::string kDrift = DriftText(-1.025, 1.025, 0.015, 0.035);
 
 std::string Digits(double v) {
   std::ostringstream s;
