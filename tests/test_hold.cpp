@@ -241,6 +241,11 @@ TEST_F(HeldCli, HoldSetsDtAndGammaRecordsTheStepsAndVerifiesOnTheSameTable) {
   // checked): ACC's claims hold on acc-coarse.
   EXPECT_EQ(status["witness_fr"], "pass");
   EXPECT_EQ(status["witness_infeasible"], "pass");
+  for (const auto& c : vj["checks"])
+    if (c["name"] == "witness_fr_by_level") {
+      EXPECT_EQ(c["details"]["samples_per_step"], 3);
+      EXPECT_NE(c["message"].get<std::string>().find("over 3 samples"), std::string::npos);
+    }
 }
 
 TEST_F(HeldCli, HoldIsRefusedWhereItHasNoMeaningOrIsNotYetSupported) {

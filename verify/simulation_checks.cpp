@@ -71,6 +71,7 @@ void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std
                        const std::vector<std::string>& names, Report& rep, json& summary) {
   const WithWitness w = SearchFromFailures(model, grid, F, fr, opt, names, opt.min_success);
   const json levels = FrClaimsByLevel(model, fr, w.ws);
+  const int held = opt.simulation.integrator.samples;  // held actions: samples per step
   std::string by;
   for (const json& l : levels) {
     if (l["samples"].get<std::int64_t>() == 0) continue;
@@ -86,9 +87,11 @@ void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std
       "witness_fr_by_level",
       "info",
       Str("claimed-FR samples by claimed level (a claim F >= gamma^N is one of reaching the "
-          "goal within N steps): ",
-          by.empty() ? std::string("none") : by),
-      {{"levels", levels}}};
+          "goal within N steps",
+          held > 1 ? Str(" of the run's dt, each holding its action over ", held, " samples")
+                   : std::string(),
+          "): ", by.empty() ? std::string("none") : by),
+      {{"levels", levels}, {"samples_per_step", held}}};
   rep.Add(Make("witness_fr", w.samples > 0 && w.fraction >= opt.min_success,
                Str(w.with, " of ", w.samples, " claimed-FR samples (", 100 * w.fraction,
                    " %, Wilson 95 % [", 100 * w.ci.lo, ", ", 100 * w.ci.hi,
