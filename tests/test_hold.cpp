@@ -136,7 +136,7 @@ TEST(HeldActions, TheTableClassifiesEveryPairAsTheControllerDoesAtEverySample) {
     grid.Point(i, x.data());
     for (int a = 0; a < quad.num_actions(); ++a) {
       control::Outcome end =
-          control::HeldSamples(quad, ws.get(), grid, flow, x.data(), quad.actions()[a].data(), K,
+          control::StepBeforeItsEnd(quad, ws.get(), grid, flow, x.data(), quad.actions()[a].data(), K,
                                scratch.data(), out.data());
       const bool early = end != control::kNotTerminal;
       if (!early) end = control::SuccessorOutcome(quad, ws.get(), grid, out.data());
@@ -241,6 +241,10 @@ TEST_F(HeldCli, HoldSetsDtAndGammaRecordsTheStepsAndVerifiesOnTheSameTable) {
   // checked): ACC's claims hold on acc-coarse.
   EXPECT_EQ(status["witness_fr"], "pass");
   EXPECT_EQ(status["witness_infeasible"], "pass");
+  // Held steps do not yet combine with the between-sample check, in verify as in solve.
+  const auto refused = Frdp("verify " + run + " -q --no-simulate --between-samples true");
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("between samples"), std::string::npos) << refused.output;
   for (const auto& c : vj["checks"])
     if (c["name"] == "witness_fr_by_level") {
       EXPECT_EQ(c["details"]["samples_per_step"], 3);

@@ -57,7 +57,6 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
                       const double* x0, const WitnessOptions& o, std::uint64_t seed,
                       FlowIntegrator& flow, ModelWorkspace* ws) {
   const int n = grid.dim(), A = model.num_actions();
-  const double dt = model.dt();
   const int K = o.integrator.samples;  // held actions: samples per step
   std::vector<double> held(K > 1 ? K * n : 0);
   Witness w;
@@ -97,15 +96,10 @@ Witness SearchWitness(const ContinuousModel& model, const Grid& grid, const doub
     for (std::size_t b = 0; b < beam_id.size(); ++b) {
       for (int a = 0; a < A; ++a) {
         if (w.integrations >= o.budget) break;
-        control::Outcome fate = control::kNotTerminal;
-        if (K > 1) {  // held actions: a terminal sample before the end decides
-          fate = control::HeldSamples(model, ws, grid, flow, &beam[b * n],
-                                      model.actions()[a].data(), K, held.data(), x1.data());
-        } else {
-          double t_hit = dt;  // with the between-sample check, a step meeting h > 0 is cut
-          if (flow.StepChecked(&beam[b * n], model.actions()[a].data(), dt, x1.data(), &t_hit))
-            fate = control::Outcome::kViolationBetween;
-        }
+        // A step meeting h > 0 between samples is cut; a held sample before the end decides.
+        control::Outcome fate = control::StepBeforeItsEnd(
+            model, ws, grid, flow, &beam[b * n], model.actions()[a].data(), K, held.data(),
+            x1.data());
         ++w.integrations;
         if (fate == control::Outcome::kViolationBetween) continue;
         double score = fate == control::Outcome::kGoal ? 1.0 : -1.0;
@@ -181,14 +175,9 @@ bool ReplayWitness(const ContinuousModel& model, const Grid& grid, const double*
   for (std::size_t k = 0; k < actions.size(); ++k) {
     if (actions[k] < 0 || actions[k] >= model.num_actions()) return false;
     const double* u = model.actions()[actions[k]].data();
-    control::Outcome fate = control::kNotTerminal;
-    if (K > 1) {
-      fate =
-          control::HeldSamples(model, ws.get(), grid, flow, x.data(), u, K, held.data(), x1.data());
-    } else {
-      double t_hit = model.dt();
-      if (flow.StepChecked(x.data(), u, model.dt(), x1.data(), &t_hit)) return false;
-    }
+    control::Outcome fate =
+        control::StepBeforeItsEnd(model, ws.get(), grid, flow, x.data(), u, K, held.data(), x1.data());
+    if (fate == control::Outcome::kViolationBetween) return false;
     if (fate == control::kNotTerminal)
       fate = control::SuccessorOutcome(model, ws.get(), grid, x1.data());
     x.swap(x1);

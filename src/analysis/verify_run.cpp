@@ -70,10 +70,10 @@ VerifyReport RunVerify(const VerifyRunOptions& o) {
   opt.simulation.integrator = p.successors.integrator;
   // The table is rebuilt as the run was solved; the simulation may check more (or less).
   if (o.between_samples) opt.simulation.integrator.between.on = *o.between_samples;
-  FRDP_THROW_UNLESS(opt.simulation.integrator.samples == 1 || !opt.simulation.integrator.between.on,
-                    Str("run '", o.run,
-                        "' holds its actions (--hold): its simulation does "
-                        "not yet check between samples; drop --between-samples"));
+  // The run's options were valid when it was solved; --between-samples may make them not.
+  std::string why;
+  FRDP_THROW_UNLESS(opt.simulation.integrator.IsValid(&why),
+                    Str("run '", o.run, "' with --between-samples: ", why));
 
   Progress own_progress(!o.quiet);
   Progress& progress = o.progress ? *o.progress : own_progress;

@@ -29,11 +29,17 @@ double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Gr
   }
 }
 
-Outcome HeldSamples(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
-                    FlowIntegrator& flow, const double* x, const double* u, int samples,
-                    double* scratch, double* out) {
+Outcome StepBeforeItsEnd(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                         FlowIntegrator& flow, const double* x, const double* u, int samples,
+                         double* scratch, double* out) {
+  const double dt = model.dt();
+  if (samples == 1) {
+    double t_hit = dt;  // StepChecked is Step when the check is off or there are no constraints
+    const bool met = flow.StepChecked(x, u, dt, out, &t_hit);
+    return met && t_hit < dt ? Outcome::kViolationBetween : kNotTerminal;
+  }
   const int n = grid.dim();
-  flow.StepSampled(x, u, model.dt(), samples, scratch);
+  flow.StepSampled(x, u, dt, samples, scratch);
   for (int j = 0; j < samples - 1; ++j) {
     std::copy(scratch + j * n, scratch + (j + 1) * n, out);
     const Outcome t = SuccessorOutcome(model, ws, grid, out);
@@ -68,23 +74,10 @@ Controller::Controller(const ContinuousModel& model, const Grid& grid, const dou
 }
 
 double Controller::StepValue(const double* x, int a, double* out, Outcome* terminal) {
-  const double dt = model_.dt();
-  const double* u = model_.actions()[a].data();
   ++integrations_;
-  if (samples_ > 1) {  // held actions: the samples before the end decide first
-    *terminal = HeldSamples(model_, ws_.get(), grid_, flow_, x, u, samples_, held_.data(), out);
-    if (*terminal != kNotTerminal) return *terminal == Outcome::kGoal ? 1 : -1;
-    return SuccessorValue(model_, ws_.get(), grid_, F_, out, terminal);
-  }
-  if (!between_) {
-    flow_.Step(x, u, dt, out);
-    return SuccessorValue(model_, ws_.get(), grid_, F_, out, terminal);
-  }
-  double t_hit = dt;
-  if (flow_.StepChecked(x, u, dt, out, &t_hit) && t_hit < dt) {
-    *terminal = Outcome::kViolationBetween;
-    return -1;
-  }
+  *terminal = StepBeforeItsEnd(model_, ws_.get(), grid_, flow_, x, model_.actions()[a].data(),
+                               samples_, held_.data(), out);
+  if (*terminal != kNotTerminal) return *terminal == Outcome::kGoal ? 1 : -1;
   return SuccessorValue(model_, ws_.get(), grid_, F_, out, terminal);
 }
 

@@ -72,14 +72,17 @@ Outcome SuccessorOutcome(const ContinuousModel& model, ModelWorkspace* ws, const
 double SuccessorValue(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
                       const double* F, double* x, Outcome* terminal);
 
-/// Held actions (IntegratorOptions::samples = K > 1): the step from x under u as its K
-/// samples (FlowIntegrator::StepSampled into `scratch`, K · state_dim() values), the ones
-/// before the end classified in order by SuccessorOutcome. Returns the first terminal one's
-/// outcome with `out` that sample (wrapped), else kNotTerminal with `out` the step's end,
-/// not yet classified.
-Outcome HeldSamples(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
-                    FlowIntegrator& flow, const double* x, const double* u, int samples,
-                    double* scratch, double* out);
+/// One step from x under u as the run's integrator options define it, up to classifying
+/// its end: with the between-sample check on (the FlowIntegrator's options), a step that
+/// meets a constraint before dt is kViolationBetween (`out` the state where it was found);
+/// with held actions (IntegratorOptions::samples = K > 1) the samples before the end are
+/// classified in order by SuccessorOutcome and the first terminal one is returned (`out`
+/// that sample, wrapped). Otherwise kNotTerminal, with `out` = Φ(x, u), not yet classified.
+/// `scratch` holds K · state_dim() values (unused when K = 1). The controller, the witness
+/// search and its replay all step through this.
+Outcome StepBeforeItsEnd(const ContinuousModel& model, ModelWorkspace* ws, const Grid& grid,
+                         FlowIntegrator& flow, const double* x, const double* u, int samples,
+                         double* scratch, double* out);
 
 /// The node nearest x (clamped into the box; periodic axes wrap).
 std::int64_t NearestNode(const Grid& grid, const double* x);
