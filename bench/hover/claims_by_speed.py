@@ -6,13 +6,18 @@ start's speed |(xdot, zdot)| and by quartiles of each axis and of the claimed F.
     /usr/bin/python3 bench/hover/claims_by_speed.py RUN/sim
 
 Reads states.npy (trajectories x steps x 6, the start first), outcome.npy (0 goal, 1
-violation, 2 left the box, 3 time out) and F.npy (the interpolated F along each trajectory).
+violation, 2 left the box, 3 time out), length.npy (steps taken) and F.npy (the interpolated F
+along each trajectory). Also prints how close the failing trajectories came to the goal disc
+(radius GOAL_R, the hover's default) at their samples, and how many cross it between two
+samples (the straight segment between consecutive sample positions: the disc is met in
+continuous time, missed at the sample times the grid problem checks).
 """
 import sys
 
 import numpy as np
 
 AXES = ["x", "z", "xdot", "zdot", "theta", "thetadot"]
+GOAL_R = 0.001 ** 0.5  # quad-hover's goal_r2 = 0.001
 SPEEDS = [0, 0.25, 0.5, 0.75, 1.0, 1.5, 2, 3, 4, 5]
 
 
@@ -39,6 +44,24 @@ def main(d):
         k = np.digitize(v, q[1:-1])
         print(f"  {name:9s}" + "  ".join(
             f"{q[j]:.3g}–{q[j + 1]:.3g}: {100 * (1 - ok[k == j].mean()):.1f} %" for j in range(4)))
+    near_misses(S, outcome, np.load(d + "/length.npy"))
+
+
+def near_misses(S, outcome, length):
+    closest, crossing, steps = [], 0, []
+    for i in np.flatnonzero(outcome != 0):
+        p = S[i, : int(length[i]) + 1, :2]
+        a, seg = p[:-1], np.diff(p, axis=0)
+        t = np.clip(-(a * seg).sum(1) / np.maximum((seg * seg).sum(1), 1e-300), 0, 1)
+        crossing += bool((np.hypot(*(a + t[:, None] * seg).T) < GOAL_R).any())
+        closest.append(np.hypot(*p.T).min() / GOAL_R)
+        steps.append(int(length[i]))
+    if not steps:
+        return
+    q = np.percentile(closest, [25, 50, 75])
+    print(f"failing: closest sample to the goal's centre {q[0]:.2f} / {q[1]:.2f} / {q[2]:.2f} r "
+          f"(quartiles), {crossing} of {len(steps)} cross the disc between two samples; "
+          f"steps to the failure, median {np.median(steps):g}")
 
 
 if __name__ == "__main__":
