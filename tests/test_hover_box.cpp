@@ -155,9 +155,9 @@ TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceWithTheConstraintsBetween
   const auto& c = dynamic_cast<const ContinuousModel&>(*model);
   const double safe[6] = {0.3, 0.3, 0, 0, 0.2, 0};
   const double half[6] = {0, 0, 4.2, 2.0, 0, 1.5};
-  const int nx[7] = {9, 11, 13, 15, 17, 19, 21};
+  const int nx[8] = {9, 11, 13, 15, 17, 19, 21, 25};
   std::vector<int> prev(6, 0);
-  for (int k = 0; k < 7; ++k) {
+  for (int k = 0; k < 8; ++k) {
     const Grid g = LoadGrid("quad-hover-safe-" + std::to_string(nx[k]), *model);
     ASSERT_EQ(g.dim(), 6);
     EXPECT_EQ(g.interpolation(), Interpolation::kSimplex);
