@@ -32,19 +32,5 @@ desc = ", ".join(f"{a} {m}" for a, m in nodes.items())
 text = re.sub(r'description = ".*"', f'description = "quad-hover-safe-21 with nodes {desc}"', text)
 open(sys.argv[3], "w").write(text)
 PY
-/usr/bin/time -v "$root/build/frdp" solve quad-hover --grid "$grid" \
-  --goal-nodes continue --hold "$k" -o "$out" -q --no-figures 2> "$out.solve.time"
-/usr/bin/python3 - "$out" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1] + "/result.json"))
-s = r["sets"]
-levels = " / ".join(f"{l['volume']:.4f}" for l in s["levels"])
-print(f"FR volume {s['fr']['volume']:.4f}, FR nodes {s['fr']['count']}, levels {levels}, "
-      f"sweeps {r['solver']['sweeps']}, estimate {r['memory_estimate_bytes'] / 1e9:.3f} GB")
-PY
-grep -E "Elapsed|Maximum resident|User time" "$out.solve.time"
-if [ "${4:-}" = "--verify" ]; then
-  /usr/bin/time -v "$root/build/frdp" verify "$out" -q --samples "${5:-1000}" \
-    2> "$out.verify.time" || true
-  grep -E "Elapsed|Maximum resident" "$out.verify.time"
-fi
+shift 3
+exec "$root/bench/hover/held.sh" "$grid" "$k" "$out" "$@"
