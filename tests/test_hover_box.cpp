@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <utility>
 #include <vector>
 
@@ -157,7 +158,7 @@ TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceWithTheConstraintsBetween
   const double half[6] = {0, 0, 4.2, 2.0, 0, 1.5};
   const int nx[8] = {9, 11, 13, 15, 17, 19, 21, 25};
   std::vector<int> prev(6, 0);
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < static_cast<int>(std::size(nx)); ++k) {
     const Grid g = LoadGrid("quad-hover-safe-" + std::to_string(nx[k]), *model);
     ASSERT_EQ(g.dim(), 6);
     EXPECT_EQ(g.interpolation(), Interpolation::kSimplex);

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The hover's position axes refined alone (bench/README.md, "x and z refined alone"): the
+# The hover's position axes refined alone (bench/README.md, "The hover past 21 nodes"): the
 # quad-hover-safe-21 grid with N nodes on x and z instead of 21 (the same safe-box rule:
 # x, z span +-(0.3 + h/2) with h = 0.6/(N - 2)), xdot, zdot, theta, thetadot as in -21.
 # x and z are drift free, so the invariant table and the flows are those of -21; only the
