@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -156,10 +157,15 @@ TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceWithTheConstraintsBetween
   const auto& c = dynamic_cast<const ContinuousModel&>(*model);
   const double safe[6] = {0.3, 0.3, 0, 0, 0.2, 0};
   const double half[6] = {0, 0, 4.2, 2.0, 0, 1.5};
-  const int nx[8] = {9, 11, 13, 15, 17, 19, 21, 25};
+  // -31s: -25 with zdot and theta at 31 (the axes its per-axis study finds sensitive).
+  const struct {
+    const char* name;
+    int nx;
+  } seq[9] = {{"9", 9},   {"11", 11}, {"13", 13}, {"15", 15}, {"17", 17},
+              {"19", 19}, {"21", 21}, {"25", 25}, {"31s", 25}};
   std::vector<int> prev(6, 0);
-  for (int k = 0; k < static_cast<int>(std::size(nx)); ++k) {
-    const Grid g = LoadGrid("quad-hover-safe-" + std::to_string(nx[k]), *model);
+  for (int k = 0; k < static_cast<int>(std::size(seq)); ++k) {
+    const Grid g = LoadGrid(std::string("quad-hover-safe-") + seq[k].name, *model);
     ASSERT_EQ(g.dim(), 6);
     EXPECT_EQ(g.interpolation(), Interpolation::kSimplex);
     std::int64_t size = 1;
@@ -177,7 +183,7 @@ TEST(HoverBox, TheSafeBoxGridsLoadAsARefinementSequenceWithTheConstraintsBetween
     for (int i = 0; i < g.axis(4).n; ++i)
       if (std::abs(g.axis(4).node(i)) <= 0.2) safe_theta += g.axis(4).node_width(i);
     EXPECT_NEAR(safe_theta, 0.4, 1e-12);
-    EXPECT_EQ(g.axis(0).n, nx[k]);
+    EXPECT_EQ(g.axis(0).n, seq[k].nx) << seq[k].name;
     EXPECT_EQ(g.size(), size);
     if (k > 1) continue;  // the face check on the two smallest
     const std::unique_ptr<ModelWorkspace> ws = c.NewWorkspace();
