@@ -400,7 +400,8 @@ TEST_F(VerifyCommand, SimulatesAccCoarseWithoutSuccessesFromExactlyInfeasibleSta
 
 // --no-witness leaves out the witness search (the simulation checks still run);
 // --witness-budget caps its integrations per claimed-infeasible start (a start stops
-// searching at the first beam step that reaches the cap); a budget below 1 is refused.
+// searching at the first beam step that reaches the cap); --witness-beam and
+// --witness-revisit set the beam; a budget or a beam below 1 is refused.
 TEST_F(VerifyCommand, BoundsOrSkipsTheWitnessSearch) {
   const std::string dir = TempDir("accwitness");
   SolveOnce("acc --grid acc-coarse", dir);
@@ -426,9 +427,20 @@ TEST_F(VerifyCommand, BoundsOrSkipsTheWitnessSearch) {
   EXPECT_LE(b["integrations"].get<std::int64_t>(), b["starts"].get<std::int64_t>() * A);
   EXPECT_EQ(b["search_ends"]["horizon"], 0);
   EXPECT_GT(b["search_ends"]["budget"].get<int>(), 0);
+  // --witness-beam and --witness-revisit reach the search (its recorded settings).
+  nlohmann::json narrow;
+  ASSERT_TRUE(
+      FindCheck(verify("--witness-beam 1 --witness-revisit"), "witness_infeasible", &narrow));
+  EXPECT_EQ(narrow["details"]["beam"], 1);
+  EXPECT_EQ(narrow["details"]["revisit_cells"], true);
+  ASSERT_TRUE(FindCheck(verify(""), "witness_infeasible", &c));
+  EXPECT_EQ(c["details"]["beam"], 32);
+  EXPECT_EQ(c["details"]["revisit_cells"], false);
   std::string out;
   EXPECT_EQ(RunFrdp("verify " + dir + " -q --witness-budget 0", &out), 2);
   EXPECT_NE(out.find("--witness-budget"), std::string::npos) << out;
+  EXPECT_EQ(RunFrdp("verify " + dir + " -q --witness-beam 0", &out), 2);
+  EXPECT_NE(out.find("--witness-beam"), std::string::npos) << out;
   fs::remove_all(dir);
 }
 

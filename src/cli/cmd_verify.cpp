@@ -87,6 +87,14 @@ void AddVerifyCommand(CLI::App& app, int* exit_code) {
                   "integrations the witness search may spend per searched sample")
       ->capture_default_str()
       ->check(AtLeast(1));
+  cmd->add_option("--witness-beam", opt.witness_search.beam,
+                  "states the witness search keeps per step (the best by F, one per cell, a "
+                  "quarter drawn at random from the rest)")
+      ->capture_default_str()
+      ->check(InRange(1, 1 << 20));
+  cmd->add_flag("--witness-revisit", opt.witness_search.revisit,
+                "let the witness search's successors re-enter cells an earlier beam held "
+                "(default: closed, so a beam circling where it cannot survive dies)");
   cmd->add_option("--between-samples", a->run.between_samples,
                   "true: the simulation (and witness search) count a step whose trajectory "
                   "meets a constraint at any time in (0, dt] as a violation; default: as the "
