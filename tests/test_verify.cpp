@@ -433,9 +433,33 @@ TEST_F(VerifyCommand, BoundsOrSkipsTheWitnessSearch) {
       FindCheck(verify("--witness-beam 1 --witness-revisit"), "witness_infeasible", &narrow));
   EXPECT_EQ(narrow["details"]["beam"], 1);
   EXPECT_EQ(narrow["details"]["revisit_cells"], true);
-  ASSERT_TRUE(FindCheck(verify(""), "witness_infeasible", &c));
+  const nlohmann::json full = verify("");
+  ASSERT_TRUE(FindCheck(full, "witness_infeasible", &c));
   EXPECT_EQ(c["details"]["beam"], 32);
   EXPECT_EQ(c["details"]["revisit_cells"], false);
+  // claims_by_cell splits the same samples by their cell and counts the same confirmations:
+  // its two parts sum to witness_fr's and witness_infeasible's samples and trajectories.
+  nlohmann::json fr, by_cell;
+  ASSERT_TRUE(FindCheck(full, "witness_fr", &fr));
+  ASSERT_TRUE(FindCheck(full, "claims_by_cell", &by_cell));
+  EXPECT_EQ(by_cell["status"], "info");
+  auto sum = [](const nlohmann::json& a, const nlohmann::json& b, const char* key) {
+    return a[key].get<std::int64_t>() + b[key].get<std::int64_t>();
+  };
+  const nlohmann::json& cf = by_cell["details"]["claimed_fr"];
+  const nlohmann::json& ci = by_cell["details"]["claimed_infeasible"];
+  EXPECT_EQ(sum(cf["cell_wholly_fr"], cf["cell_straddles"], "samples"), fr["details"]["samples"]);
+  EXPECT_EQ(sum(cf["cell_wholly_fr"], cf["cell_straddles"], "with_trajectory_to_goal"),
+            fr["details"]["by_simulation"].get<std::int64_t>() +
+                fr["details"]["by_search"].get<std::int64_t>());
+  EXPECT_EQ(sum(ci["cell_without_fr_corner"], ci["cell_straddles"], "samples"),
+            c["details"]["samples"]);
+  EXPECT_EQ(sum(ci["cell_without_fr_corner"], ci["cell_straddles"], "with_trajectory_to_goal"),
+            c["details"]["by_simulation"].get<std::int64_t>() +
+                c["details"]["by_search"].get<std::int64_t>());
+  // acc-coarse's samples lie on both sides: some cells wholly FR, some without an FR corner.
+  EXPECT_GT(cf["cell_wholly_fr"]["samples"].get<std::int64_t>(), 0);
+  EXPECT_GT(ci["cell_without_fr_corner"]["samples"].get<std::int64_t>(), 0);
   std::string out;
   EXPECT_EQ(RunFrdp("verify " + dir + " -q --witness-budget 0", &out), 2);
   EXPECT_NE(out.find("--witness-budget"), std::string::npos) << out;

@@ -72,7 +72,7 @@ void VerifyAcc(const VerifyInputs& in, const VerifyOptions& opt, const std::vect
 json FrClaimsByLevel(const ContinuousModel& model, const ClassResult& fr, const WitnessSearch& ws);
 
 /// simulation_fr, simulation_infeasible, witness_infeasible, witness_fr,
-/// witness_fr_by_level, simulation_boundary.
+/// witness_fr_by_level, claims_by_cell, simulation_boundary.
 SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& opt,
                                   const std::vector<double>& F, double b_s, Report& rep,
                                   json& summary);

@@ -39,6 +39,11 @@
 //                       safe goal-reaching trajectory of the sampled-time system: the
 //                       simulation's own, or one found by the witness search, witness.h)
 //                       ≤ max_witness.
+//   claims_by_cell      info: the claimed-FR samples whose grid cell has every corner FR
+//                       (the region's interior at the grid's resolution) and those in cells
+//                       straddling the boundary, confirmed each (simulation or witness);
+//                       the claimed-infeasible ones in cells without an FR corner and in
+//                       straddling cells, with a witness each.
 //   acc_braking         models declaring ExactReference::kAccBraking (the built-in acc; a
 //                       model file declares none): grid FR region vs the discrete-time
 //                       braking condition; every disagreeing node within band_cells cells
@@ -53,15 +58,15 @@
 //                       inner cell outside the goal and none elsewhere, 1 ≤ hold ≤ N, the
 //                       cell counts of result.json (exact).
 //   sound_inner_simulation  states sampled uniformly in inner cells with N > 0 (a cell by
-//                       volume, a uniform point in it; one in the goal is drawn again), closed loop under the inner
-//                       controller (the least-N inner cell's inner_policy, held inner_hold
-//                       steps) with SUNDIALS, h watched over every step by root finding and
-//                       the box at dt/substeps: all must reach the goal within N(start) steps.
+//                       volume, a uniform point in it; one in the goal is drawn again), closed loop
+//                       under the inner controller (the least-N inner cell's inner_policy, held
+//                       inner_hold steps) with SUNDIALS, h watched over every step by root finding
+//                       and the box at dt/substeps: all must reach the goal within N(start) steps.
 //   sound_outer_witness safe states sampled outside the outer region (half uniformly, half
 //                       in its cells next to the outer region; cells unsafe at every test
-//                       point, centre, corners up to 4-D and 8 seeded, are left out), the witness search
-//                       (witness.h, sample semantics, guided by γ^M) from each: a witness, or
-//                       a safe start already in the goal, disproves "F ≤ 0"; need none.
+//                       point, centre, corners up to 4-D and 8 seeded, are left out), the witness
+//                       search (witness.h, sample semantics, guided by γ^M) from each: a witness,
+//                       or a safe start already in the goal, disproves "F ≤ 0"; need none.
 //   sound_outer_steps   safe states sampled in outer cells with M ≥ 1, the same search: a
 //                       witness shorter than the cell's M (or a start in the goal)
 //                       disproves F ≤ γ^M; need none.

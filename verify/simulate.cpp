@@ -74,6 +74,23 @@ nlohmann::json ClassResult::ToJson(const std::vector<std::string>& axis_names, i
   return j;
 }
 
+int CellSide(const Grid& grid, const std::vector<double>& F, const double* x, double zero_tol) {
+  const int n = grid.dim();
+  std::array<int, kMaxDim> i0, i1;
+  for (int d = 0; d < n; ++d) {
+    double f;
+    grid.AxisCell(d, x[d], &i0[d], &i1[d], &f);
+  }
+  bool any_fr = false, any_not = false;
+  for (std::int64_t c = 0; c < (std::int64_t{1} << n); ++c) {
+    std::int64_t k = 0;
+    for (int d = 0; d < n; ++d) k += grid.stride(d) * ((c >> d) & 1 ? i1[d] : i0[d]);
+    (F[k] > zero_tol ? any_fr : any_not) = true;
+    if (any_fr && any_not) return 0;
+  }
+  return any_fr ? 1 : -1;
+}
+
 namespace {
 
 enum class SampleClass { kClaimedFr, kClaimedInfeasible, kBoundary };
@@ -132,6 +149,7 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
   struct Pending {
     std::vector<double> x;
     double f;
+    int side;  // CellSide of x (claimed FR and claimed infeasible samples)
   };
   std::vector<Pending> pending[3];
   const int want[3] = {opt.samples, std::max(1, opt.samples / 2), std::max(1, opt.samples / 2)};
@@ -156,7 +174,8 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
       (F[idx[k]] > zero_tol ? any_fr : any_not) = true;
     }
     auto add = [&](int c) {
-      if (static_cast<int>(pending[c].size()) < want[c]) pending[c].push_back({x, f});
+      if (static_cast<int>(pending[c].size()) < want[c])
+        pending[c].push_back({x, f, c < 2 ? CellSide(grid, F, x.data(), zero_tol) : 0});
       if (classes[c]->draws == 0 && static_cast<int>(pending[c].size()) == want[c])
         classes[c]->draws = draws;
     };
@@ -191,8 +210,10 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
       control::Controller controller(model, grid, F.data(), policy.data(), opt.policy,
                                      opt.integrator);
 #pragma omp for schedule(dynamic, 1)
-      for (std::int64_t s = 0; s < static_cast<std::int64_t>(P.size()); ++s)
+      for (std::int64_t s = 0; s < static_cast<std::int64_t>(P.size()); ++s) {
         cr.runs[s] = Simulate(controller, n, P[s].x.data(), P[s].f, cr.horizon);
+        cr.runs[s].cell_side = P[s].side;
+      }
       integrations += controller.integrations();
     }
     for (const Trajectory& t : cr.runs) {

@@ -50,9 +50,86 @@ WithWitness SearchFromFailures(const ContinuousModel& model, const Grid& grid,
   return r;
 }
 
-void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
-                     const ClassResult& inf, const VerifyOptions& opt,
-                     const std::vector<std::string>& names, Report& rep, json& summary) {
+// Per sample of `cls`, whether it has a safe goal-reaching trajectory: the simulation's, or
+// (given `ws`) the witness the search made from it, one per sample the simulation did not
+// take to the goal, in their order.
+std::vector<char> ConfirmedPerSample(const ClassResult& cls, const WitnessSearch* ws) {
+  std::vector<char> ok(cls.runs.size(), 0);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < cls.runs.size(); ++i) {
+    if (cls.runs[i].outcome == Outcome::kGoal) {
+      ok[i] = 1;
+    } else if (ws && k < ws->witnesses.size()) {
+      ok[i] = ws->witnesses[k++].found;
+    }
+  }
+  return ok;
+}
+
+// claims_by_cell (info): the claimed-FR samples split by whether their grid cell is wholly
+// FR (the region's interior at the grid's resolution) or straddles the boundary, and the
+// claimed-infeasible ones by whether their cell has no FR corner, each with the share that
+// has a safe trajectory to the goal (confirmed / a witness).
+Check ClaimsByCell(const ClassResult& fr, const std::vector<char>& fr_ok, const ClassResult& inf,
+                   const std::vector<char>& inf_ok, bool witness) {
+  struct Part {
+    std::int64_t samples = 0, reached = 0;
+  };
+  auto split = [](const ClassResult& cls, const std::vector<char>& ok, int side) {
+    Part one, mixed;
+    for (std::size_t i = 0; i < cls.runs.size(); ++i) {
+      Part& p = cls.runs[i].cell_side == side ? one : mixed;
+      ++p.samples;
+      p.reached += ok[i];
+    }
+    return std::pair{one, mixed};
+  };
+  auto part_json = [](const Part& p) {
+    const Interval c = WilsonInterval(p.reached, p.samples);
+    return json{{"samples", p.samples},
+                {"with_trajectory_to_goal", p.reached},
+                {"fraction", p.samples ? double(p.reached) / double(p.samples) : 0.0},
+                {"wilson95", {c.lo, c.hi}}};
+  };
+  auto pct = [](const Part& p) {
+    if (p.samples == 0) return std::string("none");
+    const Interval c = WilsonInterval(p.reached, p.samples);
+    char b[96];
+    std::snprintf(b, sizeof b, "%.2f %% [%.1f, %.1f]", 100.0 * p.reached / p.samples, 100 * c.lo,
+                  100 * c.hi);
+    return std::string(b);
+  };
+  const auto [interior, fr_mixed] = split(fr, fr_ok, 1);
+  const auto [exterior, inf_mixed] = split(inf, inf_ok, -1);
+  const Interval share = WilsonInterval(interior.samples, interior.samples + fr_mixed.samples);
+  const double n_fr = std::max<double>(1, static_cast<double>(fr.runs.size()));
+  json d = {
+      {"claimed_fr",
+       {{"cell_wholly_fr", part_json(interior)}, {"cell_straddles", part_json(fr_mixed)}}},
+      {"claimed_infeasible",
+       {{"cell_without_fr_corner", part_json(exterior)}, {"cell_straddles", part_json(inf_mixed)}}},
+      {"interior_share_of_claims", interior.samples / n_fr},
+      {"interior_share_wilson95", {share.lo, share.hi}},
+      {"confirmed_by",
+       witness ? "closed-loop simulation or witness search" : "closed-loop simulation"}};
+  return {"claims_by_cell", "info",
+          Str("claims by grid cell (confirmed by ",
+              witness ? "the simulation or the witness search" : "the simulation",
+              "): claimed-FR samples in cells with every corner FR (the region's interior at "
+              "this resolution, ",
+              interior.samples, " of ", fr.runs.size(), "): ", pct(interior),
+              " reach the goal safely; in cells straddling the FR boundary (", fr_mixed.samples,
+              "): ", pct(fr_mixed), "; claimed-infeasible samples in cells without an FR corner (",
+              exterior.samples, " of ", inf.runs.size(), "): ", pct(exterior),
+              " have a trajectory to the goal; in straddling cells (", inf_mixed.samples,
+              "): ", pct(inf_mixed)),
+          d};
+}
+
+WitnessSearch VerifyWitnesses(const ContinuousModel& model, const Grid& grid,
+                              const std::vector<double>& F, const ClassResult& inf,
+                              const VerifyOptions& opt, const std::vector<std::string>& names,
+                              Report& rep, json& summary) {
   const WithWitness w = SearchFromFailures(model, grid, F, inf, opt, names, opt.max_witness);
   rep.Add(Make("witness_infeasible", w.samples > 0 && w.fraction <= opt.max_witness,
                Str(w.with, " of ", w.samples, " claimed-infeasible samples (", 100 * w.fraction,
@@ -64,11 +141,13 @@ void VerifyWitnesses(const ContinuousModel& model, const Grid& grid, const std::
                w.details));
   summary["witness"]["infeasible_fraction"] = w.fraction;
   summary["witness"]["seconds"] = w.ws.seconds;
+  return w.ws;
 }
 
-void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std::vector<double>& F,
-                       const ClassResult& fr, const VerifyOptions& opt,
-                       const std::vector<std::string>& names, Report& rep, json& summary) {
+WitnessSearch VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid,
+                                const std::vector<double>& F, const ClassResult& fr,
+                                const VerifyOptions& opt, const std::vector<std::string>& names,
+                                Report& rep, json& summary) {
   const WithWitness w = SearchFromFailures(model, grid, F, fr, opt, names, opt.min_success);
   const json levels = FrClaimsByLevel(model, fr, w.ws);
   const int held = opt.simulation.integrator.samples;  // held actions: samples per step
@@ -104,6 +183,7 @@ void VerifyFrWitnesses(const ContinuousModel& model, const Grid& grid, const std
   summary["witness"]["fr_fraction"] = w.fraction;
   summary["witness"]["fr_wilson95"] = {w.ci.lo, w.ci.hi};
   summary["witness"]["fr_seconds"] = w.ws.seconds;
+  return w.ws;
 }
 
 }  // namespace
@@ -203,10 +283,13 @@ SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& o
                100 * inf.fraction(), " %, Wilson 95 % [", 100 * inf.ci.lo, ", ", 100 * inf.ci.hi,
                "]) nevertheless reach the goal; need <= ", 100 * (1 - opt.min_success), " %"),
            d2));
+  WitnessSearch inf_ws, fr_ws;
   if (opt.witness) {
-    VerifyWitnesses(*cm, *in.grid, F, inf, opt, names, rep, summary);
-    VerifyFrWitnesses(*cm, *in.grid, F, fr, opt, names, rep, summary);
+    inf_ws = VerifyWitnesses(*cm, *in.grid, F, inf, opt, names, rep, summary);
+    fr_ws = VerifyFrWitnesses(*cm, *in.grid, F, fr, opt, names, rep, summary);
   }
+  rep.Add(ClaimsByCell(fr, ConfirmedPerSample(fr, opt.witness ? &fr_ws : nullptr), inf,
+                       ConfirmedPerSample(inf, opt.witness ? &inf_ws : nullptr), opt.witness));
   json d3 = s.boundary.ToJson(names, so.worst, true);
   std::int64_t agree = 0, pos = 0, pos_ok = 0;
   for (const Trajectory& t : s.boundary.runs) {
