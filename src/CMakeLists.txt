@@ -4,6 +4,7 @@ add_library(frdp_core STATIC
   common/error.cpp
   common/memory.cpp
   common/progress.cpp
+  grid/cells.cpp
   grid/grid.cpp
   grid/slice.cpp
   control/controller.cpp

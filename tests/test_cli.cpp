@@ -53,6 +53,25 @@ TEST_F(Cli, SolveWritesResultJsonAndFWhoseShapeMatchesTheAxes) {
   EXPECT_EQ(j["sets"]["feasible"]["count"].get<std::int64_t>(),
             j["sets"]["fr"]["count"].get<std::int64_t>() +
                 j["sets"]["unreachable"]["count"].get<std::int64_t>());
+  // The cells by their corners, recounted from F.npy: a cell wholly FR has four FR corners.
+  const std::int64_t n0 = F.shape[0], n1 = F.shape[1];
+  const double zero_tol = j["sets"]["zero_tol"].get<double>();
+  std::int64_t wholly = 0, straddling = 0;
+  for (std::int64_t i = 0; i + 1 < n0; ++i)
+    for (std::int64_t k = 0; k + 1 < n1; ++k) {
+      int fr = 0;
+      for (std::int64_t c : {i * n1 + k, i * n1 + k + 1, (i + 1) * n1 + k, (i + 1) * n1 + k + 1})
+        fr += F.data[c] > zero_tol;
+      wholly += fr == 4;
+      straddling += fr > 0 && fr < 4;
+    }
+  const auto& cells = j["sets"]["cells"];
+  EXPECT_EQ(cells["wholly_fr"]["count"].get<std::int64_t>(), wholly);
+  EXPECT_EQ(cells["straddling"]["count"].get<std::int64_t>(), straddling);
+  EXPECT_EQ(cells["not_fr"]["count"].get<std::int64_t>(),
+            (n0 - 1) * (n1 - 1) - wholly - straddling);
+  EXPECT_GT(wholly, 0);
+  EXPECT_GT(straddling, 0);
   EXPECT_TRUE(j["out_of_box"].contains("faces"));
   EXPECT_TRUE(fs::exists(Out("acc/policy.npy")));
   EXPECT_TRUE(fs::exists(Out("acc/region.npy")));

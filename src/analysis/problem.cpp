@@ -15,6 +15,7 @@
 #include "analysis/run_record.h"
 #include "common/error.h"
 #include "common/memory.h"
+#include "grid/cells.h"
 #include "model/data_dirs.h"
 #include "model/grid_spec.h"
 #include "model/registry.h"
@@ -485,10 +486,17 @@ std::string InvarianceNote(const ContinuousModel& model, const Grid& grid) {
 RegionReport ProblemRegions(const Problem& p, const std::vector<double>& F, double zero_tol) {
   const std::vector<double> levels = p.model->default_levels();
   if (p.tabular()) return CountRegions(F, p.grid.size(), zero_tol, 1.0, levels);
-  if (p.grid.uniform())
-    return CountRegions(F, p.grid.size(), zero_tol, p.grid.cell_volume(), levels);
-  return CountRegions(
-      F, p.grid.size(), zero_tol, [&](std::int64_t i) { return p.grid.NodeVolume(i); }, levels);
+  RegionReport r = p.grid.uniform()
+                       ? CountRegions(F, p.grid.size(), zero_tol, p.grid.cell_volume(), levels)
+                       : CountRegions(
+                             F, p.grid.size(), zero_tol,
+                             [&](std::int64_t i) { return p.grid.NodeVolume(i); }, levels);
+  const CellCounts c = CountCellsByCorners(p.grid, [&](std::int64_t i) { return F[i] > zero_tol; });
+  r.has_cells = true;
+  r.cells_fr = {c.all.count, c.all.volume};
+  r.cells_straddling = {c.some.count, c.some.volume};
+  r.cells_not_fr = {c.none.count, c.none.volume};
+  return r;
 }
 
 SuccessorTable BuildTable(const Problem& p, Progress& progress, double held_bytes) {

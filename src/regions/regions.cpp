@@ -76,6 +76,15 @@ nlohmann::json RegionReport::ToJson() const {
     e["level"] = levels[k];
     j["levels"].push_back(e);
   }
+  if (has_cells) {
+    j["cells"] = {{"definition",
+                   "the grid's cells (the boxes between 2^n neighbouring nodes; volume: their "
+                   "extents) by their corner nodes: wholly_fr every corner FR (the FR "
+                   "region's interior at the grid's resolution), straddling some, not_fr none"},
+                  {"wholly_fr", stats(cells_fr)},
+                  {"straddling", stats(cells_straddling)},
+                  {"not_fr", stats(cells_not_fr)}};
+  }
   return j;
 }
 

@@ -27,6 +27,11 @@ struct RegionReport {
   SetStats fr, feasible, infeasible, unreachable;
   std::vector<double> levels;
   std::vector<SetStats> level_sets;  // {F ≥ level} per entry of levels
+  // Continuous models: the grid's cells (boxes between 2^n neighbouring nodes, volumes their
+  // extents: grid/cells.h) with every corner FR (the FR region's interior at the grid's
+  // resolution), some corner FR (the band straddling its boundary), no corner FR.
+  bool has_cells = false;
+  SetStats cells_fr, cells_straddling, cells_not_fr;
   nlohmann::json ToJson() const;
 };
 
