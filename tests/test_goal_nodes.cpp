@@ -95,7 +95,9 @@ TEST(GoalNodes, OnAccWhoseGoalSpansCellsBothAgreeWithTheExactBrakingCondition) {
     const bool b = Classify(c.F[i], c.summary.bound) == RegionLabel::kFr;
     differ += a != b;
     if (b && !in_goal && !verify::AccFeasibleDiscrete(x[0], x[1], p)) ++fr_infeasible;
-    if (in_goal) EXPECT_LT(c.F[i], 1.0);  // the value of continuing, not the terminal 1
+    if (in_goal) {
+      EXPECT_LT(c.F[i], 1.0);  // the value of continuing, not the terminal 1
+    }
   }
   EXPECT_GT(goal_nodes, 4);
   EXPECT_EQ(fr_infeasible, 0) << "continuing goal nodes claimed exactly infeasible states";
