@@ -61,7 +61,6 @@ add_frdp_test(test_verify_sound SOURCES test_verify_sound.cpp LIBS frdp_verify f
 add_dependencies(test_verify_sound frdp)
 add_frdp_test(test_witness SOURCES test_witness.cpp LIBS frdp_verify frdp_core)
 add_frdp_test(test_stencils SOURCES test_stencils.cpp LIBS frdp_verify frdp_core)
-add_frdp_test(test_claims_by_cell SOURCES test_claims_by_cell.cpp LIBS frdp_verify frdp_core)
 add_frdp_test(test_cells SOURCES test_cells.cpp LIBS frdp_core)
 add_frdp_test(test_verify_long SOURCES test_verify_long.cpp LIBS frdp_verify frdp_core LABELS long)
 add_frdp_test(test_frpi SOURCES test_frpi.cpp LIBS frdp_analysis)

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/progress.h"
+#include "grid/cells.h"
 
 namespace frdp::verify {
 
@@ -74,23 +75,6 @@ nlohmann::json ClassResult::ToJson(const std::vector<std::string>& axis_names, i
   return j;
 }
 
-int CellSide(const Grid& grid, const std::vector<double>& F, const double* x, double zero_tol) {
-  const int n = grid.dim();
-  std::array<int, kMaxDim> i0, i1;
-  for (int d = 0; d < n; ++d) {
-    double f;
-    grid.AxisCell(d, x[d], &i0[d], &i1[d], &f);
-  }
-  bool any_fr = false, any_not = false;
-  for (std::int64_t c = 0; c < (std::int64_t{1} << n); ++c) {
-    std::int64_t k = 0;
-    for (int d = 0; d < n; ++d) k += grid.stride(d) * ((c >> d) & 1 ? i1[d] : i0[d]);
-    (F[k] > zero_tol ? any_fr : any_not) = true;
-    if (any_fr && any_not) return 0;
-  }
-  return any_fr ? 1 : -1;
-}
-
 namespace {
 
 enum class SampleClass { kClaimedFr, kClaimedInfeasible, kBoundary };
@@ -149,9 +133,10 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
   struct Pending {
     std::vector<double> x;
     double f;
-    int side;  // CellSide of x (claimed FR and claimed infeasible samples)
+    int side;  // CellSideAt of x, FR corners (claimed FR and claimed infeasible samples)
   };
   std::vector<Pending> pending[3];
+  const auto is_fr = [&](std::int64_t i) { return F[i] > zero_tol; };
   const int want[3] = {opt.samples, std::max(1, opt.samples / 2), std::max(1, opt.samples / 2)};
   ClassResult* classes[3] = {&res.claimed_fr, &res.claimed_infeasible, &res.boundary};
   std::int64_t draws = 0;
@@ -175,7 +160,7 @@ SimulationResult SimulateClosedLoop(const ContinuousModel& model, const Grid& gr
     }
     auto add = [&](int c) {
       if (static_cast<int>(pending[c].size()) < want[c])
-        pending[c].push_back({x, f, c < 2 ? CellSide(grid, F, x.data(), zero_tol) : 0});
+        pending[c].push_back({x, f, c < 2 ? CellSideAt(grid, x.data(), is_fr) : 0});
       if (classes[c]->draws == 0 && static_cast<int>(pending[c].size()) == want[c])
         classes[c]->draws = draws;
     };

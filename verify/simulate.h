@@ -46,7 +46,8 @@ struct SimulationOptions {
 struct Trajectory {
   std::vector<double> x0, x_end;
   double claimed_F = 0;  // interpolated stored F at x0
-  int cell_side = 0;     // CellSide of x0: +1 its grid cell wholly FR, -1 none of it, 0 mixed
+  int cell_side = 0;     // x0's grid cell (grid/cells.h CellSideAt): +1 wholly FR, -1 no FR
+                         // corner, 0 straddling
   Outcome outcome = Outcome::kTimeout;
   int steps = 0;
 };
@@ -73,13 +74,6 @@ struct SimulationResult {
   std::int64_t integrations = 0;
   double seconds = 0;
 };
-
-/// Which side of the FR boundary the grid cell holding x (inside the box, wrapped) lies on:
-/// +1 if every one of its 2^n corner nodes is FR (F > zero_tol), -1 if none is, 0 if it
-/// straddles the boundary. Whole cells, whatever the grid's interpolation: the cells with
-/// +1 are the FR region's interior at the grid's resolution (on a simplex grid a point's
-/// stencil is n + 1 of its cell's corners, so such a point's stencil is wholly FR too).
-int CellSide(const Grid& grid, const std::vector<double>& F, const double* x, double zero_tol);
 
 /// F has grid.size() (or + 2) entries; policy has grid.size() entries; zero_tol the
 /// certified bound below which |F| counts as 0.

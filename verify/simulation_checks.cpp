@@ -50,37 +50,39 @@ WithWitness SearchFromFailures(const ContinuousModel& model, const Grid& grid,
   return r;
 }
 
-// Per sample of `cls`, whether it has a safe goal-reaching trajectory: the simulation's, or
-// (given `ws`) the witness the search made from it, one per sample the simulation did not
-// take to the goal, in their order.
-std::vector<char> ConfirmedPerSample(const ClassResult& cls, const WitnessSearch* ws) {
-  std::vector<char> ok(cls.runs.size(), 0);
+// Per sample of `cls`, the steps of its safe goal-reaching trajectory, -1 where it has none:
+// the simulation's, or (given `ws`) the witness the search made from it. The search ran from
+// the samples the simulation did not take to the goal, in their order.
+std::vector<int> StepsToGoal(const ClassResult& cls, const WitnessSearch* ws) {
+  std::vector<int> steps(cls.runs.size(), -1);
   std::size_t k = 0;
   for (std::size_t i = 0; i < cls.runs.size(); ++i) {
-    if (cls.runs[i].outcome == Outcome::kGoal) {
-      ok[i] = 1;
+    const Trajectory& t = cls.runs[i];
+    if (t.outcome == Outcome::kGoal) {
+      steps[i] = t.steps;
     } else if (ws && k < ws->witnesses.size()) {
-      ok[i] = ws->witnesses[k++].found;
+      const Witness& w = ws->witnesses[k++];
+      if (w.found) steps[i] = static_cast<int>(w.actions.size());
     }
   }
-  return ok;
+  return steps;
 }
 
 // claims_by_cell (info): the claimed-FR samples split by whether their grid cell is wholly
 // FR (the region's interior at the grid's resolution) or straddles the boundary, and the
 // claimed-infeasible ones by whether their cell has no FR corner, each with the share that
 // has a safe trajectory to the goal (confirmed / a witness).
-Check ClaimsByCell(const ClassResult& fr, const std::vector<char>& fr_ok, const ClassResult& inf,
-                   const std::vector<char>& inf_ok, bool witness) {
+Check ClaimsByCell(const ClassResult& fr, const std::vector<int>& fr_steps, const ClassResult& inf,
+                   const std::vector<int>& inf_steps, bool witness) {
   struct Part {
     std::int64_t samples = 0, reached = 0;
   };
-  auto split = [](const ClassResult& cls, const std::vector<char>& ok, int side) {
+  auto split = [](const ClassResult& cls, const std::vector<int>& steps, int side) {
     Part one, mixed;
     for (std::size_t i = 0; i < cls.runs.size(); ++i) {
       Part& p = cls.runs[i].cell_side == side ? one : mixed;
       ++p.samples;
-      p.reached += ok[i];
+      p.reached += steps[i] >= 0;
     }
     return std::pair{one, mixed};
   };
@@ -99,8 +101,8 @@ Check ClaimsByCell(const ClassResult& fr, const std::vector<char>& fr_ok, const 
                   100 * c.hi);
     return std::string(b);
   };
-  const auto [interior, fr_mixed] = split(fr, fr_ok, 1);
-  const auto [exterior, inf_mixed] = split(inf, inf_ok, -1);
+  const auto [interior, fr_mixed] = split(fr, fr_steps, 1);
+  const auto [exterior, inf_mixed] = split(inf, inf_steps, -1);
   const Interval share = WilsonInterval(interior.samples, interior.samples + fr_mixed.samples);
   const double n_fr = std::max<double>(1, static_cast<double>(fr.runs.size()));
   json d = {
@@ -197,19 +199,7 @@ json FrClaimsByLevel(const ContinuousModel& model, const ClassResult& fr, const 
   for (double l : {0.25, 0.5, 0.75}) levels.push_back(l);
   std::sort(levels.begin(), levels.end());
   levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
-  // Steps to the goal per sample, -1 where neither the policy nor the search got there. The
-  // search ran from the samples the policy did not take to the goal, in their order.
-  std::vector<int> steps(fr.runs.size(), -1);
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < fr.runs.size(); ++i) {
-    const Trajectory& t = fr.runs[i];
-    if (t.outcome == Outcome::kGoal) {
-      steps[i] = t.steps;
-    } else if (k < ws.witnesses.size()) {
-      const Witness& w = ws.witnesses[k++];
-      if (w.found) steps[i] = static_cast<int>(w.actions.size());
-    }
-  }
+  const std::vector<int> steps = StepsToGoal(fr, &ws);  // -1: neither policy nor search
   json out = json::array();
   const double gamma = model.gamma();
   for (double l : levels) {
@@ -288,8 +278,8 @@ SimulationResult VerifySimulation(const VerifyInputs& in, const VerifyOptions& o
     inf_ws = VerifyWitnesses(*cm, *in.grid, F, inf, opt, names, rep, summary);
     fr_ws = VerifyFrWitnesses(*cm, *in.grid, F, fr, opt, names, rep, summary);
   }
-  rep.Add(ClaimsByCell(fr, ConfirmedPerSample(fr, opt.witness ? &fr_ws : nullptr), inf,
-                       ConfirmedPerSample(inf, opt.witness ? &inf_ws : nullptr), opt.witness));
+  rep.Add(ClaimsByCell(fr, StepsToGoal(fr, opt.witness ? &fr_ws : nullptr), inf,
+                       StepsToGoal(inf, opt.witness ? &inf_ws : nullptr), opt.witness));
   json d3 = s.boundary.ToJson(names, so.worst, true);
   std::int64_t agree = 0, pos = 0, pos_ok = 0;
   for (const Trajectory& t : s.boundary.runs) {

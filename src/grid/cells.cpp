@@ -84,4 +84,21 @@ CellCounts CountCellsByCorners(const Grid& g, const std::function<bool(std::int6
   return c;
 }
 
+int CellSideAt(const Grid& g, const double* x, const std::function<bool(std::int64_t)>& in) {
+  const int n = g.dim();
+  std::array<int, kMaxDim> i0, i1;
+  for (int d = 0; d < n; ++d) {
+    double f;
+    g.AxisCell(d, x[d], &i0[d], &i1[d], &f);
+  }
+  bool some = false, not_all = false;
+  for (std::int64_t c = 0; c < (std::int64_t{1} << n); ++c) {
+    std::int64_t k = 0;
+    for (int d = 0; d < n; ++d) k += g.stride(d) * ((c >> d) & 1 ? i1[d] : i0[d]);
+    (in(k) ? some : not_all) = true;
+    if (some && not_all) return 0;
+  }
+  return some ? 1 : -1;
+}
+
 }  // namespace frdp
